@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(vitrum VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VITRUM_BUILD_TESTS "Build the tests" ON)
+option(VITRUM_WERROR "Treat warnings as errors" OFF)
+option(VITRUM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+find_package(glfw3 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+find_path(NLOHMANN_JSON_INCLUDE_DIR nlohmann/json.hpp REQUIRED)
+
+# Warnings for every target of ours; errors in CI.
+add_library(vitrum_warnings INTERFACE)
+target_compile_options(vitrum_warnings INTERFACE -Wall -Wextra -Wpedantic
+    $<$<BOOL:${VITRUM_WERROR}>:-Werror>)
+if(VITRUM_SANITIZE)
+    target_compile_options(vitrum_warnings INTERFACE -fsanitize=address,undefined
+        -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(vitrum_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+add_library(vitrum::warnings ALIAS vitrum_warnings)
+
+# One library a room (../shared/DESIGN.md), each calling only the rooms below it.
+function(vitrum_room name)
+    cmake_parse_arguments(ROOM "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+    add_library(vitrum_${name} STATIC ${ROOM_SOURCES})
+    add_library(vitrum::${name} ALIAS vitrum_${name})
+    target_include_directories(vitrum_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+        ${PROJECT_SOURCE_DIR}/src ${GLM_INCLUDE_DIR})
+    target_link_libraries(vitrum_${name} PUBLIC ${ROOM_DEPS} PRIVATE vitrum::warnings
+        ${ROOM_PRIVATE_DEPS})
+endfunction()
+
+add_subdirectory(src)
+add_subdirectory(apps/vitrum)
+
+if(VITRUM_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,37 @@
+# The two commands of the README, and what they stand on. CMake does the building; this file
+# only names the steps. JOBS defaults to 2, the size of the machines this runs on.
+JOBS ?= 2
+BUILD ?= build
+ASAN_BUILD ?= build-asan
+VITRUM = $(BUILD)/apps/vitrum/vitrum
+
+.PHONY: all demo test setup build test-release test-sanitizers clean
+
+all: build
+
+setup:
+	@scripts/setup.sh
+
+build: setup
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DVITRUM_WERROR=ON >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+# Renders the built-in default scene to out/demo.png and says what it did.
+demo: build
+	@$(VITRUM) render --out out/demo.png
+
+# Builds everything and runs every test: a Release build with warnings as errors, then the
+# tests again under AddressSanitizer and UndefinedBehaviorSanitizer.
+test: test-release test-sanitizers
+
+test-release: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-sanitizers: setup
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVITRUM_SANITIZE=ON \
+		-DVITRUM_WERROR=ON >/dev/null
+	@cmake --build $(ASAN_BUILD) -j $(JOBS)
+	@cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS)
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD) out

@@ -1,0 +1,62 @@
+// Images in memory: linear floating-point RGBA (what renderers produce) and 8-bit RGBA (what
+// PNG files and glTF textures hold). Row 0 is the top of the image in both.
+#pragma once
+
+#include "vitrum/error.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <vector>
+
+namespace vitrum {
+
+// Linear RGB with alpha, 4 floats a pixel, row-major from the top row.
+struct LinearImage {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgba;
+
+    float* pixel(int x, int y) { return &rgba[(static_cast<size_t>(y) * width + x) * 4]; }
+    const float* pixel(int x, int y) const {
+        return &rgba[(static_cast<size_t>(y) * width + x) * 4];
+    }
+};
+
+// 8-bit RGBA, row-major from the top row. Colour channels are sRGB-encoded wherever a file or
+// a glTF colour texture is involved.
+struct Image8 {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgba;
+
+    std::uint8_t* pixel(int x, int y) {
+        return &rgba[(static_cast<size_t>(y) * width + x) * 4];
+    }
+    const std::uint8_t* pixel(int x, int y) const {
+        return &rgba[(static_cast<size_t>(y) * width + x) * 4];
+    }
+};
+
+// The sRGB transfer functions of IEC 61966-2-1; encoding rounds to the nearest 8-bit code.
+float srgbToLinear(float encoded);
+float linearToSrgb(float linear);
+std::uint8_t encodeSrgb8(float linear);
+float decodeSrgb8(std::uint8_t code);
+
+// Encodes colour as sRGB and alpha linearly, both clamped to [0, 1] and rounded to nearest.
+Image8 toSrgb8(const LinearImage& image);
+
+// Decodes a PNG or JPEG held in memory into RGBA8. `what` names the source in the error.
+Result<Image8> decodeImage(std::span<const std::uint8_t> bytes, const std::string& what);
+Result<Image8> readPng(const std::filesystem::path& path);
+
+// Encodes as PNG in memory.
+std::vector<std::uint8_t> encodePng(const Image8& image);
+
+// Writes the whole file or nothing: the bytes go to a temporary file beside `path`, which is
+// renamed over `path` only once it is complete. The error names the file and the reason.
+Status writeFileAtomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
+Status writePng(const std::filesystem::path& path, const Image8& image);
+
+} // namespace vitrum

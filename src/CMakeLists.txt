@@ -1,0 +1,23 @@
+vitrum_room(math SOURCES math/camera_math.cpp math/log.cpp)
+
+vitrum_room(image SOURCES image/image.cpp
+    PRIVATE_DEPS ${STB_LIBRARY})
+target_include_directories(vitrum_image PRIVATE ${STB_INCLUDE_DIR})
+
+vitrum_room(scene
+    SOURCES scene/scene.cpp scene/tinygltf_impl.cpp scene/gltf_loader.cpp scene/portals.cpp
+            scene/gltf_container.cpp scene/gltf_validate.cpp
+            scene/default_scene.cpp scene/gltf_writer.cpp scene/shapes.cpp
+    DEPS vitrum::math vitrum::image
+    PRIVATE_DEPS ${STB_LIBRARY})
+target_include_directories(vitrum_scene PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}
+    ${NLOHMANN_JSON_INCLUDE_DIR})
+
+vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp
+    DEPS PkgConfig::EPOXY PkgConfig::EGL)
+
+# The windowed context lives apart so that only programs with windows link GLFW.
+vitrum_room(window SOURCES gl/glfw_context.cpp DEPS vitrum::gl glfw)
+
+vitrum_room(render SOURCES render/renderer.cpp render/gpu_scene.cpp
+    DEPS vitrum::scene vitrum::gl vitrum::image)

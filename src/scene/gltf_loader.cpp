@@ -1,0 +1,1002 @@
+// glTF 2.0 to vitrum::Scene by ../shared/SCENES.md. tinygltf 2.7 parses; it does not validate,
+// so the file is checked before it parses (gltf_container, checkBeforeParsing) and the parsed
+// model before any data is read through it (checkModel). tinygltf reads files only through the
+// callbacks here, which keep to the scene's folder, and never decodes an image.
+//
+// Choices this file makes where SCENES.md leaves them open:
+// - Points and lines are refused (gltf_validate.cpp), as are sparse accessors and orthographic
+//   cameras.
+// - A primitive without NORMAL gets flat normals (as glTF says): its triangles stop sharing
+//   vertices.
+// - A primitive without a material gets Scene::materials' "default", a lit white material
+//   appended once after the file's own.
+// - Cameras, lights and instances are named after their node, or "nodes[i]" when it has none.
+// - extras.vitrum.bounds is an axis-aligned box in world space; several boxes of one cell are
+//   joined. When the scene names cells, instances outside all of them go to a cell named "".
+#include "vitrum/scene_io.h"
+
+#include "scene/gltf_container.h"
+#include "scene/gltf_refusal.h"
+#include "scene/gltf_validate.h"
+
+#include <stb_image.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <new>
+
+namespace vitrum {
+
+namespace {
+
+using gltf::objectName;
+using gltf::quoted;
+using gltf::refuse;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// Decoded textures larger than this on a side are refused (16384² RGBA8 is 1 GiB).
+constexpr int maxImageSide = 16384;
+
+// ---- What tinygltf may read ----
+
+bool fileExists(const std::string& path, void* sandbox) {
+    std::string why;
+    return static_cast<const gltf::UriSandbox*>(sandbox)->resolveFile(path, &why).has_value();
+}
+
+// No "~" or environment expansion: paths stay what the file says, under the folder.
+std::string expandFilePath(const std::string& path, void*) { return path; }
+
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                   void* sandbox) {
+    std::string why;
+    const auto file = static_cast<const gltf::UriSandbox*>(sandbox)->resolveFile(path, &why);
+    if (!file) {
+        *err = why;
+        return false;
+    }
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(*file, ec);
+    if (ec || size > gltf::maxFileBytes) {
+        *err = ec ? ec.message() : "larger than 2 GiB";
+        return false;
+    }
+    std::ifstream in(*file, std::ios::binary);
+    out->resize(size);
+    if (!in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size))) {
+        *err = "cannot be read";
+        return false;
+    }
+    return true;
+}
+
+bool refuseWriting(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                   void*) {
+    *err = "the loader writes no files";
+    return false;
+}
+
+// tinygltf 2.7 calls this for an image with a bufferView with a pointer it formed without
+// checking the view, so those bytes are never touched here: they are decoded once checkModel
+// has checked the view. For an image with a uri the bytes are the file or the data: payload,
+// kept to be decoded later.
+bool keepImageBytes(tinygltf::Image* image, int, std::string*, std::string*, int, int,
+                    const unsigned char* bytes, int size, void*) {
+    if (image->bufferView == -1 && bytes != nullptr && size > 0)
+        image->image.assign(bytes, bytes + size);
+    return true;
+}
+
+std::string stbReason() {
+    const char* reason = stbi_failure_reason();
+    return reason != nullptr ? reason : "unknown reason";
+}
+
+std::string firstLine(const std::string& text) {
+    std::string line = text.substr(0, text.find('\n'));
+    for (char& c : line)
+        if (static_cast<unsigned char>(c) < 0x20)
+            c = ' ';
+    return line.empty() ? "failed without a message" : line;
+}
+
+// ---- Raw JSON access (extras and the KHR extensions) ----
+
+const json* member(const json* object, const char* key) {
+    if (object == nullptr || !object->is_object())
+        return nullptr;
+    const auto it = object->find(key);
+    return it == object->end() ? nullptr : &*it;
+}
+
+const json* element(const json* array, std::size_t index) {
+    return array != nullptr && array->is_array() && index < array->size() ? &(*array)[index]
+                                                                          : nullptr;
+}
+
+std::optional<double> number(const json* value) {
+    if (value == nullptr || !value->is_number())
+        return std::nullopt;
+    return value->get<double>();
+}
+
+bool isFloat(double v) { return std::isfinite(static_cast<float>(v)); }
+
+// A number in [lo, hi] (default when absent); refuses anything else naming `what`.
+float numberIn(const std::string& object, const json* parent, const char* key, double lo,
+               double hi, double fallback, const std::string& what) {
+    const json* value = member(parent, key);
+    if (value == nullptr)
+        return static_cast<float>(fallback);
+    const auto v = number(value);
+    if (!v || !isFloat(*v) || *v < lo || *v > hi)
+        refuse(object, what + " must be a number in [" + gltf::formatNumber(lo) + ", " +
+                           gltf::formatNumber(hi) + "]");
+    return static_cast<float>(*v);
+}
+
+std::optional<glm::vec3> vec3Of(const json* value) {
+    if (value == nullptr || !value->is_array() || value->size() != 3)
+        return std::nullopt;
+    glm::vec3 v;
+    for (int i = 0; i < 3; ++i) {
+        const auto x = number(&(*value)[static_cast<std::size_t>(i)]);
+        if (!x || !isFloat(*x))
+            return std::nullopt;
+        v[i] = static_cast<float>(*x);
+    }
+    return v;
+}
+
+// The extras.vitrum object of a glTF object, or nullptr.
+const json* vitrumExtras(const std::string& object, const json* gltfObject) {
+    const json* vitrum = member(member(gltfObject, "extras"), "vitrum");
+    if (vitrum != nullptr && !vitrum->is_object())
+        refuse(object, "extras.vitrum must be an object");
+    return vitrum;
+}
+
+// ---- Accessor data (every range checked by checkModel) ----
+
+struct AccessorView {
+    const std::uint8_t* base = nullptr;
+    std::size_t stride = 0;
+    std::size_t count = 0;
+    int componentType = 0;
+    int componentSize = 0;
+    bool normalized = false;
+    std::string object;
+
+    float component(std::size_t i, int c) const {
+        const std::uint8_t* p = base + i * stride + static_cast<std::size_t>(c * componentSize);
+        switch (componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float f;
+            std::memcpy(&f, p, 4);
+            return f;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0f : *p;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            std::uint16_t s;
+            std::memcpy(&s, p, 2);
+            return normalized ? s / 65535.0f : s;
+        }
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            const auto b = static_cast<std::int8_t>(*p);
+            return normalized ? std::max(b / 127.0f, -1.0f) : b;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            std::int16_t s;
+            std::memcpy(&s, p, 2);
+            return normalized ? std::max(s / 32767.0f, -1.0f) : s;
+        }
+        default: {
+            std::uint32_t u;
+            std::memcpy(&u, p, 4);
+            return static_cast<float>(u);
+        }
+        }
+    }
+
+    std::uint32_t index(std::size_t i) const {
+        const std::uint8_t* p = base + i * stride;
+        if (componentSize == 1)
+            return *p;
+        if (componentSize == 2) {
+            std::uint16_t s;
+            std::memcpy(&s, p, 2);
+            return s;
+        }
+        std::uint32_t u;
+        std::memcpy(&u, p, 4);
+        return u;
+    }
+
+    template <int N> glm::vec<N, float> vec(std::size_t i) const {
+        glm::vec<N, float> v;
+        for (int c = 0; c < N; ++c) {
+            v[c] = component(i, c);
+            if (!std::isfinite(v[c]))
+                refuse(object, "element " + std::to_string(i) +
+                                   " is not a finite number (ACCESSOR_INVALID_FLOAT)");
+        }
+        return v;
+    }
+};
+
+AccessorView accessorView(const tinygltf::Model& model, int index) {
+    const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
+    const tinygltf::BufferView& v = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
+    AccessorView view;
+    view.componentSize = gltf::componentBytes(a.componentType);
+    view.base = model.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset +
+                a.byteOffset;
+    const int components = a.type == TINYGLTF_TYPE_SCALAR ? 1 : a.type == TINYGLTF_TYPE_VEC2 ? 2
+                           : a.type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+    view.stride = v.byteStride != 0 ? v.byteStride
+                                    : static_cast<std::size_t>(view.componentSize * components);
+    view.count = a.count;
+    view.componentType = a.componentType;
+    view.normalized = a.normalized;
+    view.object = objectName("accessors", static_cast<std::size_t>(index), a.name);
+    return view;
+}
+
+// ---- The builder ----
+
+struct NodeExtras {
+    std::optional<std::string> cell;
+    std::optional<Bounds> bounds;
+    std::optional<std::array<std::string, 2>> portalCells;
+    int light = -1;
+};
+
+struct PortalNode {
+    int node;
+    glm::mat4 world;
+    std::array<std::string, 2> cells;
+};
+
+class SceneBuilder {
+public:
+    SceneBuilder(const tinygltf::Model& model, const json& root, Scene& scene)
+        : model_(model), root_(root), scene_(scene) {}
+
+    void build() {
+        buildImagesAndTextures();
+        buildMaterials();
+        buildLights();
+        for (std::size_t i = 0; i < model_.meshes.size(); ++i)
+            meshes_.push_back(buildMesh(i));
+        readNodeExtras();
+        const int sceneIndex = model_.defaultScene != -1 ? model_.defaultScene
+                               : model_.scenes.empty()   ? -1
+                                                         : 0;
+        readSettings(sceneIndex);
+        if (sceneIndex != -1)
+            for (int root : model_.scenes[static_cast<std::size_t>(sceneIndex)].nodes)
+                visit(root, glm::mat4(1.0f), -1);
+        assignCells();
+        for (const PortalNode& portal : portalNodes_)
+            scene_.cellPortals.push_back(buildCellPortal(portal));
+    }
+
+private:
+    std::string nodeName(std::size_t i) const {
+        const std::string& name = model_.nodes[i].name;
+        return name.empty() ? "nodes[" + std::to_string(i) + "]" : name;
+    }
+
+    void buildImagesAndTextures() {
+        for (std::size_t i = 0; i < model_.images.size(); ++i) {
+            const tinygltf::Image& image = model_.images[i];
+            const std::string object = objectName("images", i, image.name);
+            const std::uint8_t* bytes = image.image.data();
+            std::size_t size = image.image.size();
+            if (image.bufferView != -1) {
+                const tinygltf::BufferView& v =
+                    model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
+                bytes = model_.buffers[static_cast<std::size_t>(v.buffer)].data.data() +
+                        v.byteOffset;
+                size = v.byteLength;
+            }
+            if (size > static_cast<std::size_t>(INT_MAX))
+                refuse(object, "more than 2 GiB of encoded image");
+            const int length = static_cast<int>(size);
+            int w = 0, h = 0, channels = 0;
+            if (!stbi_info_from_memory(bytes, length, &w, &h, &channels))
+                refuse(object, "cannot be decoded: " + stbReason());
+            if (w > maxImageSide || h > maxImageSide)
+                refuse(object, std::to_string(w) + "×" + std::to_string(h) +
+                                   " pixels is more than the limit of 16384 a side");
+            stbi_uc* pixels = stbi_load_from_memory(bytes, length, &w, &h, &channels, 4);
+            if (pixels == nullptr)
+                refuse(object, "cannot be decoded: " + stbReason());
+            TextureImage decoded;
+            decoded.name = !image.name.empty()  ? image.name
+                           : !image.uri.empty() ? image.uri
+                                                : "images[" + std::to_string(i) + "]";
+            decoded.width = w;
+            decoded.height = h;
+            decoded.rgba.assign(pixels, pixels + static_cast<std::size_t>(w) * h * 4);
+            stbi_image_free(pixels);
+            scene_.images.push_back(std::move(decoded));
+        }
+        for (const tinygltf::Texture& t : model_.textures) {
+            Texture texture;
+            texture.image = t.source;
+            if (t.sampler != -1) {
+                const tinygltf::Sampler& s = model_.samplers[static_cast<std::size_t>(t.sampler)];
+                if (s.magFilter != -1)
+                    texture.sampler.magFilter = s.magFilter;
+                if (s.minFilter != -1)
+                    texture.sampler.minFilter = s.minFilter;
+                texture.sampler.wrapS = s.wrapS;
+                texture.sampler.wrapT = s.wrapT;
+            }
+            scene_.textures.push_back(texture);
+        }
+    }
+
+    void buildMaterials() {
+        const json* rawMaterials = member(&root_, "materials");
+        for (std::size_t i = 0; i < model_.materials.size(); ++i) {
+            const tinygltf::Material& m = model_.materials[i];
+            const std::string object = objectName("materials", i, m.name);
+            const json* raw = element(rawMaterials, i);
+            const json* pbr = member(raw, "pbrMetallicRoughness");
+            Material material;
+            material.name = m.name.empty() ? "materials[" + std::to_string(i) + "]" : m.name;
+            material.doubleSided = m.doubleSided;
+
+            const std::vector<double>& factor = m.pbrMetallicRoughness.baseColorFactor;
+            if (factor.size() != 4)
+                refuse(object, "baseColorFactor must have 4 numbers");
+            for (int c = 0; c < 4; ++c) {
+                const double v = factor[static_cast<std::size_t>(c)];
+                if (!isFloat(v) || v < 0.0 || v > 1.0)
+                    refuse(object, "baseColorFactor[" + std::to_string(c) +
+                                       "] must be a number in [0, 1] (VALUE_NOT_IN_RANGE)");
+                material.baseColorFactor[c] = static_cast<float>(v);
+            }
+            material.metallic = numberIn(object, pbr, "metallicFactor", 0.0, 1.0, 1.0,
+                                         "metallicFactor");
+            material.roughness = numberIn(object, pbr, "roughnessFactor", 0.0, 1.0, 1.0,
+                                          "roughnessFactor");
+            const tinygltf::TextureInfo& base = m.pbrMetallicRoughness.baseColorTexture;
+            if (base.index != -1) {
+                if (base.texCoord != 0)
+                    refuse(object, "baseColorTexture uses TEXCOORD_" +
+                                       std::to_string(base.texCoord) +
+                                       "; only TEXCOORD_0 is supported");
+                material.baseColorTexture = base.index;
+            }
+            material.hasMetallicRoughnessTexture =
+                m.pbrMetallicRoughness.metallicRoughnessTexture.index != -1;
+
+            const json* extensions = member(raw, "extensions");
+            if (extensions != nullptr && !extensions->is_object())
+                refuse(object, "extensions must be an object");
+            auto extension = [&](const char* name) -> const json* {
+                const json* e = member(extensions, name);
+                if (e != nullptr && !e->is_object())
+                    refuse(object, std::string("extensions.") + name + " must be an object");
+                return e;
+            };
+            const std::string prefix = "extensions.";
+            const json* transmission = extension("KHR_materials_transmission");
+            material.transmission =
+                numberIn(object, transmission, "transmissionFactor", 0.0, 1.0, 0.0,
+                         prefix + "KHR_materials_transmission.transmissionFactor");
+            const json* volume = extension("KHR_materials_volume");
+            material.thickness = numberIn(object, volume, "thicknessFactor", 0.0, 1e30, 0.0,
+                                          prefix + "KHR_materials_volume.thicknessFactor");
+            if (const json* ior = member(extension("KHR_materials_ior"), "ior")) {
+                const auto v = number(ior);
+                if (!v || !isFloat(*v) || *v <= 0.0)
+                    refuse(object, "extensions.KHR_materials_ior.ior " +
+                                       (v ? gltf::formatNumber(*v) : ior->dump()) +
+                                       " must be a number greater than 0");
+                material.ior = static_cast<float>(*v);
+            }
+            for (const json* e : {transmission, volume})
+                for (const char* key : {"transmissionTexture", "thicknessTexture"})
+                    if (const json* info = member(e, key)) {
+                        const json* index = member(info, "index");
+                        if (index == nullptr || !index->is_number_integer() ||
+                            index->get<std::int64_t>() < 0 ||
+                            index->get<std::uint64_t>() >= model_.textures.size())
+                            refuse(object, std::string(key) + " " +
+                                               (index ? index->dump() : "index") +
+                                               " does not exist (UNRESOLVED_REFERENCE)");
+                    }
+
+            // SCENES.md "Surfaces": glass first, then unlit, then mirror, then lit.
+            if (material.transmission > 0.0f)
+                material.kind = MaterialKind::Glass;
+            else if (extension("KHR_materials_unlit") != nullptr)
+                material.kind = MaterialKind::Unlit;
+            else if (material.metallic >= 0.99f && material.roughness <= 0.01f &&
+                     !material.hasMetallicRoughnessTexture)
+                material.kind = MaterialKind::Mirror;
+            else
+                material.kind = MaterialKind::Lit;
+            scene_.materials.push_back(material);
+        }
+    }
+
+    int defaultMaterial() {
+        if (defaultMaterial_ == -1) {
+            Material material;
+            material.name = "default";
+            material.kind = MaterialKind::Lit;
+            material.metallic = 0.0f;
+            defaultMaterial_ = static_cast<int>(scene_.materials.size());
+            scene_.materials.push_back(material);
+        }
+        return defaultMaterial_;
+    }
+
+    void buildLights() {
+        const json* lights = member(member(member(&root_, "extensions"), "KHR_lights_punctual"),
+                                    "lights");
+        if (lights == nullptr)
+            return;
+        if (!lights->is_array())
+            refuse("extensions.KHR_lights_punctual", "lights must be an array");
+        for (std::size_t i = 0; i < lights->size(); ++i) {
+            const json* raw = &(*lights)[i];
+            const json* name = member(raw, "name");
+            const std::string object =
+                objectName("KHR_lights_punctual.lights", i,
+                           name != nullptr && name->is_string() ? name->get<std::string>() : "");
+            if (!raw->is_object())
+                refuse(object, "not an object (TYPE_MISMATCH)");
+            Light light;
+            const json* type = member(raw, "type");
+            const std::string typeName = type && type->is_string() ? type->get<std::string>() : "";
+            if (typeName == "directional")
+                light.type = LightType::Directional;
+            else if (typeName == "point")
+                light.type = LightType::Point;
+            else if (typeName == "spot")
+                light.type = LightType::Spot;
+            else
+                refuse(object, "type must be \"directional\", \"point\" or \"spot\"");
+            if (const json* color = member(raw, "color")) {
+                const auto c = vec3Of(color);
+                if (!c || glm::any(glm::lessThan(*c, glm::vec3(0.0f))))
+                    refuse(object, "color must be an array of 3 non-negative numbers");
+                light.color = *c;
+            }
+            light.intensity = numberIn(object, raw, "intensity", 0.0, 1e30, 1.0, "intensity");
+            if (member(raw, "range") != nullptr) {
+                const float range = numberIn(object, raw, "range", 0.0, 1e30, 0.0, "range");
+                if (range <= 0.0f)
+                    refuse(object, "range must be greater than 0");
+                light.range = range;
+            }
+            if (light.type == LightType::Spot) {
+                const json* spot = member(raw, "spot");
+                const double quarter = 0.7853981633974483, half = 1.5707963267948966;
+                light.innerConeAngle = numberIn(object, spot, "innerConeAngle", 0.0, half, 0.0,
+                                                "spot.innerConeAngle");
+                light.outerConeAngle = numberIn(object, spot, "outerConeAngle", 0.0, half,
+                                                quarter, "spot.outerConeAngle");
+                if (light.innerConeAngle >= light.outerConeAngle)
+                    refuse(object, "spot.innerConeAngle must be less than outerConeAngle");
+            }
+            lights_.push_back(light);
+        }
+    }
+
+    Primitive buildPrimitive(const tinygltf::Primitive& p, const std::string& object) {
+        const auto& attributes = p.attributes;
+        const AccessorView positions = accessorView(model_, attributes.at("POSITION"));
+        const std::size_t n = positions.count;
+        std::vector<Vertex> vertices(n);
+        for (std::size_t i = 0; i < n; ++i)
+            vertices[i].position = positions.vec<3>(i);
+        const auto normal = attributes.find("NORMAL");
+        if (normal != attributes.end()) {
+            const AccessorView normals = accessorView(model_, normal->second);
+            for (std::size_t i = 0; i < n; ++i) {
+                const glm::vec3 v = normals.vec<3>(i);
+                const float length = glm::length(v);
+                vertices[i].normal = length > 0.0f ? v / length : glm::vec3(0.0f, 0.0f, 1.0f);
+            }
+        }
+        if (const auto uv = attributes.find("TEXCOORD_0"); uv != attributes.end()) {
+            const AccessorView uvs = accessorView(model_, uv->second);
+            for (std::size_t i = 0; i < n; ++i)
+                vertices[i].uv = uvs.vec<2>(i);
+        }
+        if (const auto color = attributes.find("COLOR_0"); color != attributes.end()) {
+            const AccessorView colors = accessorView(model_, color->second);
+            const bool rgba =
+                model_.accessors[static_cast<std::size_t>(color->second)].type ==
+                TINYGLTF_TYPE_VEC4;
+            for (std::size_t i = 0; i < n; ++i)
+                vertices[i].color = rgba ? colors.vec<4>(i) : glm::vec4(colors.vec<3>(i), 1.0f);
+        }
+
+        std::vector<std::uint32_t> order(n);
+        if (p.indices != -1) {
+            const AccessorView indices = accessorView(model_, p.indices);
+            order.resize(indices.count);
+            for (std::size_t i = 0; i < indices.count; ++i)
+                order[i] = indices.index(i);
+        } else {
+            for (std::size_t i = 0; i < n; ++i)
+                order[i] = static_cast<std::uint32_t>(i);
+        }
+
+        // Strips and fans unrolled by the glTF specification's formulas, keeping its winding.
+        Primitive primitive;
+        primitive.material = p.material;
+        std::vector<std::uint32_t>& triangles = primitive.indices;
+        if (p.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            for (std::size_t i = 0; i + 2 < order.size(); ++i) {
+                const std::size_t odd = i % 2;
+                triangles.insert(triangles.end(),
+                                 {order[i], order[i + 1 + odd], order[i + 2 - odd]});
+            }
+        } else if (p.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+            for (std::size_t i = 0; i + 2 < order.size(); ++i)
+                triangles.insert(triangles.end(), {order[i + 1], order[i + 2], order[0]});
+        } else {
+            triangles = std::move(order);
+        }
+        if (triangles.size() > UINT32_MAX)
+            refuse(object, "more than 2^32 triangle corners");
+
+        if (normal != attributes.end()) {
+            primitive.vertices = std::move(vertices);
+            return primitive;
+        }
+        // Flat normals: every corner gets a vertex of its own with its face's normal.
+        primitive.vertices.reserve(triangles.size());
+        for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+            Vertex corners[3] = {vertices[triangles[t]], vertices[triangles[t + 1]],
+                                 vertices[triangles[t + 2]]};
+            const glm::vec3 cross = glm::cross(corners[1].position - corners[0].position,
+                                               corners[2].position - corners[0].position);
+            const float length = glm::length(cross);
+            for (Vertex& corner : corners) {
+                if (length > 0.0f && std::isfinite(length))
+                    corner.normal = cross / length;
+                primitive.vertices.push_back(corner);
+            }
+        }
+        for (std::size_t i = 0; i < triangles.size(); ++i)
+            triangles[i] = static_cast<std::uint32_t>(i);
+        return primitive;
+    }
+
+    Mesh buildMesh(std::size_t index) {
+        const tinygltf::Mesh& m = model_.meshes[index];
+        Mesh mesh;
+        mesh.name = m.name.empty() ? "meshes[" + std::to_string(index) + "]" : m.name;
+        for (std::size_t p = 0; p < m.primitives.size(); ++p)
+            mesh.primitives.push_back(buildPrimitive(
+                m.primitives[p],
+                objectName("meshes", index, m.name) + " primitives[" + std::to_string(p) + "]"));
+        return mesh;
+    }
+
+    int sceneMesh(int gltfMesh) {
+        auto [it, added] = sceneMeshes_.try_emplace(gltfMesh, static_cast<int>(scene_.meshes.size()));
+        if (added) {
+            Mesh mesh = meshes_[static_cast<std::size_t>(gltfMesh)];
+            for (Primitive& primitive : mesh.primitives)
+                if (primitive.material == -1)
+                    primitive.material = defaultMaterial();
+            scene_.meshes.push_back(std::move(mesh));
+        }
+        return it->second;
+    }
+
+    void readNodeExtras() {
+        const json* rawNodes = member(&root_, "nodes");
+        nodeExtras_.resize(model_.nodes.size());
+        for (std::size_t i = 0; i < model_.nodes.size(); ++i) {
+            const std::string object = objectName("nodes", i, model_.nodes[i].name);
+            const json* raw = element(rawNodes, i);
+            NodeExtras& extras = nodeExtras_[i];
+            if (const json* light = member(member(member(raw, "extensions"),
+                                                  "KHR_lights_punctual"),
+                                           "light")) {
+                if (!light->is_number_integer() || light->get<std::int64_t>() < 0 ||
+                    light->get<std::uint64_t>() >= lights_.size())
+                    refuse(object, "KHR_lights_punctual light " + light->dump() +
+                                       " does not exist (UNRESOLVED_REFERENCE)");
+                extras.light = light->get<int>();
+            }
+            const json* vitrum = vitrumExtras(object, raw);
+            if (const json* cell = member(vitrum, "cell")) {
+                if (!cell->is_string() || cell->get<std::string>().empty())
+                    refuse(object, "extras.vitrum.cell must be a non-empty string");
+                extras.cell = cell->get<std::string>();
+            }
+            if (const json* bounds = member(vitrum, "bounds")) {
+                const auto lo = vec3Of(element(bounds, 0));
+                const auto hi = vec3Of(element(bounds, 1));
+                if (!lo || !hi || bounds->size() != 2 || glm::any(glm::greaterThan(*lo, *hi)))
+                    refuse(object, "extras.vitrum.bounds must be [[x0, y0, z0], [x1, y1, z1]] "
+                                   "with x0 <= x1, y0 <= y1, z0 <= z1");
+                if (!extras.cell)
+                    refuse(object, "extras.vitrum.bounds needs extras.vitrum.cell beside it");
+                Bounds box;
+                box.add(*lo);
+                box.add(*hi);
+                extras.bounds = box;
+            }
+            if (const json* portal = member(vitrum, "portal")) {
+                const json* cells = member(portal, "cells");
+                const json* a = element(cells, 0);
+                const json* b = element(cells, 1);
+                if (!a || !b || cells->size() != 2 || !a->is_string() || !b->is_string() ||
+                    *a == *b)
+                    refuse(object, "extras.vitrum.portal must be {\"cells\": [\"A\", \"B\"]} "
+                                   "with two different cell names");
+                if (model_.nodes[i].mesh == -1)
+                    refuse(object, "extras.vitrum.portal needs a mesh: its polygon");
+                extras.portalCells =
+                    std::array<std::string, 2>{a->get<std::string>(), b->get<std::string>()};
+            }
+        }
+    }
+
+    void readSettings(int sceneIndex) {
+        std::string object = "extras";
+        const json* vitrum = nullptr;
+        if (sceneIndex != -1) {
+            const json* scene = element(member(&root_, "scenes"), static_cast<std::size_t>(sceneIndex));
+            object = objectName("scenes", static_cast<std::size_t>(sceneIndex),
+                                model_.scenes[static_cast<std::size_t>(sceneIndex)].name);
+            vitrum = vitrumExtras(object, scene);
+        }
+        if (vitrum == nullptr) {
+            object = "extras";
+            vitrum = vitrumExtras(object, &root_);
+        }
+        SceneSettings& settings = scene_.settings;
+        for (const char* key : {"background", "ambient"}) {
+            const json* value = member(vitrum, key);
+            if (value == nullptr)
+                continue;
+            const auto rgb = vec3Of(value);
+            if (!rgb || glm::any(glm::lessThan(*rgb, glm::vec3(0.0f))))
+                refuse(object, std::string("extras.vitrum.") + key +
+                                   " must be an array of 3 non-negative numbers (linear RGB)");
+            (std::string(key) == "background" ? settings.background : settings.ambient) = *rgb;
+        }
+        if (const json* fresnel = member(vitrum, "fresnel")) {
+            if (*fresnel == "schlick")
+                settings.fresnel = FresnelMode::Schlick;
+            else if (*fresnel == "none")
+                settings.fresnel = FresnelMode::None;
+            else
+                refuse(object, "extras.vitrum.fresnel must be \"schlick\" or \"none\"");
+        }
+    }
+
+    glm::mat4 localMatrix(const tinygltf::Node& node) const {
+        if (node.matrix.size() == 16) {
+            glm::mat4 m;
+            for (int i = 0; i < 16; ++i)
+                glm::value_ptr(m)[i] = static_cast<float>(node.matrix[static_cast<std::size_t>(i)]);
+            return m;
+        }
+        glm::mat4 m(1.0f);
+        if (node.translation.size() == 3)
+            m = glm::translate(m, glm::vec3(node.translation[0], node.translation[1],
+                                            node.translation[2]));
+        if (node.rotation.size() == 4) {
+            // glTF stores x, y, z, w; glm's constructor takes w first.
+            const glm::quat q = glm::normalize(
+                glm::quat(static_cast<float>(node.rotation[3]),
+                          static_cast<float>(node.rotation[0]),
+                          static_cast<float>(node.rotation[1]),
+                          static_cast<float>(node.rotation[2])));
+            m *= glm::mat4_cast(q);
+        }
+        if (node.scale.size() == 3)
+            m = glm::scale(m, glm::vec3(node.scale[0], node.scale[1], node.scale[2]));
+        return m;
+    }
+
+    int cellFor(const std::string& name) {
+        auto [it, added] = cellIndex_.try_emplace(name, static_cast<int>(scene_.cells.size()));
+        if (added)
+            scene_.cells.push_back(Cell{name, Bounds{}, false});
+        return it->second;
+    }
+
+    void visit(int nodeIndex, const glm::mat4& parentWorld, int cell) {
+        const auto i = static_cast<std::size_t>(nodeIndex);
+        const tinygltf::Node& node = model_.nodes[i];
+        const std::string object = objectName("nodes", i, node.name);
+        const glm::mat4 world = parentWorld * localMatrix(node);
+        for (int c = 0; c < 16; ++c)
+            if (!std::isfinite(glm::value_ptr(world)[c]))
+                refuse(object, "its world matrix is not finite");
+        const NodeExtras& extras = nodeExtras_[i];
+        if (extras.cell) {
+            cell = cellFor(*extras.cell);
+            if (extras.bounds) {
+                Cell& c = scene_.cells[static_cast<std::size_t>(cell)];
+                if (!c.explicitBounds)
+                    c.bounds = Bounds{};
+                c.bounds.add(*extras.bounds);
+                c.explicitBounds = true;
+            }
+        }
+        if (extras.portalCells) {
+            portalNodes_.push_back({nodeIndex, world, *extras.portalCells});
+        } else if (node.mesh != -1) {
+            Instance instance;
+            instance.name = nodeName(i);
+            instance.node = nodeIndex;
+            instance.mesh = sceneMesh(node.mesh);
+            instance.world = world;
+            instance.cell = cell;
+            scene_.instances.push_back(instance);
+        }
+        if (node.camera != -1)
+            scene_.cameras.push_back(buildCamera(i, world));
+        if (extras.light != -1) {
+            Light light = lights_[static_cast<std::size_t>(extras.light)];
+            light.name = nodeName(i);
+            light.position = glm::vec3(world[3]);
+            const glm::vec3 minusZ = -glm::vec3(world[2]);
+            if (!(glm::length(minusZ) > 0.0f))
+                refuse(object, "a light's node must not have a zero scale");
+            light.direction = glm::normalize(minusZ);
+            scene_.lights.push_back(light);
+        }
+        for (int child : node.children)
+            visit(child, world, cell);
+    }
+
+    Camera buildCamera(std::size_t nodeIndex, const glm::mat4& world) const {
+        const std::string object = objectName("nodes", nodeIndex, model_.nodes[nodeIndex].name);
+        const tinygltf::Camera& c =
+            model_.cameras[static_cast<std::size_t>(model_.nodes[nodeIndex].camera)];
+        // Scale (and any shear) removed by Gram-Schmidt, keeping the viewing direction -Z.
+        const glm::vec3 z(world[2]);
+        const glm::vec3 y(world[1]);
+        if (!(glm::length(z) > 0.0f))
+            refuse(object, "a camera's node must not have a zero scale");
+        const glm::vec3 zAxis = glm::normalize(z);
+        const glm::vec3 yOrtho = y - glm::dot(y, zAxis) * zAxis;
+        if (!(glm::length(yOrtho) > 0.0f))
+            refuse(object, "a camera's node must not have a zero or degenerate scale");
+        const glm::vec3 yAxis = glm::normalize(yOrtho);
+        const glm::vec3 xAxis = glm::cross(yAxis, zAxis);
+        Camera camera;
+        camera.name = nodeName(nodeIndex);
+        camera.world = glm::mat4(glm::vec4(xAxis, 0.0f), glm::vec4(yAxis, 0.0f),
+                                 glm::vec4(zAxis, 0.0f), world[3]);
+        camera.yfov = static_cast<float>(c.perspective.yfov);
+        camera.znear = static_cast<float>(c.perspective.znear);
+        if (c.perspective.zfar > 0.0)
+            camera.zfar = static_cast<float>(c.perspective.zfar);
+        if (c.perspective.aspectRatio > 0.0)
+            camera.aspectRatio = static_cast<float>(c.perspective.aspectRatio);
+        return camera;
+    }
+
+    void assignCells() {
+        if (scene_.cells.empty())
+            return;
+        for (Instance& instance : scene_.instances)
+            if (instance.cell == -1)
+                instance.cell = cellFor("");
+        for (const Instance& instance : scene_.instances) {
+            Cell& cell = scene_.cells[static_cast<std::size_t>(instance.cell)];
+            if (cell.explicitBounds)
+                continue;
+            for (const Primitive& primitive :
+                 scene_.meshes[static_cast<std::size_t>(instance.mesh)].primitives)
+                for (const Vertex& v : primitive.vertices)
+                    cell.bounds.add(glm::vec3(instance.world * glm::vec4(v.position, 1.0f)));
+        }
+    }
+
+    CellPortal buildCellPortal(const PortalNode& portal) {
+        const auto nodeIndex = static_cast<std::size_t>(portal.node);
+        const std::string object = objectName("nodes", nodeIndex, model_.nodes[nodeIndex].name);
+        CellPortal result;
+        result.name = nodeName(nodeIndex);
+        for (int k = 0; k < 2; ++k) {
+            const auto it = cellIndex_.find(portal.cells[static_cast<std::size_t>(k)]);
+            if (it == cellIndex_.end() || it->first.empty())
+                refuse(object, "extras.vitrum.portal: cell " +
+                                   quoted(portal.cells[static_cast<std::size_t>(k)]) +
+                                   " is not a cell of the scene");
+            result.cells[k] = it->second;
+        }
+
+        // The polygon: every triangle of the mesh in world space, one plane, one convex outline.
+        std::vector<glm::vec3> points;
+        glm::vec3 areaNormal(0.0f);
+        float area = 0.0f;
+        Bounds box;
+        for (const Primitive& primitive :
+             meshes_[static_cast<std::size_t>(model_.nodes[nodeIndex].mesh)].primitives) {
+            for (std::size_t t = 0; t + 2 < primitive.indices.size(); t += 3) {
+                glm::vec3 corner[3];
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const glm::vec3 local =
+                        primitive.vertices[primitive.indices[t + k]].position;
+                    corner[k] = glm::vec3(portal.world * glm::vec4(local, 1.0f));
+                    points.push_back(corner[k]);
+                    box.add(corner[k]);
+                }
+                const glm::vec3 cross = glm::cross(corner[1] - corner[0], corner[2] - corner[0]);
+                areaNormal += cross;
+                area += 0.5f * glm::length(cross);
+            }
+        }
+        const float extent = box.extent();
+        if (!(glm::length(areaNormal) > 1e-12f * extent * extent))
+            refuse(object, "extras.vitrum.portal: its mesh has no area");
+        const glm::vec3 normal = glm::normalize(areaNormal);
+        glm::vec3 center(0.0f);
+        for (const glm::vec3& p : points)
+            center += p / static_cast<float>(points.size());
+        result.plane = Plane::fromPointNormal(center, normal);
+        const float tolerance = 1e-4f * extent;
+        for (const glm::vec3& p : points)
+            if (std::abs(result.plane.signedDistance(p)) > tolerance)
+                refuse(object, "extras.vitrum.portal: its mesh is not flat (a vertex lies " +
+                                   gltf::formatNumber(std::abs(result.plane.signedDistance(p))) +
+                                   " m off its plane)");
+
+        // Convex hull in the plane (Andrew's monotone chain), counter-clockwise seen from the
+        // front; the mesh is one convex polygon when its triangles cover the whole hull.
+        const glm::vec3 u = glm::normalize(std::abs(normal.x) < 0.9f
+                                               ? glm::cross(normal, glm::vec3(1, 0, 0))
+                                               : glm::cross(normal, glm::vec3(0, 1, 0)));
+        const glm::vec3 v = glm::cross(normal, u);
+        std::vector<std::pair<glm::vec2, glm::vec3>> flat;
+        for (const glm::vec3& p : points)
+            flat.push_back({glm::vec2(glm::dot(p - center, u), glm::dot(p - center, v)),
+                            p - result.plane.signedDistance(p) * normal});
+        std::sort(flat.begin(), flat.end(), [](const auto& a, const auto& b) {
+            return a.first.x < b.first.x || (a.first.x == b.first.x && a.first.y < b.first.y);
+        });
+        auto turn = [](const glm::vec2& o, const glm::vec2& a, const glm::vec2& b) {
+            return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+        };
+        std::vector<std::pair<glm::vec2, glm::vec3>> hull(2 * flat.size());
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < flat.size(); ++i) {
+            while (k >= 2 && turn(hull[k - 2].first, hull[k - 1].first, flat[i].first) <= 0.0f)
+                --k;
+            hull[k++] = flat[i];
+        }
+        for (std::size_t i = flat.size() - 1, lower = k + 1; i-- > 0;) {
+            while (k >= lower && turn(hull[k - 2].first, hull[k - 1].first, flat[i].first) <= 0.0f)
+                --k;
+            hull[k++] = flat[i];
+        }
+        hull.resize(k - 1);
+        float hullArea = 0.0f;
+        for (std::size_t i = 0; i < hull.size(); ++i) {
+            const glm::vec2& a = hull[i].first;
+            const glm::vec2& b = hull[(i + 1) % hull.size()].first;
+            hullArea += 0.5f * (a.x * b.y - a.y * b.x);
+        }
+        if (std::abs(area - hullArea) > 1e-3f * hullArea)
+            refuse(object, "extras.vitrum.portal: its mesh is not one convex polygon (its "
+                           "triangles cover " + gltf::formatNumber(area) + " m² of its convex "
+                           "hull's " + gltf::formatNumber(hullArea) + " m²)");
+        for (const auto& corner : hull)
+            result.polygon.push_back(corner.second);
+        return result;
+    }
+
+    const tinygltf::Model& model_;
+    const json& root_;
+    Scene& scene_;
+    std::vector<Mesh> meshes_;  // every glTF mesh, by glTF index, materials still glTF's
+    std::map<int, int> sceneMeshes_;  // glTF mesh index to Scene::meshes index
+    std::vector<Light> lights_;       // KHR_lights_punctual.lights, placed by their nodes
+    std::vector<NodeExtras> nodeExtras_;
+    std::vector<PortalNode> portalNodes_;
+    std::map<std::string, int> cellIndex_;
+    int defaultMaterial_ = -1;
+};
+
+Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& name,
+                   const fs::path& folder) {
+    if (bytes.size() > gltf::maxFileBytes)
+        refuse("file", "more than the limit of 2 GiB");
+    gltf::Container container = gltf::splitContainer(bytes, name);
+    json root;
+    try {
+        root = json::parse(container.json.begin(), container.json.end());
+    } catch (const json::parse_error& e) {
+        const std::string what = e.what();
+        const std::size_t start = what.find("] ");
+        refuse("JSON", firstLine(start == std::string::npos ? what : what.substr(start + 2)));
+    }
+    if (!root.is_object())
+        refuse("JSON", "the top level is not an object");
+    const gltf::UriSandbox sandbox(folder);
+    gltf::checkBeforeParsing(root, container, sandbox);
+
+    tinygltf::TinyGLTF parser;
+    parser.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &refuseWriting,
+                           const_cast<gltf::UriSandbox*>(&sandbox)});
+    parser.SetImageLoader(&keepImageBytes, nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    const std::string baseDir = sandbox.folder().string();
+    bool parsed = false;
+    if (container.binary) {
+        const std::vector<std::uint8_t>& glb =
+            container.tinygltfGlb.empty() ? bytes : container.tinygltfGlb;
+        parsed = parser.LoadBinaryFromMemory(&model, &err, &warn, glb.data(),
+                                             static_cast<unsigned int>(glb.size()), baseDir);
+    } else {
+        parsed = parser.LoadASCIIFromString(&model, &err, &warn, container.json.data(),
+                                            static_cast<unsigned int>(container.json.size()),
+                                            baseDir);
+    }
+    if (!parsed)
+        refuse("glTF", "tinygltf: " + firstLine(err));
+    gltf::checkModel(model);
+
+    Scene scene;
+    scene.source = name;
+    SceneBuilder(model, root, scene).build();
+    if (Status status = finalizeScene(scene); !status)
+        return status.error();
+    return scene;
+}
+
+Result<Scene> loadGuarded(const std::string& name, const auto& body) {
+    try {
+        return body();
+    } catch (const gltf::Refusal& refusal) {
+        return Error{name + ": " + refusal.object + ": " + refusal.reason};
+    } catch (const std::bad_alloc&) {
+        return Error{name + ": file: out of memory while loading"};
+    } catch (const std::exception& e) {
+        return Error{name + ": glTF: " + firstLine(e.what())};
+    } catch (...) {
+        return Error{name + ": glTF: unexpected failure while loading"};
+    }
+}
+
+} // namespace
+
+Result<Scene> loadScene(const fs::path& path) {
+    const std::string name = path.string();
+    return loadGuarded(name, [&]() -> Result<Scene> {
+        const std::vector<std::uint8_t> bytes = gltf::readSceneFile(path);
+        const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+        return load(bytes, name, folder);
+    });
+}
+
+Result<Scene> loadSceneFromMemory(const std::vector<std::uint8_t>& bytes, const std::string& name,
+                                  const fs::path& folder) {
+    return loadGuarded(name, [&]() -> Result<Scene> { return load(bytes, name, folder); });
+}
+
+} // namespace vitrum

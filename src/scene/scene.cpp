@@ -1,0 +1,43 @@
+#include "vitrum/scene.h"
+
+namespace vitrum {
+
+const char* toString(MaterialKind kind) {
+    switch (kind) {
+    case MaterialKind::Unlit: return "unlit";
+    case MaterialKind::Lit: return "lit";
+    case MaterialKind::Mirror: return "mirror";
+    case MaterialKind::Glass: return "glass";
+    }
+    return "?";
+}
+
+const char* toString(PortalKind kind) {
+    return kind == PortalKind::Mirror ? "mirror" : "glass";
+}
+
+Bounds Scene::bounds() const {
+    Bounds b;
+    for (const Instance& instance : instances)
+        for (const Primitive& primitive : meshes[instance.mesh].primitives)
+            for (const Vertex& v : primitive.vertices)
+                b.add(glm::vec3(instance.world * glm::vec4(v.position, 1.0f)));
+    return b;
+}
+
+std::size_t Scene::triangleCount() const {
+    std::size_t count = 0;
+    for (const Instance& instance : instances)
+        for (const Primitive& primitive : meshes[instance.mesh].primitives)
+            count += primitive.indices.size() / 3;
+    return count;
+}
+
+const Camera* Scene::findCamera(const std::string& name) const {
+    for (const Camera& camera : cameras)
+        if (camera.name == name)
+            return &camera;
+    return nullptr;
+}
+
+} // namespace vitrum

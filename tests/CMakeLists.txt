@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# CPU-only unit tests: no GL context, always run.
+file(GLOB VITRUM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS
+    math/*_test.cpp image/*_test.cpp scene/*_test.cpp)
+add_executable(vitrum_unit_tests ${VITRUM_UNIT_TEST_SOURCES} support/test_files.cpp)
+target_link_libraries(vitrum_unit_tests PRIVATE vitrum::scene vitrum::math vitrum::image
+    vitrum::warnings GTest::gtest_main)
+target_include_directories(vitrum_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
+    ${NLOHMANN_JSON_INCLUDE_DIR})
+target_compile_definitions(vitrum_unit_tests PRIVATE
+    VITRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(vitrum_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+
+# GL tests: one headless context (EGL) shared by the executable; label "gl".
+file(GLOB VITRUM_GL_TEST_SOURCES CONFIGURE_DEPENDS gl/*_test.cpp)
+add_executable(vitrum_gl_tests ${VITRUM_GL_TEST_SOURCES} gl/gl_environment.cpp
+    support/test_files.cpp)
+target_link_libraries(vitrum_gl_tests PRIVATE vitrum::render vitrum::gl vitrum::scene
+    vitrum::warnings GTest::gtest_main)
+target_include_directories(vitrum_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+gtest_discover_tests(vitrum_gl_tests PROPERTIES LABELS "gl" DISCOVERY_TIMEOUT 60)
+
+# The command line: bad input refused in one line, good input rendered.
+add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:vitrum>)
+set_tests_properties(cli PROPERTIES LABELS "cli;gl" TIMEOUT 300)
+
+# The Khronos validator accepts the exported default scene and the example scenes with no
+# errors (needs the npm package that scripts/setup.sh installs).
+add_test(NAME gltf_validator_default_scene
+    COMMAND ${CMAKE_COMMAND} -DVITRUM=$<TARGET_FILE:vitrum> -DSOURCE=${PROJECT_SOURCE_DIR}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validator -P ${PROJECT_SOURCE_DIR}/tests/validate_gltf.cmake)
+set_tests_properties(gltf_validator_default_scene PROPERTIES LABELS "validator" TIMEOUT 120)

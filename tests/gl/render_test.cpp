@@ -1,0 +1,200 @@
+// Rendering checked against facts known in advance (SCENES.md "Colour" and "Surfaces").
+#include "gl/gl_environment.h"
+#include "scene/shapes.h"
+#include "vitrum/renderer.h"
+#include "vitrum/scene_io.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+
+namespace vitrum {
+namespace {
+
+constexpr int kSize = 64;
+
+// A camera at the origin looking down -Z with a 90° field of view: on a square image the plane
+// z = -1 spans x, y in [-1, 1], so a pixel's centre (i + 0.5) maps to x = (i + 0.5) / 32 - 1.
+Camera straightCamera() {
+    Camera camera;
+    camera.name = "straight";
+    camera.yfov = glm::radians(90.0f);
+    camera.znear = 0.1f;
+    camera.zfar = 10.0f;
+    return camera;
+}
+
+Material unlit(glm::vec3 colour) {
+    Material m;
+    m.kind = MaterialKind::Unlit;
+    m.baseColorFactor = glm::vec4(colour, 1.0f);
+    return m;
+}
+
+// One unit quad facing the camera at z = -1, centred on the axis.
+Scene quadScene(const Material& material) {
+    Scene scene;
+    scene.source = "test";
+    scene.materials.push_back(material);
+    scene.meshes.push_back({"quad", {makeQuad(1.0f, 1.0f, 0)}});
+    scene.instances.push_back(
+        {"quad", -1, 0, glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, -1.0f}), 0});
+    scene.settings.background = glm::vec3(0.0f);
+    EXPECT_TRUE(finalizeScene(scene));
+    return scene;
+}
+
+Image8 render(const Scene& scene, const Camera& camera, int width = kSize, int height = kSize) {
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    EXPECT_TRUE(renderer) << renderer.error().message;
+    Result<FrameStats> stats = (*renderer)->renderFrame(camera, {width, height, 0});
+    EXPECT_TRUE(stats) << stats.error().message;
+    EXPECT_NO_GL_ERROR();
+    return toSrgb8((*renderer)->readFrame());
+}
+
+TEST(Render, UnlitQuadCoversExactlyItsPixels) {
+    const glm::vec3 colour(0.25f, 0.5f, 0.75f);
+    const Image8 image = render(quadScene(unlit(colour)), straightCamera());
+    // The quad spans x, y in [-0.5, 0.5]: pixel centres 16.5 to 47.5 fall inside.
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            const bool inside = x >= 16 && x < 48 && y >= 16 && y < 48;
+            const std::uint8_t* p = image.pixel(x, y);
+            if (inside) {
+                ASSERT_EQ(p[0], encodeSrgb8(colour.r)) << x << "," << y;
+                ASSERT_EQ(p[1], encodeSrgb8(colour.g)) << x << "," << y;
+                ASSERT_EQ(p[2], encodeSrgb8(colour.b)) << x << "," << y;
+            } else {
+                ASSERT_EQ(p[0] + p[1] + p[2], 0) << x << "," << y;
+            }
+        }
+}
+
+TEST(Render, RowZeroIsTheTopOfTheImage) {
+    // Move the quad up: it must appear in the upper rows.
+    Scene scene = quadScene(unlit(glm::vec3(1.0f)));
+    scene.instances[0].world = glm::translate(glm::mat4(1.0f), {0.0f, 0.5f, -1.0f});
+    const Image8 image = render(scene, straightCamera());
+    EXPECT_EQ(image.pixel(32, 2)[0], 255);   // y from 0 to 1 in world: rows 0 to 31
+    EXPECT_EQ(image.pixel(32, 40)[0], 0);
+}
+
+TEST(Render, LinearValuesComeOutAsTheirSrgbCodes) {
+    for (int code : {1, 10, 50, 128, 188, 200, 254}) {
+        const float linear = decodeSrgb8(static_cast<std::uint8_t>(code));
+        const Image8 image = render(quadScene(unlit(glm::vec3(linear))), straightCamera());
+        EXPECT_EQ(image.pixel(32, 32)[0], code) << "linear " << linear;
+    }
+    // And one value worked out by hand: 0.5 linear is 187.52, rounded to 188.
+    const Image8 half = render(quadScene(unlit(glm::vec3(0.5f))), straightCamera());
+    EXPECT_EQ(half.pixel(32, 32)[1], 188);
+}
+
+TEST(Render, BackgroundFillsWhatNoGeometryCovers) {
+    Scene scene = quadScene(unlit(glm::vec3(1.0f)));
+    scene.settings.background = glm::vec3(0.5f, 0.1f, 0.0f);
+    const Image8 image = render(scene, straightCamera());
+    EXPECT_EQ(image.pixel(0, 0)[0], 188);
+    EXPECT_EQ(image.pixel(0, 0)[1], 89);
+    EXPECT_EQ(image.pixel(0, 0)[2], 0);
+}
+
+TEST(Render, LitFaceUnderDirectionalAndPointLightsHasTheColourScenesMdGives) {
+    Material lit;
+    lit.kind = MaterialKind::Lit;
+    lit.baseColorFactor = glm::vec4(0.6f, 0.4f, 0.2f, 1.0f);
+    Scene scene = quadScene(lit);
+    scene.settings.ambient = glm::vec3(0.1f);
+    Light sun;
+    sun.type = LightType::Directional;
+    sun.direction = glm::normalize(glm::vec3(0.0f, -1.0f, -1.0f));  // 45° onto the +Z face
+    sun.color = glm::vec3(1.0f, 0.8f, 0.6f);
+    sun.intensity = 0.5f;
+    Light lamp;
+    lamp.type = LightType::Point;
+    lamp.position = glm::vec3(0.0f, 0.0f, 1.0f);  // 2 m in front of the quad's centre
+    lamp.color = glm::vec3(1.0f);
+    lamp.intensity = 2.0f;
+    Light outOfRange = lamp;
+    outOfRange.range = 1.5f;  // the quad is 2 m or more away: it contributes nothing
+    scene.lights = {sun, lamp, outOfRange};
+    const Image8 image = render(scene, straightCamera());
+
+    for (const glm::ivec2 pixel : {glm::ivec2(32, 32), glm::ivec2(20, 44), glm::ivec2(45, 18)}) {
+        // The world point seen through the pixel's centre, on the plane z = -1.
+        const glm::vec3 point((pixel.x + 0.5f) / 32.0f - 1.0f, 1.0f - (pixel.y + 0.5f) / 32.0f,
+                              -1.0f);
+        const glm::vec3 n(0.0f, 0.0f, 1.0f);
+        const glm::vec3 toLamp = lamp.position - point;
+        const float d2 = glm::dot(toLamp, toLamp);
+        const glm::vec3 e = glm::max(glm::dot(n, -sun.direction), 0.0f) * sun.color *
+                                sun.intensity +
+                            glm::max(glm::dot(n, glm::normalize(toLamp)), 0.0f) * lamp.color *
+                                lamp.intensity / d2;
+        const glm::vec3 expected = glm::vec3(lit.baseColorFactor) * (scene.settings.ambient + e);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(image.pixel(pixel.x, pixel.y)[c], encodeSrgb8(expected[c]), 1)
+                << "pixel " << pixel.x << "," << pixel.y << " channel " << c;
+    }
+}
+
+TEST(Render, SingleSidedFaceSeenFromBehindIsCulledAndDoubleSidedIsLitFromItsSide) {
+    Material lit;
+    lit.kind = MaterialKind::Lit;
+    lit.baseColorFactor = glm::vec4(1.0f);
+    Scene scene = quadScene(lit);
+    // Turn the quad away from the camera.
+    scene.instances[0].world = glm::rotate(scene.instances[0].world, glm::radians(180.0f),
+                                           glm::vec3(0.0f, 1.0f, 0.0f));
+    scene.settings.ambient = glm::vec3(0.25f);
+    EXPECT_EQ(render(scene, straightCamera()).pixel(32, 32)[0], 0);
+    scene.materials[0].doubleSided = true;
+    EXPECT_EQ(render(scene, straightCamera()).pixel(32, 32)[0], encodeSrgb8(0.25f));
+}
+
+TEST(Render, TexturedQuadSamplesTheSrgbTextureDecodedToLinear) {
+    Material textured = unlit(glm::vec3(1.0f));
+    textured.baseColorTexture = 0;
+    Scene scene = quadScene(textured);
+    // A 2 × 1 texture: left texel code 200, right texel code 60; nearest filtering.
+    scene.images.push_back({"two", 2, 1, {200, 200, 200, 255, 60, 60, 60, 255}});
+    Sampler nearest;
+    nearest.magFilter = 9728;  // GL_NEAREST
+    nearest.minFilter = 9728;
+    scene.textures.push_back({0, nearest});
+    const Image8 image = render(scene, straightCamera());
+    EXPECT_EQ(image.pixel(20, 32)[0], 200);
+    EXPECT_EQ(image.pixel(44, 32)[0], 60);
+}
+
+TEST(Render, RefusesSizesBeyondTheGlLimitWithTheValueAndTheLimit) {
+    const Scene scene = quadScene(unlit(glm::vec3(1.0f)));
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    ASSERT_TRUE(renderer);
+    Result<FrameStats> stats = (*renderer)->renderFrame(straightCamera(), {99999, 99999, 0});
+    ASSERT_FALSE(stats);
+    EXPECT_NE(stats.error().message.find("size 99999x99999: width and height must be 1 to "),
+              std::string::npos)
+        << stats.error().message;
+    EXPECT_NO_GL_ERROR();
+}
+
+TEST(Render, DefaultSceneDrawsEveryTriangleOnce) {
+    const Scene scene = makeDefaultScene();
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    ASSERT_TRUE(renderer);
+    Result<FrameStats> stats = (*renderer)->renderFrame(scene.cameras[0], {160, 90, 4});
+    ASSERT_TRUE(stats) << stats.error().message;
+    EXPECT_EQ(stats->trianglesDrawn, scene.triangleCount());
+    EXPECT_NO_GL_ERROR();
+    // Closed and lit: no pixel shows the (black) background.
+    const Image8 image = toSrgb8((*renderer)->readFrame());
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x)
+            ASSERT_GT(image.pixel(x, y)[0] + image.pixel(x, y)[1] + image.pixel(x, y)[2], 0)
+                << x << "," << y;
+}
+
+} // namespace
+} // namespace vitrum
