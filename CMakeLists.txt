@@ -30,8 +30,9 @@ add_library(vitrum_warnings INTERFACE)
 target_compile_options(vitrum_warnings INTERFACE -Wall -Wextra -Wpedantic
     $<$<BOOL:${VITRUM_WERROR}>:-Werror>)
 if(VITRUM_SANITIZE)
+    # GCC's maybe-uninitialized analysis gives false positives on ASan-instrumented code.
     target_compile_options(vitrum_warnings INTERFACE -fsanitize=address,undefined
-        -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+        -fno-omit-frame-pointer -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
     target_link_options(vitrum_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 add_library(vitrum::warnings ALIAS vitrum_warnings)

@@ -11,7 +11,7 @@ target_include_directories(vitrum_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
     ${NLOHMANN_JSON_INCLUDE_DIR})
 target_compile_definitions(vitrum_unit_tests PRIVATE
     VITRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(vitrum_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(vitrum_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 # GL tests: one headless context (EGL) shared by the executable; label "gl".
 file(GLOB VITRUM_GL_TEST_SOURCES CONFIGURE_DEPENDS gl/*_test.cpp)
@@ -20,11 +20,26 @@ add_executable(vitrum_gl_tests ${VITRUM_GL_TEST_SOURCES} gl/gl_environment.cpp
 target_link_libraries(vitrum_gl_tests PRIVATE vitrum::render vitrum::gl vitrum::scene
     vitrum::warnings GTest::gtest_main)
 target_include_directories(vitrum_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-gtest_discover_tests(vitrum_gl_tests PROPERTIES LABELS "gl" DISCOVERY_TIMEOUT 60)
+target_compile_definitions(vitrum_gl_tests PRIVATE VITRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set(VITRUM_GL_TEST_ENVIRONMENT "")
+if(VITRUM_SANITIZE)
+    # See tests/support/no_dlclose.c. The ASan runtime must stay first in the preload list.
+    add_library(vitrum_no_dlclose SHARED support/no_dlclose.c)
+    set_target_properties(vitrum_no_dlclose PROPERTIES
+        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    add_dependencies(vitrum_gl_tests vitrum_no_dlclose)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+        OUTPUT_VARIABLE VITRUM_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(VITRUM_GL_TEST_ENVIRONMENT
+        "LD_PRELOAD=${VITRUM_ASAN_RUNTIME} ${CMAKE_CURRENT_BINARY_DIR}/libvitrum_no_dlclose.so")
+endif()
+gtest_discover_tests(vitrum_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "gl"
+    ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT}")
 
 # The command line: bad input refused in one line, good input rendered.
 add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:vitrum>)
-set_tests_properties(cli PROPERTIES LABELS "cli;gl" TIMEOUT 300)
+set_tests_properties(cli PROPERTIES LABELS "cli;gl" TIMEOUT 300
+    ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT}")
 
 # The Khronos validator accepts the exported default scene and the example scenes with no
 # errors (needs the npm package that scripts/setup.sh installs).

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <regex>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -29,11 +29,15 @@ Result<Scene> openScene(const std::string& path) {
 
 // "WIDTHxHEIGHT", each 1 to 16384 (GL limits are checked again when rendering).
 Result<std::pair<int, int>> parseSize(const std::string& text) {
-    static const std::regex pattern("([0-9]{1,6})x([0-9]{1,6})");
-    std::smatch m;
-    if (!std::regex_match(text, m, pattern))
+    const size_t x = text.find('x');
+    auto digits = [](std::string_view s) {
+        return !s.empty() && s.size() <= 6 &&
+               std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    if (x == std::string::npos || !digits(std::string_view(text).substr(0, x)) ||
+        !digits(std::string_view(text).substr(x + 1)))
         return Error{"--size '" + text + "': expected WIDTHxHEIGHT, for example 1280x720"};
-    const int width = std::stoi(m[1]), height = std::stoi(m[2]);
+    const int width = std::stoi(text.substr(0, x)), height = std::stoi(text.substr(x + 1));
     constexpr int kMax = 16384;
     if (width < 1 || height < 1 || width > kMax || height > kMax)
         return Error{"--size '" + text + "': width and height must be 1 to " +

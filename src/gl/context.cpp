@@ -9,10 +9,13 @@
 namespace vitrum::gl {
 namespace {
 
-void GLAPIENTRY onDebugMessage(GLenum, GLenum type, GLuint id, GLenum severity, GLsizei length,
-                               const GLchar* message, const void*) {
+void GLAPIENTRY onDebugMessage(GLenum source, GLenum type, GLuint id, GLenum severity,
+                               GLsizei length, const GLchar* message, const void*) {
     LogLevel level = LogLevel::Debug;
-    if (type == GL_DEBUG_TYPE_ERROR || severity == GL_DEBUG_SEVERITY_HIGH)
+    // A shader that does not compile is already returned as an error with its log.
+    if (source == GL_DEBUG_SOURCE_SHADER_COMPILER)
+        level = LogLevel::Debug;
+    else if (type == GL_DEBUG_TYPE_ERROR || severity == GL_DEBUG_SEVERITY_HIGH)
         level = LogLevel::Error;
     else if (severity == GL_DEBUG_SEVERITY_MEDIUM)
         level = LogLevel::Warning;

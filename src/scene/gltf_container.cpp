@@ -15,9 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uint32_t glbMagic = 0x46546C67;      // "glTF"
-constexpr std::uint32_t chunkJson = 0x4E4F534A;     // "JSON"
-constexpr std::uint32_t chunkBin = 0x004E4942;      // "BIN\0"
+constexpr std::uint32_t glbMagic = 0x46546C67;   // "glTF"
+constexpr std::uint32_t chunkJson = 0x4E4F534A;  // "JSON"
+constexpr std::uint32_t chunkBin = 0x004E4942;   // "BIN\0"
 constexpr std::size_t glbHeaderBytes = 12;
 constexpr std::size_t chunkHeaderBytes = 8;
 
@@ -112,8 +112,8 @@ Container splitGlb(std::span<const std::uint8_t> bytes) {
         const auto jsonLength = static_cast<std::uint32_t>(c.json.size());
         appendU32(c.tinygltfGlb, glbMagic);
         appendU32(c.tinygltfGlb, 2);
-        appendU32(c.tinygltfGlb, static_cast<std::uint32_t>(glbHeaderBytes + chunkHeaderBytes) +
-                                     jsonLength);
+        appendU32(c.tinygltfGlb,
+                  static_cast<std::uint32_t>(glbHeaderBytes + chunkHeaderBytes) + jsonLength);
         appendU32(c.tinygltfGlb, jsonLength);
         appendU32(c.tinygltfGlb, chunkJson);
         c.tinygltfGlb.insert(c.tinygltfGlb.end(), c.json.begin(), c.json.end());
@@ -173,7 +173,7 @@ bool isInside(const fs::path& folder, const fs::path& path) {
     return f == folder.end() || (std::next(f) == folder.end() && f->empty());
 }
 
-} // namespace
+}  // namespace
 
 std::vector<std::uint8_t> readSceneFile(const fs::path& path) {
     std::error_code ec;
@@ -191,8 +191,7 @@ std::vector<std::uint8_t> readSceneFile(const fs::path& path) {
         refuse("file", std::to_string(size) + " bytes is more than the limit of 2 GiB");
     std::ifstream in(path, std::ios::binary);
     std::vector<std::uint8_t> bytes(size);
-    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()),
-                        static_cast<std::streamsize>(size)))
+    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
         refuse("file", std::string("cannot be read (") + std::strerror(errno) + ")");
     return bytes;
 }
@@ -302,4 +301,4 @@ std::optional<std::string> dataUriMediaType(std::string_view uri) {
     return std::string(uri.substr(prefix.size(), end - prefix.size()));
 }
 
-} // namespace vitrum::gltf
+}  // namespace vitrum::gltf

@@ -47,8 +47,7 @@ public:
 
     // The same for a non-data URI of the file: refuses schemes, absolute paths, and relative
     // paths that leave the folder, lexically or through symbolic links.
-    std::optional<std::filesystem::path> resolveUri(const std::string& uri,
-                                                    std::string* why) const;
+    std::optional<std::filesystem::path> resolveUri(const std::string& uri, std::string* why) const;
 
     const std::filesystem::path& folder() const { return folder_; }
 
@@ -63,4 +62,4 @@ std::optional<std::uint64_t> base64DecodedLength(std::string_view uri);
 // The media type of a "data:TYPE;base64," URI, or nullopt when it is not of that form.
 std::optional<std::string> dataUriMediaType(std::string_view uri);
 
-} // namespace vitrum::gltf
+}  // namespace vitrum::gltf

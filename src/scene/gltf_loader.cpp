@@ -45,8 +45,11 @@ using gltf::refuse;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// Decoded textures larger than this on a side are refused (16384² RGBA8 is 1 GiB).
-constexpr int maxImageSide = 16384;
+// Limits on what a file may make the loader allocate, whatever its size: accessors may share
+// one buffer view, so a small file can name a huge mesh many times over.
+constexpr int maxImageSide = 16384;                            // 16384² RGBA8 is 1 GiB
+constexpr std::uint64_t maxPixels = std::uint64_t{1} << 30;    // decoded, all images together
+constexpr std::uint64_t maxElements = std::uint64_t{1} << 28;  // vertices and indices together
 
 // ---- What tinygltf may read ----
 
@@ -81,8 +84,7 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
     return true;
 }
 
-bool refuseWriting(std::string* err, const std::string&, const std::vector<unsigned char>&,
-                   void*) {
+bool refuseWriting(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
     *err = "the loader writes no files";
     return false;
 }
@@ -100,7 +102,7 @@ bool keepImageBytes(tinygltf::Image* image, int, std::string*, std::string*, int
 
 std::string stbReason() {
     const char* reason = stbi_failure_reason();
-    return reason != nullptr ? reason : "unknown reason";
+    return reason != nullptr && *reason != '\0' ? reason : "unknown reason";
 }
 
 std::string firstLine(const std::string& text) {
@@ -109,6 +111,14 @@ std::string firstLine(const std::string& text) {
         if (static_cast<unsigned char>(c) < 0x20)
             c = ' ';
     return line.empty() ? "failed without a message" : line;
+}
+
+// nlohmann's messages start with "[json.exception.parse_error.101] ", no use to a reader.
+std::string withoutJsonPrefix(const std::string& what) {
+    const std::size_t end = what.find("] ");
+    return firstLine(what.rfind("[json.exception.", 0) == 0 && end != std::string::npos
+                         ? what.substr(end + 2)
+                         : what);
 }
 
 // ---- Raw JSON access (extras and the KHR extensions) ----
@@ -134,8 +144,8 @@ std::optional<double> number(const json* value) {
 bool isFloat(double v) { return std::isfinite(static_cast<float>(v)); }
 
 // A number in [lo, hi] (default when absent); refuses anything else naming `what`.
-float numberIn(const std::string& object, const json* parent, const char* key, double lo,
-               double hi, double fallback, const std::string& what) {
+float numberIn(const std::string& object, const json* parent, const char* key, double lo, double hi,
+               double fallback, const std::string& what) {
     const json* value = member(parent, key);
     if (value == nullptr)
         return static_cast<float>(fallback);
@@ -175,38 +185,21 @@ struct AccessorView {
     std::size_t count = 0;
     int componentType = 0;
     int componentSize = 0;
-    bool normalized = false;
     std::string object;
 
+    // checkModel lets attributes be only float, or normalized unsigned bytes or shorts.
     float component(std::size_t i, int c) const {
         const std::uint8_t* p = base + i * stride + static_cast<std::size_t>(c * componentSize);
-        switch (componentType) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-            float f;
-            std::memcpy(&f, p, 4);
-            return f;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0f : *p;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        if (componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
+            return *p / 255.0f;
+        if (componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
             std::uint16_t s;
             std::memcpy(&s, p, 2);
-            return normalized ? s / 65535.0f : s;
+            return s / 65535.0f;
         }
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            const auto b = static_cast<std::int8_t>(*p);
-            return normalized ? std::max(b / 127.0f, -1.0f) : b;
-        }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            std::int16_t s;
-            std::memcpy(&s, p, 2);
-            return normalized ? std::max(s / 32767.0f, -1.0f) : s;
-        }
-        default: {
-            std::uint32_t u;
-            std::memcpy(&u, p, 4);
-            return static_cast<float>(u);
-        }
-        }
+        float f;
+        std::memcpy(&f, p, 4);
+        return f;
     }
 
     std::uint32_t index(std::size_t i) const {
@@ -240,15 +233,16 @@ AccessorView accessorView(const tinygltf::Model& model, int index) {
     const tinygltf::BufferView& v = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
     AccessorView view;
     view.componentSize = gltf::componentBytes(a.componentType);
-    view.base = model.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset +
-                a.byteOffset;
-    const int components = a.type == TINYGLTF_TYPE_SCALAR ? 1 : a.type == TINYGLTF_TYPE_VEC2 ? 2
-                           : a.type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+    view.base =
+        model.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset + a.byteOffset;
+    const int components = a.type == TINYGLTF_TYPE_SCALAR ? 1
+                           : a.type == TINYGLTF_TYPE_VEC2 ? 2
+                           : a.type == TINYGLTF_TYPE_VEC3 ? 3
+                                                          : 4;
     view.stride = v.byteStride != 0 ? v.byteStride
                                     : static_cast<std::size_t>(view.componentSize * components);
     view.count = a.count;
     view.componentType = a.componentType;
-    view.normalized = a.normalized;
     view.object = objectName("accessors", static_cast<std::size_t>(index), a.name);
     return view;
 }
@@ -307,8 +301,8 @@ private:
             if (image.bufferView != -1) {
                 const tinygltf::BufferView& v =
                     model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
-                bytes = model_.buffers[static_cast<std::size_t>(v.buffer)].data.data() +
-                        v.byteOffset;
+                bytes =
+                    model_.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset;
                 size = v.byteLength;
             }
             if (size > static_cast<std::size_t>(INT_MAX))
@@ -320,9 +314,17 @@ private:
             if (w > maxImageSide || h > maxImageSide)
                 refuse(object, std::to_string(w) + "×" + std::to_string(h) +
                                    " pixels is more than the limit of 16384 a side");
+            pixels_ += static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+            if (pixels_ > maxPixels)
+                refuse(object, "the images hold more than the limit of 2^30 pixels in all");
             stbi_uc* pixels = stbi_load_from_memory(bytes, length, &w, &h, &channels, 4);
             if (pixels == nullptr)
                 refuse(object, "cannot be decoded: " + stbReason());
+            // stb may decode a size other than the one its header gave.
+            if (w > maxImageSide || h > maxImageSide) {
+                stbi_image_free(pixels);
+                refuse(object, "decoded to more than 16384 pixels a side");
+            }
             TextureImage decoded;
             decoded.name = !image.name.empty()  ? image.name
                            : !image.uri.empty() ? image.uri
@@ -370,10 +372,10 @@ private:
                                        "] must be a number in [0, 1] (VALUE_NOT_IN_RANGE)");
                 material.baseColorFactor[c] = static_cast<float>(v);
             }
-            material.metallic = numberIn(object, pbr, "metallicFactor", 0.0, 1.0, 1.0,
-                                         "metallicFactor");
-            material.roughness = numberIn(object, pbr, "roughnessFactor", 0.0, 1.0, 1.0,
-                                          "roughnessFactor");
+            material.metallic =
+                numberIn(object, pbr, "metallicFactor", 0.0, 1.0, 1.0, "metallicFactor");
+            material.roughness =
+                numberIn(object, pbr, "roughnessFactor", 0.0, 1.0, 1.0, "roughnessFactor");
             const tinygltf::TextureInfo& base = m.pbrMetallicRoughness.baseColorTexture;
             if (base.index != -1) {
                 if (base.texCoord != 0)
@@ -449,8 +451,8 @@ private:
     }
 
     void buildLights() {
-        const json* lights = member(member(member(&root_, "extensions"), "KHR_lights_punctual"),
-                                    "lights");
+        const json* lights =
+            member(member(member(&root_, "extensions"), "KHR_lights_punctual"), "lights");
         if (lights == nullptr)
             return;
         if (!lights->is_array())
@@ -490,10 +492,10 @@ private:
             if (light.type == LightType::Spot) {
                 const json* spot = member(raw, "spot");
                 const double quarter = 0.7853981633974483, half = 1.5707963267948966;
-                light.innerConeAngle = numberIn(object, spot, "innerConeAngle", 0.0, half, 0.0,
-                                                "spot.innerConeAngle");
-                light.outerConeAngle = numberIn(object, spot, "outerConeAngle", 0.0, half,
-                                                quarter, "spot.outerConeAngle");
+                light.innerConeAngle =
+                    numberIn(object, spot, "innerConeAngle", 0.0, half, 0.0, "spot.innerConeAngle");
+                light.outerConeAngle = numberIn(object, spot, "outerConeAngle", 0.0, half, quarter,
+                                                "spot.outerConeAngle");
                 if (light.innerConeAngle >= light.outerConeAngle)
                     refuse(object, "spot.innerConeAngle must be less than outerConeAngle");
             }
@@ -501,16 +503,28 @@ private:
         }
     }
 
+    void spend(std::uint64_t elements, const std::string& object) {
+        elements_ += elements;
+        if (elements_ > maxElements)
+            refuse(object, "the meshes hold more than the limit of 2^28 vertices and indices");
+    }
+
     Primitive buildPrimitive(const tinygltf::Primitive& p, const std::string& object) {
         const auto& attributes = p.attributes;
         const AccessorView positions = accessorView(model_, attributes.at("POSITION"));
         const std::size_t n = positions.count;
+        const std::size_t corners =
+            p.indices == -1 ? n : model_.accessors[static_cast<std::size_t>(p.indices)].count;
+        const bool flat = attributes.find("NORMAL") == attributes.end();
+        // Strips and fans give up to three corners per index; flat normals a vertex per corner.
+        const std::uint64_t triangleCorners =
+            p.mode == TINYGLTF_MODE_TRIANGLES ? corners : 3 * std::uint64_t{corners};
+        spend(n + corners + triangleCorners * (flat ? 2 : 1), object);
         std::vector<Vertex> vertices(n);
         for (std::size_t i = 0; i < n; ++i)
             vertices[i].position = positions.vec<3>(i);
-        const auto normal = attributes.find("NORMAL");
-        if (normal != attributes.end()) {
-            const AccessorView normals = accessorView(model_, normal->second);
+        if (!flat) {
+            const AccessorView normals = accessorView(model_, attributes.at("NORMAL"));
             for (std::size_t i = 0; i < n; ++i) {
                 const glm::vec3 v = normals.vec<3>(i);
                 const float length = glm::length(v);
@@ -524,9 +538,8 @@ private:
         }
         if (const auto color = attributes.find("COLOR_0"); color != attributes.end()) {
             const AccessorView colors = accessorView(model_, color->second);
-            const bool rgba =
-                model_.accessors[static_cast<std::size_t>(color->second)].type ==
-                TINYGLTF_TYPE_VEC4;
+            const bool rgba = model_.accessors[static_cast<std::size_t>(color->second)].type ==
+                              TINYGLTF_TYPE_VEC4;
             for (std::size_t i = 0; i < n; ++i)
                 vertices[i].color = rgba ? colors.vec<4>(i) : glm::vec4(colors.vec<3>(i), 1.0f);
         }
@@ -558,22 +571,19 @@ private:
         } else {
             triangles = std::move(order);
         }
-        if (triangles.size() > UINT32_MAX)
-            refuse(object, "more than 2^32 triangle corners");
-
-        if (normal != attributes.end()) {
+        if (!flat) {
             primitive.vertices = std::move(vertices);
             return primitive;
         }
         // Flat normals: every corner gets a vertex of its own with its face's normal.
         primitive.vertices.reserve(triangles.size());
         for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
-            Vertex corners[3] = {vertices[triangles[t]], vertices[triangles[t + 1]],
-                                 vertices[triangles[t + 2]]};
-            const glm::vec3 cross = glm::cross(corners[1].position - corners[0].position,
-                                               corners[2].position - corners[0].position);
+            Vertex face[3] = {vertices[triangles[t]], vertices[triangles[t + 1]],
+                              vertices[triangles[t + 2]]};
+            const glm::vec3 cross = glm::cross(face[1].position - face[0].position,
+                                               face[2].position - face[0].position);
             const float length = glm::length(cross);
-            for (Vertex& corner : corners) {
+            for (Vertex& corner : face) {
                 if (length > 0.0f && std::isfinite(length))
                     corner.normal = cross / length;
                 primitive.vertices.push_back(corner);
@@ -589,14 +599,15 @@ private:
         Mesh mesh;
         mesh.name = m.name.empty() ? "meshes[" + std::to_string(index) + "]" : m.name;
         for (std::size_t p = 0; p < m.primitives.size(); ++p)
-            mesh.primitives.push_back(buildPrimitive(
-                m.primitives[p],
-                objectName("meshes", index, m.name) + " primitives[" + std::to_string(p) + "]"));
+            mesh.primitives.push_back(
+                buildPrimitive(m.primitives[p], objectName("meshes", index, m.name) +
+                                                    " primitives[" + std::to_string(p) + "]"));
         return mesh;
     }
 
     int sceneMesh(int gltfMesh) {
-        auto [it, added] = sceneMeshes_.try_emplace(gltfMesh, static_cast<int>(scene_.meshes.size()));
+        auto [it, added] =
+            sceneMeshes_.try_emplace(gltfMesh, static_cast<int>(scene_.meshes.size()));
         if (added) {
             Mesh mesh = meshes_[static_cast<std::size_t>(gltfMesh)];
             for (Primitive& primitive : mesh.primitives)
@@ -614,9 +625,8 @@ private:
             const std::string object = objectName("nodes", i, model_.nodes[i].name);
             const json* raw = element(rawNodes, i);
             NodeExtras& extras = nodeExtras_[i];
-            if (const json* light = member(member(member(raw, "extensions"),
-                                                  "KHR_lights_punctual"),
-                                           "light")) {
+            if (const json* light =
+                    member(member(member(raw, "extensions"), "KHR_lights_punctual"), "light")) {
                 if (!light->is_number_integer() || light->get<std::int64_t>() < 0 ||
                     light->get<std::uint64_t>() >= lights_.size())
                     refuse(object, "KHR_lights_punctual light " + light->dump() +
@@ -659,16 +669,17 @@ private:
     }
 
     void readSettings(int sceneIndex) {
-        std::string object = "extras";
+        std::string object = "top level";
         const json* vitrum = nullptr;
         if (sceneIndex != -1) {
-            const json* scene = element(member(&root_, "scenes"), static_cast<std::size_t>(sceneIndex));
+            const json* scene =
+                element(member(&root_, "scenes"), static_cast<std::size_t>(sceneIndex));
             object = objectName("scenes", static_cast<std::size_t>(sceneIndex),
                                 model_.scenes[static_cast<std::size_t>(sceneIndex)].name);
             vitrum = vitrumExtras(object, scene);
         }
         if (vitrum == nullptr) {
-            object = "extras";
+            object = "top level";
             vitrum = vitrumExtras(object, &root_);
         }
         SceneSettings& settings = scene_.settings;
@@ -701,15 +712,13 @@ private:
         }
         glm::mat4 m(1.0f);
         if (node.translation.size() == 3)
-            m = glm::translate(m, glm::vec3(node.translation[0], node.translation[1],
-                                            node.translation[2]));
+            m = glm::translate(
+                m, glm::vec3(node.translation[0], node.translation[1], node.translation[2]));
         if (node.rotation.size() == 4) {
             // glTF stores x, y, z, w; glm's constructor takes w first.
-            const glm::quat q = glm::normalize(
-                glm::quat(static_cast<float>(node.rotation[3]),
-                          static_cast<float>(node.rotation[0]),
-                          static_cast<float>(node.rotation[1]),
-                          static_cast<float>(node.rotation[2])));
+            const glm::quat q = glm::normalize(glm::quat(
+                static_cast<float>(node.rotation[3]), static_cast<float>(node.rotation[0]),
+                static_cast<float>(node.rotation[1]), static_cast<float>(node.rotation[2])));
             m *= glm::mat4_cast(q);
         }
         if (node.scale.size() == 3)
@@ -839,8 +848,7 @@ private:
             for (std::size_t t = 0; t + 2 < primitive.indices.size(); t += 3) {
                 glm::vec3 corner[3];
                 for (std::size_t k = 0; k < 3; ++k) {
-                    const glm::vec3 local =
-                        primitive.vertices[primitive.indices[t + k]].position;
+                    const glm::vec3 local = primitive.vertices[primitive.indices[t + k]].position;
                     corner[k] = glm::vec3(portal.world * glm::vec4(local, 1.0f));
                     points.push_back(corner[k]);
                     box.add(corner[k]);
@@ -867,9 +875,9 @@ private:
 
         // Convex hull in the plane (Andrew's monotone chain), counter-clockwise seen from the
         // front; the mesh is one convex polygon when its triangles cover the whole hull.
-        const glm::vec3 u = glm::normalize(std::abs(normal.x) < 0.9f
-                                               ? glm::cross(normal, glm::vec3(1, 0, 0))
-                                               : glm::cross(normal, glm::vec3(0, 1, 0)));
+        const glm::vec3 u =
+            glm::normalize(std::abs(normal.x) < 0.9f ? glm::cross(normal, glm::vec3(1, 0, 0))
+                                                     : glm::cross(normal, glm::vec3(0, 1, 0)));
         const glm::vec3 v = glm::cross(normal, u);
         std::vector<std::pair<glm::vec2, glm::vec3>> flat;
         for (const glm::vec3& p : points)
@@ -902,8 +910,11 @@ private:
         }
         if (std::abs(area - hullArea) > 1e-3f * hullArea)
             refuse(object, "extras.vitrum.portal: its mesh is not one convex polygon (its "
-                           "triangles cover " + gltf::formatNumber(area) + " m² of its convex "
-                           "hull's " + gltf::formatNumber(hullArea) + " m²)");
+                           "triangles cover " +
+                               gltf::formatNumber(area) +
+                               " m² of its convex "
+                               "hull's " +
+                               gltf::formatNumber(hullArea) + " m²)");
         for (const auto& corner : hull)
             result.polygon.push_back(corner.second);
         return result;
@@ -912,13 +923,15 @@ private:
     const tinygltf::Model& model_;
     const json& root_;
     Scene& scene_;
-    std::vector<Mesh> meshes_;  // every glTF mesh, by glTF index, materials still glTF's
+    std::vector<Mesh> meshes_;        // every glTF mesh, by glTF index, materials still glTF's
     std::map<int, int> sceneMeshes_;  // glTF mesh index to Scene::meshes index
     std::vector<Light> lights_;       // KHR_lights_punctual.lights, placed by their nodes
     std::vector<NodeExtras> nodeExtras_;
     std::vector<PortalNode> portalNodes_;
     std::map<std::string, int> cellIndex_;
     int defaultMaterial_ = -1;
+    std::uint64_t pixels_ = 0;    // spent of maxPixels
+    std::uint64_t elements_ = 0;  // spent of maxElements
 };
 
 Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& name,
@@ -929,10 +942,8 @@ Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& na
     json root;
     try {
         root = json::parse(container.json.begin(), container.json.end());
-    } catch (const json::parse_error& e) {
-        const std::string what = e.what();
-        const std::size_t start = what.find("] ");
-        refuse("JSON", firstLine(start == std::string::npos ? what : what.substr(start + 2)));
+    } catch (const json::exception& e) {
+        refuse("JSON", withoutJsonPrefix(e.what()));
     }
     if (!root.is_object())
         refuse("JSON", "the top level is not an object");
@@ -953,9 +964,9 @@ Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& na
         parsed = parser.LoadBinaryFromMemory(&model, &err, &warn, glb.data(),
                                              static_cast<unsigned int>(glb.size()), baseDir);
     } else {
-        parsed = parser.LoadASCIIFromString(&model, &err, &warn, container.json.data(),
-                                            static_cast<unsigned int>(container.json.size()),
-                                            baseDir);
+        parsed =
+            parser.LoadASCIIFromString(&model, &err, &warn, container.json.data(),
+                                       static_cast<unsigned int>(container.json.size()), baseDir);
     }
     if (!parsed)
         refuse("glTF", "tinygltf: " + firstLine(err));
@@ -977,13 +988,13 @@ Result<Scene> loadGuarded(const std::string& name, const auto& body) {
     } catch (const std::bad_alloc&) {
         return Error{name + ": file: out of memory while loading"};
     } catch (const std::exception& e) {
-        return Error{name + ": glTF: " + firstLine(e.what())};
+        return Error{name + ": glTF: " + withoutJsonPrefix(e.what())};
     } catch (...) {
         return Error{name + ": glTF: unexpected failure while loading"};
     }
 }
 
-} // namespace
+}  // namespace
 
 Result<Scene> loadScene(const fs::path& path) {
     const std::string name = path.string();
@@ -999,4 +1010,4 @@ Result<Scene> loadSceneFromMemory(const std::vector<std::uint8_t>& bytes, const 
     return loadGuarded(name, [&]() -> Result<Scene> { return load(bytes, name, folder); });
 }
 
-} // namespace vitrum
+}  // namespace vitrum

@@ -55,4 +55,4 @@ inline std::string objectName(const char* array, std::size_t index, const std::s
     return out;
 }
 
-} // namespace vitrum::gltf
+}  // namespace vitrum::gltf

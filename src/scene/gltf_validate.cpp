@@ -2,7 +2,7 @@
 
 #include "scene/gltf_refusal.h"
 
-#include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -99,6 +99,13 @@ std::uint64_t elementBytes(const tinygltf::Accessor& a) {
 
 // ---- The raw JSON, before tinygltf ----
 
+// The extensions the loader understands; any other one in extensionsRequired is refused.
+bool isSupportedExtension(const std::string& name) {
+    return name == "KHR_materials_unlit" || name == "KHR_materials_transmission" ||
+           name == "KHR_materials_volume" || name == "KHR_materials_ior" ||
+           name == "KHR_lights_punctual";
+}
+
 void checkDataUri(const std::string& object, const std::string& uri,
                   const std::set<std::string>& mediaTypes) {
     const auto type = dataUriMediaType(uri);
@@ -113,27 +120,33 @@ void checkDataUri(const std::string& object, const std::string& uri,
         refuse(object, "the data: uri is not valid base64 (INVALID_URI)");
 }
 
-std::uint64_t checkExternalFile(const std::string& object, const std::string& uri,
+// A URI for a message: a mangled data: URI could be megabytes long.
+std::string quotedUri(const std::string& uri) {
+    const std::size_t limit = 80;
+    return uri.size() <= limit ? quoted(uri) : quoted(uri.substr(0, limit)) + "...";
+}
+
+std::uint64_t checkExternalFile(const std::string& object, const std::string& rawUri,
                                 const UriSandbox& sandbox) {
+    const std::string uri = quotedUri(rawUri);
     std::string why;
-    const auto path = sandbox.resolveUri(uri, &why);
+    const auto path = sandbox.resolveUri(rawUri, &why);
     if (!path)
-        refuse(object, "uri " + quoted(uri) + ": " + why);
+        refuse(object, "uri " + uri + ": " + why);
     std::error_code ec;
     const std::uintmax_t size = std::filesystem::file_size(*path, ec);
     if (ec)
-        refuse(object, "uri " + quoted(uri) + ": cannot be read (" + ec.message() + ")");
+        refuse(object, "uri " + uri + ": cannot be read (" + ec.message() + ")");
     if (size > maxFileBytes)
-        refuse(object, "uri " + quoted(uri) + ": " + str(size) +
-                           " bytes is more than the limit of 2 GiB");
+        refuse(object, "uri " + uri + ": " + str(size) + " bytes is more than the limit of 2 GiB");
     return size;
 }
 
 void checkRootArrays(const json& root) {
-    static const char* arrays[] = {"accessors", "animations", "bufferViews", "buffers",
-                                   "cameras",   "images",     "materials",   "meshes",
-                                   "nodes",     "samplers",   "scenes",      "skins",
-                                   "textures",  "extensionsUsed", "extensionsRequired"};
+    static const char* arrays[] = {
+        "accessors", "animations", "bufferViews", "buffers",        "cameras",
+        "images",    "materials",  "meshes",      "nodes",          "samplers",
+        "scenes",    "skins",      "textures",    "extensionsUsed", "extensionsRequired"};
     for (const char* key : arrays) {
         const auto it = root.find(key);
         if (it == root.end())
@@ -161,8 +174,7 @@ void checkAsset(const json& root) {
     if (const json* required = jsonArray(root, "extensionsRequired"))
         for (const json& name : *required)
             if (!isSupportedExtension(name.get<std::string>()))
-                refuse("extensionsRequired",
-                       quoted(name.get<std::string>()) + " is not supported");
+                refuse("extensionsRequired", quoted(name.get<std::string>()) + " is not supported");
 }
 
 // Returns the declared byteLength of each buffer, once its data is known to have that length.
@@ -197,8 +209,7 @@ std::vector<std::uint64_t> checkBuffers(const json& root, const Container& conta
         } else {
             const std::string uri = uriIt->get<std::string>();
             if (uri.rfind("data:", 0) == 0) {
-                checkDataUri(object, uri, {"application/gltf-buffer",
-                                           "application/octet-stream"});
+                checkDataUri(object, uri, {"application/gltf-buffer", "application/octet-stream"});
                 actual = *base64DecodedLength(uri);
                 source = "its data: uri";
             } else {
@@ -250,9 +261,8 @@ void checkImages(const json& root, const std::vector<std::uint64_t>& bufferLengt
             refuse(viewObject, "buffer " + v.value("buffer", json()).dump() +
                                    " does not exist (UNRESOLVED_REFERENCE)");
         const auto length = jsonIndex(v, "byteLength");
-        const std::uint64_t offset = v.contains("byteOffset") ? jsonIndex(v, "byteOffset")
-                                                                    .value_or(UINT64_MAX)
-                                                              : 0;
+        const std::uint64_t offset =
+            v.contains("byteOffset") ? jsonIndex(v, "byteOffset").value_or(UINT64_MAX) : 0;
         if (!length || *length == 0 || offset == UINT64_MAX)
             refuse(viewObject, "byteOffset and byteLength must be integers, byteLength >= 1");
         if (offset > bufferLengths[*buffer] || *length > bufferLengths[*buffer] - offset)
@@ -260,6 +270,68 @@ void checkImages(const json& root, const std::vector<std::uint64_t>& bufferLengt
                                    " exceeds buffers[" + str(*buffer) + "] length " +
                                    str(bufferLengths[*buffer]) + " (BUFFER_VIEW_TOO_LONG)");
     }
+}
+
+// What tinygltf 2.7 refuses itself in messages that name no object: required properties and
+// enumerations of accessors, buffer views, meshes and cameras.
+void checkRequiredProperties(const json& root) {
+    auto integer = [](const json& o, const char* key, std::uint64_t minimum) {
+        const auto v = jsonIndex(o, key);
+        return v && *v >= minimum;
+    };
+    if (const json* accessors = jsonArray(root, "accessors"))
+        for (std::size_t i = 0; i < accessors->size(); ++i) {
+            const json& a = (*accessors)[i];
+            const std::string object = objectName("accessors", i, jsonName(a));
+            static const std::set<std::int64_t> componentTypes = {5120, 5121, 5122,
+                                                                  5123, 5125, 5126};
+            const auto componentType = a.find("componentType");
+            if (componentType == a.end() || !componentType->is_number_integer() ||
+                componentTypes.count(componentType->get<std::int64_t>()) == 0)
+                refuse(object, "componentType " +
+                                   (componentType == a.end() ? "missing" : componentType->dump()) +
+                                   " is not a glTF component type (VALUE_NOT_IN_LIST)");
+            static const std::set<std::string> types = {"SCALAR", "VEC2", "VEC3", "VEC4",
+                                                        "MAT2",   "MAT3", "MAT4"};
+            const auto type = a.find("type");
+            if (type == a.end() || !type->is_string() || types.count(type->get<std::string>()) == 0)
+                refuse(object, "type " + (type == a.end() ? "missing" : type->dump()) +
+                                   " is not a glTF accessor type (VALUE_NOT_IN_LIST)");
+            if (!integer(a, "count", 1))
+                refuse(object, "count must be an integer of at least 1");
+        }
+    if (const json* views = jsonArray(root, "bufferViews"))
+        for (std::size_t i = 0; i < views->size(); ++i) {
+            const json& v = (*views)[i];
+            const std::string object = objectName("bufferViews", i, jsonName(v));
+            if (!integer(v, "buffer", 0))
+                refuse(object, "buffer must be the index of a buffer (UNDEFINED_PROPERTY)");
+            if (!integer(v, "byteLength", 1))
+                refuse(object, "byteLength must be an integer of at least 1");
+        }
+    if (const json* meshes = jsonArray(root, "meshes"))
+        for (std::size_t m = 0; m < meshes->size(); ++m) {
+            const json& mesh = (*meshes)[m];
+            const std::string object = objectName("meshes", m, jsonName(mesh));
+            const json* primitives = jsonArray(mesh, "primitives");
+            if (!primitives || primitives->empty())
+                refuse(object, "has no primitives");
+            for (std::size_t p = 0; p < primitives->size(); ++p) {
+                const json& primitive = (*primitives)[p];
+                if (!primitive.is_object() || !primitive.contains("attributes") ||
+                    !primitive["attributes"].is_object())
+                    refuse(object + " primitives[" + str(p) + "]",
+                           "attributes must be an object (UNDEFINED_PROPERTY)");
+            }
+        }
+    if (const json* cameras = jsonArray(root, "cameras"))
+        for (std::size_t i = 0; i < cameras->size(); ++i) {
+            const json& c = (*cameras)[i];
+            const auto type = c.find("type");
+            if (type == c.end() || !type->is_string())
+                refuse(objectName("cameras", i, jsonName(c)),
+                       "type must be \"perspective\" (UNDEFINED_PROPERTY)");
+        }
 }
 
 // tinygltf 2.7 refuses an indices accessor without a valid bufferView in a message of its own.
@@ -277,15 +349,14 @@ void checkPrimitiveIndices(const json& root) {
             const json& primitive = (*primitives)[p];
             if (!primitive.is_object() || !primitive.contains("indices"))
                 continue;
-            const std::string object = objectName("meshes", m, jsonName((*meshes)[m])) +
-                                       " primitives[" + str(p) + "]";
+            const std::string object =
+                objectName("meshes", m, jsonName((*meshes)[m])) + " primitives[" + str(p) + "]";
             const auto index = jsonIndex(primitive, "indices");
             if (!index || !accessors || *index >= accessors->size())
                 refuse(object, "indices " + primitive["indices"].dump() +
                                    " does not exist (UNRESOLVED_REFERENCE)");
             const json& accessor = (*accessors)[*index];
-            const std::string accessorObject =
-                objectName("accessors", *index, jsonName(accessor));
+            const std::string accessorObject = objectName("accessors", *index, jsonName(accessor));
             if (!accessor.contains("bufferView"))
                 refuse(accessorObject, "indices without a bufferView are not supported");
             const auto view = jsonIndex(accessor, "bufferView");
@@ -347,18 +418,17 @@ void checkAccessors(const tinygltf::Model& model) {
                                " bytes (ACCESSOR_SMALL_BYTESTRIDE)");
         const std::uint64_t stride = v.byteStride != 0 ? v.byteStride : element;
         std::uint64_t end = 0;
-        const bool overflow =
-            __builtin_mul_overflow(stride, std::uint64_t{a.count - 1}, &end) ||
-            __builtin_add_overflow(end, element, &end) ||
-            __builtin_add_overflow(end, std::uint64_t{a.byteOffset}, &end);
+        const bool overflow = __builtin_mul_overflow(stride, std::uint64_t{a.count - 1}, &end) ||
+                              __builtin_add_overflow(end, element, &end) ||
+                              __builtin_add_overflow(end, std::uint64_t{a.byteOffset}, &end);
         if (overflow || end > v.byteLength) {
-            const std::string sum =
-                stride == element
-                    ? "byteOffset " + str(a.byteOffset) + " + " + str(a.count) + " elements × " +
-                          str(element) + " bytes"
-                    : "byteOffset " + str(a.byteOffset) + " + " + str(a.count - 1) +
-                          " strides × " + str(stride) + " bytes + " + str(element) + " bytes";
-            refuse(object, sum + (overflow ? " overflows" : " = " + str(end)) + " exceeds " +
+            const std::string sum = stride == element
+                                        ? "byteOffset " + str(a.byteOffset) + " + " + str(a.count) +
+                                              " elements × " + str(element) + " bytes"
+                                        : "byteOffset " + str(a.byteOffset) + " + " +
+                                              str(a.count - 1) + " strides × " + str(stride) +
+                                              " bytes + " + str(element) + " bytes";
+            refuse(object, sum + " = " + (overflow ? "more than 2^64" : str(end)) + " exceeds " +
                                viewObject + " length " + str(v.byteLength) +
                                " (ACCESSOR_TOO_LONG)");
         }
@@ -382,9 +452,9 @@ void checkFormat(const tinygltf::Model& model, const std::string& object,
     for (const Format& f : allowed)
         list += std::string(list.empty() ? "" : ", ") + typeName(f.type) + " " +
                 (f.normalized ? "normalized " : "") + componentName(f.componentType);
-    refuse(object, attribute + " " + objectName("accessors", static_cast<std::size_t>(index),
-                                                a.name) +
-                       " is " + typeName(a.type) + " " + (a.normalized ? "normalized " : "") +
+    refuse(object, attribute + " " +
+                       objectName("accessors", static_cast<std::size_t>(index), a.name) + " is " +
+                       typeName(a.type) + " " + (a.normalized ? "normalized " : "") +
                        componentName(a.componentType) + ", not " + list +
                        " (MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT)");
 }
@@ -416,8 +486,8 @@ void checkIndexValues(const tinygltf::Model& model, int index, std::size_t verte
         if (value >= vertexCount)
             refuse(objectName("accessors", static_cast<std::size_t>(index), a.name),
                    "index " + str(value) + " (element " + str(i) +
-                       ") is not below the vertex count " + str(vertexCount) + " of " +
-                       primitive + " (ACCESSOR_INDEX_OOB)");
+                       ") is not below the vertex count " + str(vertexCount) + " of " + primitive +
+                       " (ACCESSOR_INDEX_OOB)");
     }
 }
 
@@ -436,8 +506,8 @@ void checkMeshes(const tinygltf::Model& model) {
             for (const auto& target : primitive.targets)
                 for (const auto& [attribute, index] : target)
                     if (!inRange(index, model.accessors))
-                        refuse(object, "morph target " + attribute + " " +
-                                           unresolved("accessor", index));
+                        refuse(object,
+                               "morph target " + attribute + " " + unresolved("accessor", index));
             if (primitive.material != -1 && !inRange(primitive.material, model.materials))
                 refuse(object, unresolved("material", primitive.material));
             const auto position = primitive.attributes.find("POSITION");
@@ -459,14 +529,17 @@ void checkMeshes(const tinygltf::Model& model) {
             if (const auto it = attributes.find("NORMAL"); it != attributes.end())
                 checkFormat(model, object, "NORMAL", it->second, {{vec3, floatType, false}});
             if (const auto it = attributes.find("TEXCOORD_0"); it != attributes.end())
-                checkFormat(model, object, "TEXCOORD_0", it->second,
-                            {{vec2, floatType, false}, {vec2, ubyteType, true},
-                             {vec2, ushortType, true}});
+                checkFormat(
+                    model, object, "TEXCOORD_0", it->second,
+                    {{vec2, floatType, false}, {vec2, ubyteType, true}, {vec2, ushortType, true}});
             if (const auto it = attributes.find("COLOR_0"); it != attributes.end())
                 checkFormat(model, object, "COLOR_0", it->second,
-                            {{vec3, floatType, false}, {vec3, ubyteType, true},
-                             {vec3, ushortType, true}, {vec4, floatType, false},
-                             {vec4, ubyteType, true}, {vec4, ushortType, true}});
+                            {{vec3, floatType, false},
+                             {vec3, ubyteType, true},
+                             {vec3, ushortType, true},
+                             {vec4, floatType, false},
+                             {vec4, ubyteType, true},
+                             {vec4, ushortType, true}});
 
             if (primitive.mode < 0 || primitive.mode > 6)
                 refuse(object, "mode " + std::to_string(primitive.mode) +
@@ -504,13 +577,13 @@ void checkMeshes(const tinygltf::Model& model) {
     }
 }
 
-void checkFinite(const std::string& object, const char* property,
-                 const std::vector<double>& values, std::size_t size) {
+void checkFinite(const std::string& object, const char* property, const std::vector<double>& values,
+                 std::size_t size) {
     if (values.empty())
         return;
     if (values.size() != size)
-        refuse(object, std::string(property) + " has " + str(values.size()) +
-                           " numbers, not " + str(size) + " (INVALID_ARRAY_LENGTH)");
+        refuse(object, std::string(property) + " has " + str(values.size()) + " numbers, not " +
+                           str(size) + " (INVALID_ARRAY_LENGTH)");
     for (std::size_t i = 0; i < values.size(); ++i)
         if (!std::isfinite(static_cast<float>(values[i])))
             refuse(object, std::string(property) + "[" + str(i) + "] is " +
@@ -578,7 +651,11 @@ void checkNodes(const tinygltf::Model& model) {
         std::size_t onCycle = i;
         for (std::size_t step = 0; step < n; ++step)
             onCycle = static_cast<std::size_t>(parent[onCycle]);
-        refuse(objectName("nodes", onCycle, model.nodes[onCycle].name),
+        std::size_t lowest = onCycle;
+        for (auto k = static_cast<std::size_t>(parent[onCycle]); k != onCycle;
+             k = static_cast<std::size_t>(parent[k]))
+            lowest = std::min(lowest, k);
+        refuse(objectName("nodes", lowest, model.nodes[lowest].name),
                "is its own ancestor (NODE_LOOP)");
     }
     for (std::size_t s = 0; s < model.scenes.size(); ++s) {
@@ -589,8 +666,8 @@ void checkNodes(const tinygltf::Model& model) {
             if (!inRange(root, model.nodes))
                 refuse(object, unresolved("node", root));
             if (!seen.insert(root).second)
-                refuse(object, "lists nodes[" + std::to_string(root) +
-                                   "] twice (VALUE_NOT_UNIQUE)");
+                refuse(object,
+                       "lists nodes[" + std::to_string(root) + "] twice (VALUE_NOT_UNIQUE)");
             if (parent[static_cast<std::size_t>(root)] != -1)
                 refuse(object, "root nodes[" + std::to_string(root) + "] has a parent, nodes[" +
                                    std::to_string(parent[static_cast<std::size_t>(root)]) +
@@ -601,8 +678,8 @@ void checkNodes(const tinygltf::Model& model) {
         refuse("scene", unresolved("scene", model.defaultScene));
 }
 
-void checkTextureInfo(const tinygltf::Model& model, const std::string& object,
-                      const char* property, int index) {
+void checkTextureInfo(const tinygltf::Model& model, const std::string& object, const char* property,
+                      int index) {
     if (index != -1 && !inRange(index, model.textures))
         refuse(object, std::string(property) + " " + unresolved("texture", index));
 }
@@ -671,13 +748,7 @@ void checkCameras(const tinygltf::Model& model) {
     }
 }
 
-} // namespace
-
-bool isSupportedExtension(const std::string& name) {
-    return name == "KHR_materials_unlit" || name == "KHR_materials_transmission" ||
-           name == "KHR_materials_volume" || name == "KHR_materials_ior" ||
-           name == "KHR_lights_punctual";
-}
+}  // namespace
 
 int componentBytes(int componentType) {
     switch (componentType) {
@@ -696,6 +767,7 @@ void checkBeforeParsing(const json& root, const Container& container, const UriS
     checkAsset(root);
     const std::vector<std::uint64_t> bufferLengths = checkBuffers(root, container, sandbox);
     checkImages(root, bufferLengths, sandbox);
+    checkRequiredProperties(root);
     checkPrimitiveIndices(root);
 }
 
@@ -709,11 +781,11 @@ void checkModel(const tinygltf::Model& model) {
     for (std::size_t i = 0; i < model.images.size(); ++i) {
         const tinygltf::Image& image = model.images[i];
         if (image.bufferView == -1 && image.image.empty())
-            refuse(objectName("images", i, image.name), "uri " + quoted(image.uri) +
-                                                            " could not be read");
+            refuse(objectName("images", i, image.name),
+                   "uri " + quoted(image.uri) + " could not be read");
         if (image.bufferView != -1 && !inRange(image.bufferView, model.bufferViews))
             refuse(objectName("images", i, image.name), unresolved("bufferView", image.bufferView));
     }
 }
 
-} // namespace vitrum::gltf
+}  // namespace vitrum::gltf

@@ -12,9 +12,6 @@
 
 namespace vitrum::gltf {
 
-// The extensions the loader understands; any other one in extensionsRequired is refused.
-bool isSupportedExtension(const std::string& name);
-
 void checkBeforeParsing(const nlohmann::json& root, const Container& container,
                         const UriSandbox& sandbox);
 
@@ -26,4 +23,4 @@ void checkModel(const tinygltf::Model& model);
 // Bytes per component of a glTF componentType, 0 for an unknown one.
 int componentBytes(int componentType);
 
-} // namespace vitrum::gltf
+}  // namespace vitrum::gltf

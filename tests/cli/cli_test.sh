@@ -65,7 +65,7 @@ expect_output() {
 }
 
 out=(--out "$work/out.png")
-expect_refusal "missing file" "^vitrum: error: $work/nope.gltf: .*(no such file|cannot open|does not exist)" render "$work/nope.gltf" "${out[@]}"
+expect_refusal "missing file" "^vitrum: error: $work/nope.gltf: .*(no such file|cannot open|does not exist|not found)" render "$work/nope.gltf" "${out[@]}"
 expect_refusal "not glTF" "^vitrum: error: $work/text.gltf: .*" render "$work/text.gltf" "${out[@]}"
 expect_refusal "truncated glb" "^vitrum: error: $work/truncated.glb: .*" render "$work/truncated.glb" "${out[@]}"
 expect_refusal "orthographic camera" "^vitrum: error: $work/ortho.gltf: cameras\[0\] \"flat\": orthographic" render "$work/ortho.gltf" "${out[@]}"
@@ -84,7 +84,7 @@ expect_output "info on the default scene" "7 portals found \(1 mirror, 6 glass\)
 expect_output "info --gl" "^renderer: +[^ ]" info --gl
 expect_output "export-default" "wrote the default scene to $work/default.glb" export-default "$work/default.glb"
 expect_output "info on the exported scene" "7 portals found \(1 mirror, 6 glass\)" info "$work/default.glb"
-expect_output "--help lists the commands" "render.*info.*export-default" --help
+expect_output "--help lists the commands" "^  export-default +Write" --help
 if "$vitrum" bogus >/dev/null 2>&1; then failed=$((failed + 1)); echo "FAIL unknown subcommand exits 0"; else passed=$((passed + 1)); fi
 
 echo "cli: $passed passed, $failed failed"

@@ -57,16 +57,16 @@ public:
     int addView(std::string_view bytes, int byteStride = 0) {
         while (bin.size() % 4 != 0)
             bin += '\0';
-        nlohmann::json view = {{"buffer", 0}, {"byteOffset", bin.size()},
-                               {"byteLength", bytes.size()}};
+        nlohmann::json view = {
+            {"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes.size()}};
         if (byteStride != 0)
             view["byteStride"] = byteStride;
         bin += bytes;
         return push("bufferViews", view);
     }
 
-    int addAccessor(std::string_view bytes, int componentType, const char* type,
-                    std::size_t count, bool normalized = false) {
+    int addAccessor(std::string_view bytes, int componentType, const char* type, std::size_t count,
+                    bool normalized = false) {
         nlohmann::json accessor = {{"bufferView", addView(bytes)},
                                    {"componentType", componentType},
                                    {"type", type},
@@ -117,8 +117,8 @@ public:
         if (!bin.empty() || !uri.empty())
             out["buffers"] = nlohmann::json::array(
                 {{{"byteLength", bin.size()},
-                  {"uri", uri.empty() ? "data:application/octet-stream;base64," + base64(bin)
-                                      : uri}}});
+                  {"uri",
+                   uri.empty() ? "data:application/octet-stream;base64," + base64(bin) : uri}}});
         return out;
     }
 
@@ -159,4 +159,4 @@ public:
     }
 };
 
-} // namespace vitrum::test
+}  // namespace vitrum::test

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <vector>
 
-#include <stdlib.h>
+#include <stdlib.h>  // mkdtemp (POSIX)
 
 namespace vitrum::test {
 
@@ -16,11 +16,11 @@ namespace {
     std::abort();
 }
 
-} // namespace
+}  // namespace
 
 std::filesystem::path makeTempDir(const std::string& tag) {
-    std::string pattern = (std::filesystem::temp_directory_path() / ("vitrum-" + tag + "-XXXXXX"))
-                              .string();
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / ("vitrum-" + tag + "-XXXXXX")).string();
     std::vector<char> buffer(pattern.begin(), pattern.end());
     buffer.push_back('\0');
     // mkdtemp (POSIX) makes the name unique across parallel test processes.
@@ -40,4 +40,4 @@ void writeFile(const std::filesystem::path& path, std::string_view bytes) {
         fail("cannot write " + path.string());
 }
 
-} // namespace vitrum::test
+}  // namespace vitrum::test
