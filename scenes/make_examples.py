@@ -7,6 +7,18 @@ blender_room.glb  a scene laid out the way Blender's glTF exporter writes one: a
                   _volume / _ior glass, a mirror, KHR_lights_punctual and a camera node.
 unlit_panels.gltf a .gltf with an external .bin: three unlit panels of known colours in front of
                   a camera, for checks that need exact colours.
+glass_cube.glb    the paper's Figure 9: a glass cube (n = 1.5, six portals) on a pedestal before
+                  a striped backdrop on a checked floor; cameras "front" and "corner".
+glass_cylinder.glb the paper's Figure 12: a 24-sided glass cylinder with flat faces (26 portals)
+                  in the same surroundings; camera "front".
+water_pool.glb    a tiled basin sunk into a paved floor, filled by a closed water box
+                  (n = 1.333) with two boxes on its bottom; cameras "above", "grazing" and
+                  "under_water" (the eye inside the water).
+facing_mirrors.glb two parallel mirrors 3 m apart with a ball on a column between them; camera
+                  "corridor" looks at one mirror slightly off its axis.
+
+The glass and water volumes keep 1 mm clear of everything else (SCENES.md: volumes do not nest
+or touch, and coplanar faces would fight in the depth buffer).
 """
 import json
 import math
@@ -97,11 +109,12 @@ class Gltf:
                                       "componentType": 5123, "count": len(values),
                                       "type": "SCALAR"})
 
-    def mesh(self, name, shape, material):
+    def mesh(self, name, shape, material, textured=True):
         positions, normals, uvs, indices = shape
         attributes = {"POSITION": self.floats(positions, 3, "VEC3", bounds=True),
-                      "NORMAL": self.floats(normals, 3, "VEC3"),
-                      "TEXCOORD_0": self.floats(uvs, 2, "VEC2")}
+                      "NORMAL": self.floats(normals, 3, "VEC3")}
+        if textured:
+            attributes["TEXCOORD_0"] = self.floats(uvs, 2, "VEC2")
         return self.add("meshes", {"name": name, "primitives": [
             {"attributes": attributes, "indices": self.indices(indices),
              "material": material}]})
@@ -163,6 +176,275 @@ def sphere(radius, slices, stacks):
             if j != stacks - 1:
                 indices += [a + 1, b, b + 1]
     return positions, normals, uvs, indices
+
+
+def quad(corner, u, v, per_metre=1.0):
+    """The parallelogram corner, corner + u, corner + u + v, corner + v, facing u × v, with
+    texture coordinates in metres times per_metre so that textures keep their scale."""
+    n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    length = math.sqrt(sum(c * c for c in n))
+    n = [c / length for c in n]
+    lu = math.sqrt(sum(c * c for c in u)) * per_metre
+    lv = math.sqrt(sum(c * c for c in v)) * per_metre
+    positions = []
+    for a, b in ((0, 0), (1, 0), (1, 1), (0, 1)):
+        positions += [corner[i] + a * u[i] + b * v[i] for i in range(3)]
+    # Row 0 of an image is at v = 0, so the far end of v gets v = 0 (walls stay upright).
+    uvs = [0, lv, lu, lv, lu, 0, 0, 0]
+    return positions, n * 4, uvs, [0, 1, 2, 0, 2, 3]
+
+
+def merge(*shapes):
+    positions, normals, uvs, indices = [], [], [], []
+    for p, n, t, i in shapes:
+        base = len(positions) // 3
+        positions += p
+        normals += n
+        uvs += t
+        indices += [base + k for k in i]
+    return positions, normals, uvs, indices
+
+
+def floor_rect(x0, x1, z0, z1, y=0.0, per_metre=1.0):
+    """The rectangle x0..x1 by z0..z1 at height y, facing +Y."""
+    return quad([x0, y, z1], [x1 - x0, 0, 0], [0, 0, z0 - z1], per_metre)
+
+
+def cylinder(radius, height, sides):
+    """A prism of `sides` flat faces about +Y, centred on the origin: every side and both caps
+    have vertices of their own, so no normal is shared across an edge."""
+    h = height / 2
+    corners = [(radius * math.cos(2 * math.pi * k / sides),
+                -radius * math.sin(2 * math.pi * k / sides)) for k in range(sides)]
+    shapes = []
+    for k in range(sides):
+        (x0, z0), (x1, z1) = corners[k], corners[(k + 1) % sides]
+        shapes.append(quad([x0, -h, z0], [x1 - x0, 0, z1 - z0], [0, height, 0]))
+    for y, ny, order in ((h, 1, 1), (-h, -1, -1)):
+        positions = [0, y, 0]
+        uvs = [0.5, 0.5]
+        for x, z in corners:
+            positions += [x, y, z]
+            uvs += [0.5 + x / (2 * radius), 0.5 + z / (2 * radius)]
+        fan = []
+        for k in range(sides):
+            a, b = 1 + k, 1 + (k + 1) % sides
+            fan += [0, a, b] if order > 0 else [0, b, a]
+        shapes.append((positions, [0, ny, 0] * (sides + 1), uvs, fan))
+    return merge(*shapes)
+
+
+def stripes_png():
+    """Eight coloured stripes crossed by a dark grid of square cells, so that a shift is visible
+    in both directions."""
+    palette = [(200, 60, 50), (230, 150, 40), (230, 210, 70), (90, 170, 80),
+               (60, 140, 190), (70, 80, 170), (150, 80, 160), (220, 220, 215)]
+
+    def pixel(x, y):
+        if x % 16 == 0 or y % 16 == 0:
+            return (40, 40, 45)
+        return palette[x // 16]
+    return png_bytes(128, 128, pixel)
+
+
+def checker_png(light, dark, cells=2, size=64):
+    step = size // cells
+    return png_bytes(size, size, lambda x, y: dark if (x // step + y // step) % 2 else light)
+
+
+def tiles_png():
+    """Four by four small pool tiles with white grout."""
+    def pixel(x, y):
+        if x % 16 < 2 or y % 16 < 2:
+            return (235, 240, 240)
+        return (40, 120, 170) if (x // 16 * 7 + y // 16 * 3) % 5 == 0 else (90, 170, 205)
+    return png_bytes(64, 64, pixel)
+
+
+class Stage(Gltf):
+    """A lit scene of named nodes, all at the root: materials, lights and cameras by name."""
+
+    def __init__(self):
+        super().__init__("vitrum scenes/make_examples.py")
+        self.doc["nodes"] = []
+        self.lights = []
+
+    def texture(self, name, png):
+        self.add("images", {"bufferView": self.view(png), "mimeType": "image/png", "name": name})
+        sampler = self.add("samplers", {"magFilter": 9729, "minFilter": 9987})
+        return self.add("textures", {"sampler": sampler, "source": len(self.doc["images"]) - 1})
+
+    def lit(self, name, colour, texture=None):
+        pbr = {"baseColorFactor": list(colour) + [1], "metallicFactor": 0,
+               "roughnessFactor": 0.8}
+        if texture is not None:
+            pbr["baseColorTexture"] = {"index": texture}
+        return self.add("materials", {"name": name, "pbrMetallicRoughness": pbr})
+
+    def glass(self, name, tint, ior, thickness):
+        return self.add("materials", {"name": name, "pbrMetallicRoughness": {
+            "baseColorFactor": list(tint) + [1], "metallicFactor": 0, "roughnessFactor": 0},
+            "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1},
+                           "KHR_materials_volume": {"thicknessFactor": thickness},
+                           "KHR_materials_ior": {"ior": ior}}})
+
+    def mirror(self, name):
+        return self.add("materials", {"name": name, "pbrMetallicRoughness": {
+            "baseColorFactor": [0.9, 0.9, 0.9, 1], "metallicFactor": 1, "roughnessFactor": 0}})
+
+    def node(self, **fields):
+        return self.add("nodes", fields)
+
+    def thing(self, name, shape, material, **fields):
+        """A node of its own mesh, with texture coordinates only where its material has a
+        texture (the validator reports unused ones)."""
+        textured = "baseColorTexture" in self.doc["materials"][material]["pbrMetallicRoughness"]
+        return self.node(name=name, mesh=self.mesh(name, shape, material, textured), **fields)
+
+    def point_light(self, name, position, intensity, colour=(1, 1, 1)):
+        self.lights.append({"name": name, "type": "point", "color": list(colour),
+                            "intensity": intensity})
+        self.node(name=name, translation=list(position),
+                  extensions={"KHR_lights_punctual": {"light": len(self.lights) - 1}})
+
+    def sun(self, name, direction, intensity, colour=(1, 1, 1)):
+        self.lights.append({"name": name, "type": "directional", "color": list(colour),
+                            "intensity": intensity})
+        self.node(name=name, rotation=quat_look([0, 0, 0], direction),
+                  extensions={"KHR_lights_punctual": {"light": len(self.lights) - 1}})
+
+    def camera(self, name, eye, target, yfov_degrees=50):
+        camera = self.add("cameras", {"name": name, "type": "perspective", "perspective": {
+            "yfov": math.radians(yfov_degrees), "znear": 0.05, "zfar": 100}})
+        self.node(name=name, camera=camera, translation=list(eye),
+                  rotation=quat_look(eye, target))
+
+    def write(self, file, background, ambient):
+        used = ["KHR_lights_punctual"]
+        if any("extensions" in m for m in self.doc["materials"]):
+            used += ["KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_ior"]
+        self.doc["extensionsUsed"] = used
+        self.doc["extensions"] = {"KHR_lights_punctual": {"lights": self.lights}}
+        self.doc["scenes"] = [{"name": "Scene", "nodes": list(range(len(self.doc["nodes"]))),
+                               "extras": {"vitrum": {"background": background,
+                                                     "ambient": ambient}}}]
+        self.doc["scene"] = 0
+        with open(os.path.join(HERE, file), "wb") as f:
+            f.write(self.glb())
+
+
+def figure_set(g, half_width=4.0, depth=3.0):
+    """The surroundings of the glass figures: a checked floor, a striped backdrop at
+    z = -depth, a plain wall on the left and a stone pedestal 0.9 m tall at the origin; returns
+    the pedestal's top."""
+    floor = g.lit("Floor", (1, 1, 1), g.texture("checker", checker_png(
+        (210, 205, 190), (70, 75, 90))))
+    backdrop = g.lit("Backdrop", (1, 1, 1), g.texture("stripes", stripes_png()))
+    stone = g.lit("Stone", (0.6, 0.58, 0.55))
+    g.thing("Floor", floor_rect(-half_width, half_width, -depth, 4.0), floor)
+    g.thing("Backdrop", quad([-half_width, 0, -depth], [2 * half_width, 0, 0], [0, 3, 0], 0.5),
+            backdrop)
+    g.thing("SideWall", quad([-half_width, 0, 4.0], [0, 0, -4.0 - depth], [0, 3, 0]),
+            g.lit("Plaster", (0.8, 0.76, 0.68)))
+    top = 0.9
+    g.thing("Pedestal", box(0.7, top, 0.7), stone, translation=[0, top / 2, 0])
+    # Something coloured behind and beside the glass, for refraction to move.
+    g.thing("RedBall", sphere(0.3, 24, 12), g.lit("Red", (0.75, 0.1, 0.08)),
+            translation=[-0.9, 0.3, -1.2])
+    g.thing("GreenBox", box(0.5, 1.3, 0.5), g.lit("Green", (0.15, 0.55, 0.2)),
+            translation=[0.8, 0.65, -1.6], rotation=quat_axis_angle((0, 1, 0), 30))
+    g.point_light("Lamp", [1.5, 3.0, 2.5], 14, (1, 0.95, 0.88))
+    g.sun("Sun", [-0.4, -1, -0.6], 0.5)
+    return top
+
+
+def glass_cube():
+    g = Stage()
+    top = figure_set(g)
+    edge = 0.5
+    glass = g.glass("Glass", (0.92, 0.97, 1.0), 1.5, edge)
+    g.thing("GlassCube", box(edge, edge, edge), glass,
+            translation=[0, top + 0.001 + edge / 2, 0])
+    centre = [0, top + 0.001 + edge / 2, 0]
+    g.camera("front", [0, centre[1], 2.6], centre, 40)
+    g.camera("corner", [1.5, 2.1, 1.7], [0, centre[1] - 0.1, 0], 40)
+    g.write("glass_cube.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
+
+
+def glass_cylinder():
+    g = Stage()
+    top = figure_set(g)
+    height = 0.7
+    glass = g.glass("Glass", (0.92, 0.97, 1.0), 1.5, 0.6)
+    centre = [0, top + 0.001 + height / 2, 0]
+    g.thing("GlassCylinder", cylinder(0.3, height, 24), glass, translation=centre)
+    g.camera("front", [0, centre[1] + 0.25, 2.4], [0, centre[1] - 0.1, 0], 40)
+    g.write("glass_cylinder.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
+
+
+def water_pool():
+    g = Stage()
+    paving = g.lit("Paving", (1, 1, 1), g.texture("paving", checker_png(
+        (200, 190, 170), (160, 150, 135), cells=4)))
+    tiles = g.lit("Tiles", (1, 1, 1), g.texture("tiles", tiles_png()))
+    wall = g.lit("Wall", (1, 1, 1), g.texture("stripes", stripes_png()))
+    # The basin: x in [-1.5, 1.5], z in [-1, 1], 1.2 m deep, sunk into a 7 m × 7 m floor.
+    hx, hz, depth, size = 1.5, 1.0, 1.2, 4.5
+    g.thing("Floor", merge(floor_rect(-size, size, hz, size),
+                           floor_rect(-size, size, -size, -hz),
+                           floor_rect(-size, -hx, -hz, hz),
+                           floor_rect(hx, size, -hz, hz)), paving)
+    # Inward-facing walls and bottom; the tiles are 12.5 cm.
+    d = -depth
+    g.thing("Basin", merge(floor_rect(-hx, hx, -hz, hz, d, 2),
+                           quad([-hx, d, -hz], [2 * hx, 0, 0], [0, depth, 0], 2),
+                           quad([hx, d, hz], [-2 * hx, 0, 0], [0, depth, 0], 2),
+                           quad([-hx, d, hz], [0, 0, -2 * hz], [0, depth, 0], 2),
+                           quad([hx, d, -hz], [0, 0, 2 * hz], [0, depth, 0], 2)), tiles)
+    g.thing("BackWall", quad([-size, 0, -size], [2 * size, 0, 0], [0, 2.5, 0], 0.5), wall)
+    # The water: 1 mm clear of the basin, its surface 10 cm below the rim.
+    gap, surface = 0.001, -0.1
+    water = g.glass("Water", (0.85, 0.95, 1.0), 1.333, depth)
+    g.thing("Water", box(2 * (hx - gap), surface - d - gap, 2 * (hz - gap)), water,
+            translation=[0, (surface + d + gap) / 2, 0])
+    # On the bottom, inside the water and clear of its faces.
+    bottom = d + 2 * gap
+    g.thing("RedBox", box(0.4, 0.4, 0.4), g.lit("Red", (0.8, 0.12, 0.08)),
+            translation=[-0.6, bottom + 0.2, 0.25], rotation=quat_axis_angle((0, 1, 0), 20))
+    g.thing("YellowBox", box(0.3, 0.6, 0.3), g.lit("Yellow", (0.9, 0.75, 0.1)),
+            translation=[0.7, bottom + 0.3, -0.35], rotation=quat_axis_angle((0, 1, 0), -35))
+    g.point_light("Lamp", [0.5, 3.0, 2.0], 14, (1, 0.95, 0.88))
+    g.sun("Sun", [-0.3, -1, -0.5], 0.6)
+    g.camera("above", [0.3, 3.0, 1.3], [0, d, 0], 50)
+    g.camera("grazing", [0.3, 0.3, 1.8], [0, -0.25, -1.5], 45)
+    g.camera("under_water", [0.9, -0.9, 0.6], [-0.3, -0.1, -0.4], 70)
+    g.write("water_pool.glb", [0.45, 0.6, 0.8], [0.2, 0.2, 0.2])
+
+
+def facing_mirrors():
+    g = Stage()
+    floor = g.lit("Floor", (1, 1, 1), g.texture("checker", checker_png(
+        (210, 205, 190), (70, 75, 90), cells=4)))
+    wall = g.lit("Wall", (1, 1, 1), g.texture("stripes", stripes_png()))
+    plaster = g.lit("Plaster", (0.8, 0.76, 0.68))
+    mirror = g.mirror("Mirror")
+    # The room x in [-1.52, 1.52], z in [-3, 3]; the mirrors hang 2 cm off its long walls.
+    hx, hz, height = 1.52, 3.0, 2.8
+    g.thing("Floor", floor_rect(-hx, hx, -hz, hz), floor)
+    g.thing("EndWalls", merge(quad([-hx, 0, -hz], [2 * hx, 0, 0], [0, height, 0], 0.5),
+                              quad([hx, 0, hz], [-2 * hx, 0, 0], [0, height, 0], 0.5)), wall)
+    g.thing("SideWalls", merge(quad([-hx, 0, hz], [0, 0, -2 * hz], [0, height, 0]),
+                               quad([hx, 0, -hz], [0, 0, 2 * hz], [0, height, 0])), plaster)
+    half = 1.5
+    g.thing("MirrorWest", quad([-half, 0.4, 1.2], [0, 0, -2.4], [0, 1.8, 0]), mirror)
+    g.thing("MirrorEast", quad([half, 0.4, -1.2], [0, 0, 2.4], [0, 1.8, 0]), mirror)
+    g.thing("Column", box(0.25, 0.9, 0.25), plaster, translation=[0, 0.45, 0])
+    g.thing("Ball", sphere(0.22, 32, 16), g.lit("Orange", (0.9, 0.4, 0.06)),
+            translation=[0, 1.12, 0])
+    g.point_light("Lamp", [0, 2.6, 0.3], 2.2, (1, 0.95, 0.88))
+    g.sun("Sun", [0.3, -1, -0.4], 0.4)
+    g.camera("corridor", [-0.9, 1.45, 0.6], [half, 1.25, -0.1], 55)
+    g.write("facing_mirrors.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
 
 
 def blender_room():
@@ -272,3 +554,7 @@ def unlit_panels():
 if __name__ == "__main__":
     blender_room()
     unlit_panels()
+    glass_cube()
+    glass_cylinder()
+    water_pool()
+    facing_mirrors()

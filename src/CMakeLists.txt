@@ -1,4 +1,4 @@
-vitrum_room(math SOURCES math/camera_math.cpp math/log.cpp)
+vitrum_room(math SOURCES math/camera_math.cpp math/log.cpp math/portal_math.cpp)
 
 vitrum_room(image SOURCES image/image.cpp
     PRIVATE_DEPS ${STB_LIBRARY})
@@ -13,6 +13,8 @@ vitrum_room(scene
 target_include_directories(vitrum_scene PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}
     ${NLOHMANN_JSON_INCLUDE_DIR})
 
+vitrum_room(plan SOURCES plan/view_tree.cpp plan/settings.cpp DEPS vitrum::scene vitrum::math)
+
 vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp
     DEPS PkgConfig::EPOXY PkgConfig::EGL)
 
@@ -20,4 +22,5 @@ vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp
 vitrum_room(window SOURCES gl/glfw_context.cpp DEPS vitrum::gl glfw)
 
 vitrum_room(render SOURCES render/renderer.cpp render/gpu_scene.cpp
-    DEPS vitrum::scene vitrum::gl vitrum::image)
+    DEPS vitrum::plan vitrum::scene vitrum::gl vitrum::image)
+

@@ -1,6 +1,7 @@
 #include "commands.h"
 
 #include "gl/context.h"
+#include "plan/view_tree.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene_io.h"
 
@@ -45,6 +46,58 @@ Result<std::pair<int, int>> parseSize(const std::string& text) {
     return std::pair{width, height};
 }
 
+// The portal options as RenderSettings; the message names the option and the value.
+Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings) {
+    if (!parseRefractionMode(options.refraction, settings.refraction))
+        return Error{"--refraction '" + options.refraction +
+                     "': expected paper, paper-center, axis, apparent-depth or none"};
+    if (options.mapping == "projective") {
+        settings.mapping = {Mapping::Kind::Projective, 1};
+    } else {
+        const std::string prefix = "grid:";
+        const std::string n = options.mapping.substr(std::min(prefix.size(), options.mapping.size()));
+        const bool digits = !n.empty() && n.size() <= 3 &&
+                            std::all_of(n.begin(), n.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (options.mapping.rfind(prefix, 0) != 0 || !digits || std::stoi(n) < 1 || std::stoi(n) > 64)
+            return Error{"--mapping '" + options.mapping +
+                         "': expected projective or grid:N with N from 1 to 64"};
+        settings.mapping = {Mapping::Kind::Grid, std::stoi(n)};
+    }
+    if (options.portalResolution < 1 || options.portalResolution > 16384)
+        return Error{"--portal-res " + std::to_string(options.portalResolution) +
+                     ": must be 1 to 16384"};
+    settings.portalResolution = options.portalResolution;
+    if (options.maxDepth < 0 || options.maxDepth > 64)
+        return Error{"--max-depth " + std::to_string(options.maxDepth) + ": must be 0 to 64"};
+    settings.maxDepth = options.maxDepth;
+    if (options.maxViews < 0 || options.maxViews > 100000)
+        return Error{"--max-views " + std::to_string(options.maxViews) + ": must be 0 to 100000"};
+    settings.maxViews = options.maxViews;
+    if (options.fresnel == "schlick")
+        settings.fresnel = FresnelMode::Schlick;
+    else if (options.fresnel == "exact")
+        settings.fresnel = FresnelMode::Exact;
+    else if (options.fresnel == "none")
+        settings.fresnel = FresnelMode::None;
+    else if (!options.fresnel.empty())
+        return Error{"--fresnel '" + options.fresnel + "': expected schlick, exact or none"};
+    return {};
+}
+
+// The camera named on the command line, the scene's first, or a framing one.
+Result<Camera> chooseCamera(const Scene& scene, const std::string& name) {
+    if (!name.empty()) {
+        if (const Camera* camera = scene.findCamera(name))
+            return *camera;
+        std::string known;
+        for (const Camera& c : scene.cameras)
+            known += (known.empty() ? "" : ", ") + c.name;
+        return Error{scene.source + ": --camera '" + name + "': no such camera" +
+                     (known.empty() ? " (the scene has none)" : " (cameras: " + known + ")")};
+    }
+    return scene.cameras.empty() ? framingCamera(scene) : scene.cameras.front();
+}
+
 double median(std::vector<double> values) {
     std::sort(values.begin(), values.end());
     const size_t n = values.size();
@@ -71,26 +124,20 @@ int runRender(const RenderOptions& options) {
     Result<std::pair<int, int>> size = parseSize(options.size);
     if (!size)
         return fail(size.error().message);
+    RenderSettings settings;
+    settings.width = size->first;
+    settings.height = size->second;
+    settings.msaaSamples = options.msaa;
+    settings.keepViewImages = !options.debugViews.empty();
+    if (Status applied = applyPortalOptions(options.portals, settings); !applied)
+        return fail(applied.error().message);
     Result<Scene> scene = openScene(options.scene);
     if (!scene)
         return fail(scene.error().message);
-    const Camera* camera = nullptr;
-    Camera framing;
-    if (!options.camera.empty()) {
-        camera = scene->findCamera(options.camera);
-        if (!camera) {
-            std::string known;
-            for (const Camera& c : scene->cameras)
-                known += (known.empty() ? "" : ", ") + c.name;
-            return fail(scene->source + ": --camera '" + options.camera + "': no such camera" +
-                        (known.empty() ? " (the scene has none)" : " (cameras: " + known + ")"));
-        }
-    } else if (!scene->cameras.empty()) {
-        camera = &scene->cameras.front();
-    } else {
-        framing = framingCamera(*scene);
-        camera = &framing;
-    }
+    Result<Camera> chosen = chooseCamera(*scene, options.camera);
+    if (!chosen)
+        return fail(chosen.error().message);
+    const Camera* camera = &chosen.value();
 
     Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
     if (!context)
@@ -99,8 +146,7 @@ int runRender(const RenderOptions& options) {
     if (!renderer)
         return fail(renderer.error().message);
 
-    const RenderSettings settings{size->first, size->second, options.msaa};
-    std::vector<double> milliseconds;
+    std::vector<double> milliseconds, planMilliseconds;
     FrameStats stats;
     for (int frame = 0; frame < options.frames; ++frame) {
         const auto start = std::chrono::steady_clock::now();
@@ -111,6 +157,7 @@ int runRender(const RenderOptions& options) {
         const auto end = std::chrono::steady_clock::now();
         milliseconds.push_back(std::chrono::duration<double, std::milli>(end - start).count());
         stats = drawn.value();
+        planMilliseconds.push_back(stats.planMilliseconds);
     }
     const Image8 image = toSrgb8((*renderer)->readFrame());
 
@@ -121,13 +168,30 @@ int runRender(const RenderOptions& options) {
     }
     if (Status written = writePng(out, image); !written)
         return fail(written.error().message);
+    if (!options.debugViews.empty()) {
+        std::error_code ignored;
+        std::filesystem::create_directories(options.debugViews, ignored);
+        for (const ViewImage& view : (*renderer)->viewImages())
+            if (Status written = writePng(std::filesystem::path(options.debugViews) /
+                                              (view.name + ".png"),
+                                          toSrgb8(view.image));
+                !written)
+                return fail(written.error().message);
+    }
 
     std::printf("rendered %s, camera '%s', %dx%d -> %s\n", scene->source.c_str(),
                 camera->name.c_str(), settings.width, settings.height, options.out.c_str());
-    std::printf("  %.2f ms per frame (median of %d, %s)\n", median(milliseconds), options.frames,
-                (*context)->info().renderer.c_str());
+    std::printf("  %.2f ms per frame (median of %d, %s), planning %.3f ms of it\n",
+                median(milliseconds), options.frames, (*context)->info().renderer.c_str(),
+                median(planMilliseconds));
+    std::printf("  %zu views (%s refraction, %s mapping, portal images %d², depth <= %d)\n",
+                stats.views, options.portals.refraction.c_str(), options.portals.mapping.c_str(),
+                settings.portalResolution, settings.maxDepth);
     std::printf("  %zu triangles drawn in %zu draw calls; %s\n", stats.trianglesDrawn,
                 stats.drawCalls, portalSummary(*scene).c_str());
+    if (!options.debugViews.empty())
+        std::printf("  wrote %zu view images to %s\n", (*renderer)->viewImages().size(),
+                    options.debugViews.c_str());
     return 0;
 }
 
@@ -148,6 +212,24 @@ int runInfo(const InfoOptions& options) {
     if (!scene)
         return fail(scene.error().message);
     const Scene& s = scene.value();
+    if (options.views) {
+        Result<std::pair<int, int>> size = parseSize(options.size);
+        if (!size)
+            return fail(size.error().message);
+        RenderSettings settings;
+        settings.width = size->first;
+        settings.height = size->second;
+        if (Status applied = applyPortalOptions(options.portals, settings); !applied)
+            return fail(applied.error().message);
+        Result<Camera> camera = chooseCamera(s, options.camera);
+        if (!camera)
+            return fail(camera.error().message);
+        const ViewTree tree = planViews(s, *camera, settings);
+        std::printf("view tree of %s from camera '%s' at %dx%d: %zu views\n%s", s.source.c_str(),
+                    camera->name.c_str(), settings.width, settings.height, tree.views.size(),
+                    describe(tree, s).c_str());
+        return 0;
+    }
     std::printf("scene %s\n", s.source.c_str());
     const Bounds b = s.bounds();
     if (!b.empty())

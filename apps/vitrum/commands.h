@@ -7,6 +7,16 @@
 
 namespace vitrum::app {
 
+// Portal settings as typed on the command line, checked when parsed into RenderSettings.
+struct PortalOptions {
+    std::string refraction = "paper";
+    std::string mapping = "projective";
+    int portalResolution = 256;
+    int maxDepth = 6;
+    int maxViews = 128;
+    std::string fresnel;  // empty: the scene's
+};
+
 struct RenderOptions {
     std::string scene;   // empty: the built-in default scene
     std::string camera;  // empty: the scene's first camera
@@ -14,11 +24,17 @@ struct RenderOptions {
     std::string out = "out/render.png";
     int msaa = 0;
     int frames = 5;
+    PortalOptions portals;
+    std::string debugViews;  // a folder for every view's image, or empty
 };
 
 struct InfoOptions {
     std::string scene;
     bool gl = false;
+    bool views = false;
+    std::string camera;
+    std::string size = "1280x720";
+    PortalOptions portals;
 };
 
 int runRender(const RenderOptions& options);

@@ -2,6 +2,29 @@
 
 #include <CLI/CLI.hpp>
 
+namespace {
+
+void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
+    command->add_option("--refraction", options.refraction,
+                        "Refraction mode: paper, paper-center, axis, apparent-depth or none")
+        ->capture_default_str();
+    command->add_option("--mapping", options.mapping,
+                        "Portal image mapping: projective, or grid:N (the paper's N x N grid)")
+        ->capture_default_str();
+    command->add_option("--portal-res", options.portalResolution,
+                        "Size N of each portal's N x N image")
+        ->capture_default_str();
+    command->add_option("--max-depth", options.maxDepth, "Portal views along one path, at most")
+        ->capture_default_str();
+    command->add_option("--max-views", options.maxViews,
+                        "Portal views in one frame, at most (the deepest are cut first)")
+        ->capture_default_str();
+    command->add_option("--fresnel", options.fresnel,
+                        "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
     using namespace vitrum::app;
     CLI::App app{"vitrum: real-time reflection and refraction on flat surfaces through portals"};
@@ -24,12 +47,21 @@ int main(int argc, char** argv) {
                               "Frames to time; the median is reported")
         ->capture_default_str()
         ->check(CLI::Range(1, 10000));
+    addPortalOptions(renderCommand, render.portals);
+    renderCommand->add_option("--debug-views", render.debugViews,
+                              "Also write every portal view's image into this folder");
 
     InfoOptions info;
     CLI::App* infoCommand = app.add_subcommand(
         "info", "Describe a scene: cameras, meshes, materials, portals, cells");
     infoCommand->add_option("scene", info.scene, "A .gltf or .glb file (omit for the default)");
     infoCommand->add_flag("--gl", info.gl, "Print the OpenGL renderer and version instead");
+    infoCommand->add_flag("--views", info.views,
+                          "Print the view tree one frame would render (with --camera, --size)");
+    infoCommand->add_option("--camera", info.camera, "The camera for --views");
+    infoCommand->add_option("--size", info.size, "The frame size for --views")
+        ->capture_default_str();
+    addPortalOptions(infoCommand, info.portals);
 
     std::string exportPath;
     CLI::App* exportCommand = app.add_subcommand(

@@ -5,21 +5,24 @@
 #include "vitrum/error.h"
 #include "vitrum/image.h"
 #include "vitrum/scene.h"
+#include "vitrum/settings.h"
 
 #include <cstddef>
 #include <memory>
 
 namespace vitrum {
 
-struct RenderSettings {
-    int width = 1280;
-    int height = 720;
-    int msaaSamples = 0;  // 0: one sample a pixel, at its centre (SCENES.md's convention)
+struct FrameStats {
+    std::size_t trianglesDrawn = 0;  // over every view
+    std::size_t drawCalls = 0;
+    std::size_t views = 0;           // the root and every portal view
+    double planMilliseconds = 0.0;   // CPU time spent planning the view tree
 };
 
-struct FrameStats {
-    std::size_t trianglesDrawn = 0;
-    std::size_t drawCalls = 0;
+// One view's image, kept when asked for (RenderSettings::keepViewImages).
+struct ViewImage {
+    std::string name;  // "view-3-refraction-glass_cube#2-d1"
+    LinearImage image;
 };
 
 class Renderer {
@@ -29,10 +32,14 @@ public:
     static Result<std::unique_ptr<Renderer>> create(const Scene& scene);
     ~Renderer();
 
-    // Draws one frame seen by `camera` into the renderer's own target, resizing it to the
-    // settings; returns without waiting for the GPU. Refuses sizes or sample counts that this
-    // GL cannot provide, naming the value and the limit.
+    // Plans and draws one frame seen by `camera`: every portal view first, into pooled
+    // targets, then the frame itself, into the renderer's own target resized to the settings.
+    // Returns without waiting for the GPU. Refuses settings out of range or beyond this GL
+    // (sizes, sample counts, portal resolutions), naming the value and the limit.
     Result<FrameStats> renderFrame(const Camera& camera, const RenderSettings& settings);
+
+    // The portal views of the last frame, when it was rendered with keepViewImages.
+    const std::vector<ViewImage>& viewImages() const;
 
     // Waits until the GPU has finished every frame submitted so far (for timing).
     void finish();

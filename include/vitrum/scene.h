@@ -76,6 +76,26 @@ struct Mesh {
     std::vector<Primitive> primitives;
 };
 
+// How a refraction portal transforms the observer (the paper's Eqs. 10-13 and variants).
+enum class RefractionMode {
+    Paper,          // P where the view direction meets the plane, O' = P - |Vi| Vref
+    PaperCenter,    // the same with P = the portal's centre
+    Axis,           // O' = P - (n2/n1) |Vi| Vref: the virtual eye at the apparent distance
+    ApparentDepth,  // the real eye; what lies behind the plane scaled by n1/n2 along its normal
+    None,           // straight through
+};
+const char* toString(RefractionMode mode);
+// Parses the names above as written on the command line and in extras ("paper",
+// "paper-center", "axis", "apparent-depth", "none"); false for anything else.
+bool parseRefractionMode(const std::string& text, RefractionMode& mode);
+
+// Per-portal settings from a node's extras.vitrum, applying to every portal of its mesh:
+// "resolution" (portal image size in pixels, N for N × N) and "refraction" (a mode name).
+struct PortalSettings {
+    std::optional<int> resolution;
+    std::optional<RefractionMode> refraction;
+};
+
 // One node that draws a mesh, with its flattened world matrix.
 struct Instance {
     std::string name;  // the node's name, or "nodes[i]" when it has none
@@ -83,6 +103,7 @@ struct Instance {
     int mesh = -1;     // index into Scene::meshes
     glm::mat4 world{1.0f};
     int cell = 0;      // index into Scene::cells
+    PortalSettings portalSettings;
 };
 
 // A perspective camera; `world` is rigid (scale removed) and the camera looks down its -Z.
@@ -115,7 +136,9 @@ struct Light {
     float outerConeAngle = 0.7853982f;
 };
 
-enum class FresnelMode { Schlick, None };
+// How glass divides light between reflection and refraction; `Exact` is the dielectric
+// formula, `None` sets F = 0 except under total internal reflection (F = 1).
+enum class FresnelMode { Schlick, Exact, None };
 
 // Scene-wide settings from extras.vitrum.
 struct SceneSettings {

@@ -17,17 +17,8 @@ struct GpuLight {
     glm::vec4 cone;             // x: cos(outer), y: cos(inner)
 };
 
-GpuPrimitive uploadPrimitive(const Primitive& primitive) {
-    GpuPrimitive gpu;
-    glNamedBufferStorage(gpu.vertices.id(),
-                         static_cast<GLsizeiptr>(primitive.vertices.size() * sizeof(Vertex)),
-                         primitive.vertices.data(), 0);
-    glNamedBufferStorage(gpu.indices.id(),
-                         static_cast<GLsizeiptr>(primitive.indices.size() * sizeof(std::uint32_t)),
-                         primitive.indices.data(), 0);
-    const GLuint vao = gpu.vertexArray.id();
-    glVertexArrayVertexBuffer(vao, 0, gpu.vertices.id(), 0, sizeof(Vertex));
-    glVertexArrayElementBuffer(vao, gpu.indices.id());
+void bindVertexFormat(GLuint vao, const gl::Buffer& vertices) {
+    glVertexArrayVertexBuffer(vao, 0, vertices.id(), 0, sizeof(Vertex));
     const struct {
         GLuint location;
         GLint size;
@@ -42,6 +33,35 @@ GpuPrimitive uploadPrimitive(const Primitive& primitive) {
                                   static_cast<GLuint>(a.offset));
         glVertexArrayAttribBinding(vao, a.location, 0);
     }
+}
+
+GpuPortal uploadPortal(const Scene& scene, const Portal& portal, const GpuPrimitive& primitive) {
+    const Primitive& source =
+        scene.meshes[scene.instances[portal.instance].mesh].primitives[portal.primitive];
+    std::vector<std::uint32_t> indices;
+    for (std::uint32_t t : portal.triangles)
+        indices.insert(indices.end(), source.indices.begin() + 3 * t,
+                       source.indices.begin() + 3 * t + 3);
+    GpuPortal gpu;
+    glNamedBufferStorage(gpu.indices.id(),
+                         static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
+                         indices.data(), 0);
+    bindVertexFormat(gpu.vertexArray.id(), primitive.vertices);
+    glVertexArrayElementBuffer(gpu.vertexArray.id(), gpu.indices.id());
+    gpu.indexCount = static_cast<GLsizei>(indices.size());
+    return gpu;
+}
+
+GpuPrimitive uploadPrimitive(const Primitive& primitive) {
+    GpuPrimitive gpu;
+    glNamedBufferStorage(gpu.vertices.id(),
+                         static_cast<GLsizeiptr>(primitive.vertices.size() * sizeof(Vertex)),
+                         primitive.vertices.data(), 0);
+    glNamedBufferStorage(gpu.indices.id(),
+                         static_cast<GLsizeiptr>(primitive.indices.size() * sizeof(std::uint32_t)),
+                         primitive.indices.data(), 0);
+    bindVertexFormat(gpu.vertexArray.id(), gpu.vertices);
+    glVertexArrayElementBuffer(gpu.vertexArray.id(), gpu.indices.id());
     gpu.indexCount = static_cast<GLsizei>(primitive.indices.size());
     return gpu;
 }
@@ -71,6 +91,9 @@ Result<GpuScene> uploadScene(const Scene& scene) {
         for (const Primitive& primitive : mesh.primitives)
             primitives.push_back(uploadPrimitive(primitive));
     }
+    for (const Portal& portal : scene.portals)
+        gpu.portals.push_back(uploadPortal(
+            scene, portal, gpu.meshes[scene.instances[portal.instance].mesh][portal.primitive]));
     for (const Texture& texture : scene.textures)
         gpu.textures.push_back(uploadTexture(scene.images[texture.image], texture.sampler));
 

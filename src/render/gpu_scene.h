@@ -22,8 +22,16 @@ struct GpuTexture {
     gl::Sampler sampler;
 };
 
+// A portal's own triangles, drawn with its primitive's vertices.
+struct GpuPortal {
+    gl::VertexArray vertexArray;
+    gl::Buffer indices;
+    GLsizei indexCount = 0;
+};
+
 struct GpuScene {
     std::vector<std::vector<GpuPrimitive>> meshes;  // [mesh][primitive]
+    std::vector<GpuPortal> portals;                 // [Scene::portals index]
     std::vector<GpuTexture> textures;
     gl::Buffer lights;
     int lightCount = 0;

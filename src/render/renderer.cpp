@@ -1,21 +1,25 @@
+// Executes a view tree (../shared/DESIGN.md): every portal view is drawn children first into a
+// pooled target, then its parent draws the portal with the layers of SCENES.md sampling the
+// children's images.
 #include "vitrum/renderer.h"
 
 #include "gl/shader.h"
-#include "math/camera_math.h"
+#include "plan/view_tree.h"
 #include "render/gpu_scene.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <cstring>
-#include <optional>
+#include <map>
 
 namespace vitrum {
 namespace {
 
-// Forward shading by SCENES.md "Surfaces". Positions and normals are shaded in world space.
+// Forward shading by SCENES.md "Surfaces", in world space. Every draw is clipped to the view's
+// half-space: the plane of the portal it is seen through.
 constexpr const char* kVertexShader = R"(#version 450 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
@@ -24,6 +28,7 @@ layout(location = 3) in vec4 color;
 layout(location = 0) uniform mat4 model;
 layout(location = 1) uniform mat4 viewProjection;
 layout(location = 2) uniform mat3 normalMatrix;
+layout(location = 19) uniform vec4 clipPlane;
 out vec3 worldPosition;
 out vec3 worldNormal;
 out vec2 texCoord;
@@ -34,6 +39,7 @@ void main() {
     worldNormal = normalMatrix * normal;
     texCoord = uv;
     vertexColor = color;
+    gl_ClipDistance[0] = dot(clipPlane, world);
     gl_Position = viewProjection * world;
 }
 )";
@@ -46,13 +52,33 @@ struct Light {
     vec4 cone;           // cos(outer), cos(inner)
 };
 layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
-layout(location = 3) uniform int shading;  // 0: L = B, 1: lit
+// The paper's grid mapping: (N + 1)² texture coordinates for the reflection image, then as
+// many for the refraction image.
+layout(std430, binding = 1) readonly buffer Grid { vec2 gridCoords[]; };
+
+layout(location = 3) uniform int shading;  // 0: L = B, 1: lit, 2: mirror, 3: glass
 layout(location = 4) uniform vec4 baseColorFactor;
 layout(location = 5) uniform bool hasTexture;
 layout(location = 6) uniform vec3 ambient;
 layout(location = 7) uniform int lightCount;
 layout(location = 8) uniform bool doubleSided;
+layout(location = 9) uniform mat4 reflectionMatrix;   // world to the reflection view's clip
+layout(location = 10) uniform mat4 refractionMatrix;
+layout(location = 11) uniform bool hasReflection;
+layout(location = 12) uniform bool hasRefraction;
+layout(location = 13) uniform vec3 facingNormal;      // the portal's normal, towards the eye
+layout(location = 14) uniform float nNear;
+layout(location = 15) uniform float nFar;
+layout(location = 16) uniform float transmission;
+layout(location = 17) uniform int fresnelMode;        // 0 Schlick, 1 exact, 2 none
+layout(location = 18) uniform vec3 eyePosition;       // the view's (virtual) eye, world space
+layout(location = 20) uniform int gridSize;           // 0: projective mapping
+layout(location = 21) uniform vec3 gridOrigin;
+layout(location = 22) uniform vec3 gridU;
+layout(location = 23) uniform vec3 gridV;
 layout(binding = 0) uniform sampler2D baseColorTexture;
+layout(binding = 1) uniform sampler2D reflectionImage;
+layout(binding = 2) uniform sampler2D refractionImage;
 in vec3 worldPosition;
 in vec3 worldNormal;
 in vec2 texCoord;
@@ -89,6 +115,47 @@ vec3 irradiance(vec3 n) {
     return sum;
 }
 
+// Where this fragment's point lands in a portal image: exactly (projective) or by the paper's
+// linear interpolation of texture coordinates over an N × N grid.
+vec2 portalCoord(mat4 toClip, int gridSet) {
+    if (gridSize == 0) {
+        vec4 clip = toClip * vec4(worldPosition, 1.0);
+        return 0.5 * clip.xy / clip.w + 0.5;
+    }
+    vec3 d = worldPosition - gridOrigin;
+    vec2 ab = clamp(vec2(dot(d, gridU) / dot(gridU, gridU), dot(d, gridV) / dot(gridV, gridV)),
+                    0.0, 1.0) * float(gridSize);
+    ivec2 cell = min(ivec2(ab), ivec2(gridSize - 1));
+    vec2 f = ab - vec2(cell);
+    int row = gridSize + 1;
+    int base = gridSet * row * row + cell.y * row + cell.x;
+    vec2 c00 = gridCoords[base], c10 = gridCoords[base + 1];
+    vec2 c01 = gridCoords[base + row], c11 = gridCoords[base + row + 1];
+    // Each cell is two triangles, (00, 10, 11) and (00, 11, 01), interpolated linearly.
+    if (f.x >= f.y)
+        return c00 + f.x * (c10 - c00) + f.y * (c11 - c10);
+    return c00 + f.y * (c01 - c00) + f.x * (c11 - c01);
+}
+
+float fresnel(float cos1) {
+    float eta = nNear / nFar;
+    float k = 1.0 - eta * eta * (1.0 - cos1 * cos1);
+    if (k < 0.0)
+        return 1.0;  // total internal reflection
+    float cos2 = sqrt(k);
+    if (fresnelMode == 2)
+        return 0.0;
+    if (fresnelMode == 1) {
+        float rs = (nNear * cos1 - nFar * cos2) / (nNear * cos1 + nFar * cos2);
+        float rp = (nFar * cos1 - nNear * cos2) / (nFar * cos1 + nNear * cos2);
+        return 0.5 * (rs * rs + rp * rp);
+    }
+    float c = nNear <= nFar ? cos1 : cos2;  // Schlick's cosine on the less dense side
+    float f0 = (nNear - nFar) / (nNear + nFar);
+    f0 *= f0;
+    return f0 + (1.0 - f0) * pow(1.0 - clamp(c, 0.0, 1.0), 5.0);
+}
+
 void main() {
     vec4 base = baseColorFactor * vertexColor;
     if (hasTexture)
@@ -99,20 +166,53 @@ void main() {
         if (doubleSided && !gl_FrontFacing)
             n = -n;
         color *= ambient + irradiance(n);
+    } else if (shading == 2) {
+        vec3 reflected = hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0)).rgb
+                                       : vec3(0.0);
+        color = baseColorFactor.rgb * reflected;
+    } else if (shading == 3) {
+        vec3 lit = base.rgb * (ambient + irradiance(facingNormal));
+        float cos1 = abs(dot(normalize(eyePosition - worldPosition), facingNormal));
+        float f = fresnel(cos1);
+        vec3 reflected = hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0)).rgb
+                                       : vec3(0.0);
+        vec3 refracted = hasRefraction ? texture(refractionImage, portalCoord(refractionMatrix, 1)).rgb
+                                       : vec3(0.0);
+        color = (1.0 - transmission) * lit +
+                transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
     }
     fragColor = vec4(color, 1.0);
 }
 )";
 
-constexpr int kLocationModel = 0;
-constexpr int kLocationViewProjection = 1;
-constexpr int kLocationNormalMatrix = 2;
-constexpr int kLocationShading = 3;
-constexpr int kLocationBaseColor = 4;
-constexpr int kLocationHasTexture = 5;
-constexpr int kLocationAmbient = 6;
-constexpr int kLocationLightCount = 7;
-constexpr int kLocationDoubleSided = 8;
+enum Location {
+    kModel = 0,
+    kViewProjection = 1,
+    kNormalMatrix = 2,
+    kShading = 3,
+    kBaseColor = 4,
+    kHasTexture = 5,
+    kAmbient = 6,
+    kLightCount = 7,
+    kDoubleSided = 8,
+    kReflectionMatrix = 9,
+    kRefractionMatrix = 10,
+    kHasReflection = 11,
+    kHasRefraction = 12,
+    kFacingNormal = 13,
+    kNNear = 14,
+    kNFar = 15,
+    kTransmission = 16,
+    kFresnelMode = 17,
+    kEyePosition = 18,
+    kClipPlane = 19,
+    kGridSize = 20,
+    kGridOrigin = 21,
+    kGridU = 22,
+    kGridV = 23,
+};
+
+enum Shading { kBaseColour = 0, kLit = 1, kMirror = 2, kGlass = 3 };
 
 // Where a frame is drawn: float colour so that sRGB encoding happens once, exactly, on
 // read-back; with MSAA, a multisampled target resolved into a single-sampled one.
@@ -155,6 +255,67 @@ struct FrameTarget {
     GLuint readFramebuffer() const { return samples > 0 ? resolved.id() : framebuffer.id(); }
 };
 
+// A portal view's image: half-float colour (sampled, linear filtering, clamped) and depth.
+struct PortalTarget {
+    int size = 0;
+    gl::Texture colour{GL_TEXTURE_2D};
+    gl::Renderbuffer depth;
+    gl::Framebuffer framebuffer;
+
+    explicit PortalTarget(int n) : size(n) {
+        glTextureStorage2D(colour.id(), 1, GL_RGBA16F, n, n);
+        glTextureParameteri(colour.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTextureParameteri(colour.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTextureParameteri(colour.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTextureParameteri(colour.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, n, n);
+        glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, colour.id(), 0);
+        glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                       depth.id());
+    }
+};
+
+// Targets are reused across views and frames: a view's target is held from its drawing until
+// its parent has sampled it.
+class TargetPool {
+public:
+    Result<PortalTarget*> acquire(int size) {
+        std::vector<std::unique_ptr<PortalTarget>>& free = free_[size];
+        if (free.empty()) {
+            auto target = std::make_unique<PortalTarget>(size);
+            if (Status complete = gl::checkFramebuffer(target->framebuffer, "portal target");
+                !complete)
+                return complete.error();
+            free.push_back(std::move(target));
+        }
+        PortalTarget* target = free.back().get();
+        inUse_.push_back(std::move(free.back()));
+        free.pop_back();
+        return target;
+    }
+    void release(PortalTarget* target) {
+        auto it = std::find_if(inUse_.begin(), inUse_.end(),
+                               [&](const auto& t) { return t.get() == target; });
+        free_[target->size].push_back(std::move(*it));
+        inUse_.erase(it);
+    }
+
+private:
+    std::map<int, std::vector<std::unique_ptr<PortalTarget>>> free_;
+    std::vector<std::unique_ptr<PortalTarget>> inUse_;
+};
+
+LinearImage readTexture(const gl::Texture& texture, int size) {
+    LinearImage image{size, size, std::vector<float>(static_cast<size_t>(size) * size * 4)};
+    glGetTextureImage(texture.id(), 0, GL_RGBA, GL_FLOAT,
+                      static_cast<GLsizei>(image.rgba.size() * sizeof(float)), image.rgba.data());
+    const size_t row = static_cast<size_t>(size) * 4;
+    for (int y = 0; y < size / 2; ++y)
+        std::swap_ranges(image.rgba.begin() + y * row, image.rgba.begin() + (y + 1) * row,
+                         image.rgba.begin() + (size - 1 - y) * row);
+    return image;
+}
+
 } // namespace
 
 struct Renderer::Impl {
@@ -162,11 +323,180 @@ struct Renderer::Impl {
     GpuScene gpu;
     gl::Program forward;
     FrameTarget target;
+    TargetPool pool;
+    gl::Buffer grid{gl::NoCreate};
+    size_t gridCapacity = 0;
+    std::vector<ViewImage> viewImages;
     int maxSamples = 0;
     int maxSize = 0;
+    int maxTextureSize = 0;
 
     Impl(const Scene& s, GpuScene g, gl::Program p)
         : scene(s), gpu(std::move(g)), forward(std::move(p)) {}
+
+    // The paper's grid: texture coordinates of the child's image at the (N + 1)² corners of
+    // the portal's bounding rectangle, for the reflection and then the refraction image.
+    void uploadGrid(const PortalDraw& portal, const glm::mat4& reflection,
+                    const glm::mat4& refraction, int n) {
+        std::vector<glm::vec2> coords;
+        for (const glm::mat4* m : {&reflection, &refraction})
+            for (int j = 0; j <= n; ++j)
+                for (int i = 0; i <= n; ++i) {
+                    const glm::vec3 x = portal.gridOrigin +
+                                        (static_cast<float>(i) / n) * portal.gridU +
+                                        (static_cast<float>(j) / n) * portal.gridV;
+                    const glm::vec4 clip = *m * glm::vec4(x, 1.0f);
+                    coords.push_back(0.5f * glm::vec2(clip) / clip.w + 0.5f);
+                }
+        const size_t bytes = coords.size() * sizeof(glm::vec2);
+        if (bytes > gridCapacity) {
+            grid = gl::Buffer();
+            glNamedBufferStorage(grid.id(), static_cast<GLsizeiptr>(bytes), nullptr,
+                                 GL_DYNAMIC_STORAGE_BIT);
+            gridCapacity = bytes;
+        }
+        glNamedBufferSubData(grid.id(), 0, static_cast<GLsizeiptr>(bytes), coords.data());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, grid.id());
+    }
+
+    void drawView(const ViewTree& tree, int index, const RenderSettings& settings,
+                  const std::map<int, PortalTarget*>& images, FrameStats& stats) {
+        const View& view = tree.views[index];
+        glViewport(0, 0, view.width, view.height);
+        const glm::mat4 viewProjection = view.projection * view.view;
+        glUniformMatrix4fv(kViewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
+        glUniform4fv(kClipPlane, 1, glm::value_ptr(view.clipPlane));
+        glUniform3fv(kEyePosition, 1, glm::value_ptr(view.eye));
+
+        for (const Instance& instance : scene.instances) {
+            const Mesh& mesh = scene.meshes[instance.mesh];
+            setInstance(instance, view);
+            for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+                const Material& material = scene.materials[mesh.primitives[p].material];
+                // Mirrors and glass are drawn portal by portal below.
+                if (material.kind == MaterialKind::Mirror || material.kind == MaterialKind::Glass)
+                    continue;
+                setMaterial(material, material.kind == MaterialKind::Lit ? kLit : kBaseColour);
+                const GpuPrimitive& gpuPrimitive = gpu.meshes[instance.mesh][p];
+                glBindVertexArray(gpuPrimitive.vertexArray.id());
+                glDrawElements(GL_TRIANGLES, gpuPrimitive.indexCount, GL_UNSIGNED_INT, nullptr);
+                stats.trianglesDrawn += static_cast<size_t>(gpuPrimitive.indexCount / 3);
+                ++stats.drawCalls;
+            }
+        }
+
+        const FresnelMode fresnel = settings.fresnel.value_or(scene.settings.fresnel);
+        glUniform1i(kFresnelMode, fresnel == FresnelMode::Schlick ? 0
+                                  : fresnel == FresnelMode::Exact ? 1
+                                                                  : 2);
+        const bool grid = settings.mapping.kind == Mapping::Kind::Grid;
+        glUniform1i(kGridSize, grid ? settings.mapping.gridSize : 0);
+        for (const PortalDraw& draw : view.portals) {
+            const Portal& portal = scene.portals[draw.portal];
+            const Material& material = scene.materials[portal.material];
+            setInstance(scene.instances[portal.instance], view);
+            setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass);
+            const float side = portal.plane.signedDistance(view.eye);
+            const glm::vec3 facing = side >= 0.0f ? portal.plane.normal : -portal.plane.normal;
+            glUniform3fv(kFacingNormal, 1, glm::value_ptr(facing));
+            glUniform1f(kNNear, draw.nNear);
+            glUniform1f(kNFar, draw.nFar);
+            glUniform1f(kTransmission, material.transmission);
+            // Glass is two-sided; a mirror's back is drawn too (black: it reflects nothing).
+            glDisable(GL_CULL_FACE);
+            glm::mat4 matrices[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};
+            const int children[2] = {draw.reflection, draw.refraction};
+            for (int layer = 0; layer < 2; ++layer) {
+                const bool present = children[layer] >= 0;
+                glUniform1i(layer == 0 ? kHasReflection : kHasRefraction, present ? 1 : 0);
+                if (!present)
+                    continue;
+                const View& child = tree.views[children[layer]];
+                matrices[layer] = child.projection * child.view;
+                glBindTextureUnit(1 + layer, images.at(children[layer])->colour.id());
+            }
+            glUniformMatrix4fv(kReflectionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[0]));
+            glUniformMatrix4fv(kRefractionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[1]));
+            const GpuPortal& gpuPortal = gpu.portals[draw.portal];
+            if (grid) {
+                uploadGrid(draw, matrices[0], matrices[1], settings.mapping.gridSize);
+                glUniform3fv(kGridOrigin, 1, glm::value_ptr(draw.gridOrigin));
+                glUniform3fv(kGridU, 1, glm::value_ptr(draw.gridU));
+                glUniform3fv(kGridV, 1, glm::value_ptr(draw.gridV));
+            }
+            glBindVertexArray(gpuPortal.vertexArray.id());
+            glDrawElements(GL_TRIANGLES, gpuPortal.indexCount, GL_UNSIGNED_INT, nullptr);
+            stats.trianglesDrawn += static_cast<size_t>(gpuPortal.indexCount / 3);
+            ++stats.drawCalls;
+        }
+        glBindVertexArray(0);
+    }
+
+    void setInstance(const Instance& instance, const View& view) {
+        const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(instance.world)));
+        glUniformMatrix4fv(kModel, 1, GL_FALSE, glm::value_ptr(instance.world));
+        glUniformMatrix3fv(kNormalMatrix, 1, GL_FALSE, glm::value_ptr(normalMatrix));
+        // A mirroring transform, of the instance or of the view, turns counter-clockwise faces
+        // clockwise on screen.
+        const bool mirrored = (glm::determinant(glm::mat3(instance.world)) < 0.0f) != view.mirrored;
+        glFrontFace(mirrored ? GL_CW : GL_CCW);
+    }
+
+    void setMaterial(const Material& material, Shading shading) {
+        const bool doubleSided = material.doubleSided || material.kind == MaterialKind::Glass;
+        if (doubleSided)
+            glDisable(GL_CULL_FACE);
+        else
+            glEnable(GL_CULL_FACE);
+        glUniform1i(kShading, shading);
+        glUniform4fv(kBaseColor, 1, glm::value_ptr(material.baseColorFactor));
+        glUniform1i(kDoubleSided, doubleSided ? 1 : 0);
+        const bool textured = material.baseColorTexture >= 0;
+        glUniform1i(kHasTexture, textured ? 1 : 0);
+        if (textured) {
+            const GpuTexture& texture = gpu.textures[material.baseColorTexture];
+            glBindTextureUnit(0, texture.texture.id());
+            glBindSampler(0, texture.sampler.id());
+        }
+    }
+
+    // Draws the subtree under `index` children first; returns the view's own target (none for
+    // the root, which draws into the frame target).
+    Result<PortalTarget*> drawSubtree(const ViewTree& tree, int index,
+                                      const RenderSettings& settings, FrameStats& stats) {
+        std::map<int, PortalTarget*> images;
+        for (int child : tree.views[index].children) {
+            Result<PortalTarget*> image = drawSubtree(tree, child, settings, stats);
+            if (!image)
+                return image.error();
+            images[child] = *image;
+        }
+        const View& view = tree.views[index];
+        PortalTarget* own = nullptr;
+        GLuint framebuffer = target.framebuffer.id();
+        if (index != 0) {
+            Result<PortalTarget*> acquired = pool.acquire(view.width);
+            if (!acquired)
+                return acquired.error();
+            own = *acquired;
+            framebuffer = own->framebuffer.id();
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+        const glm::vec4 background(scene.settings.background, 1.0f);
+        glClearNamedFramebufferfv(framebuffer, GL_COLOR, 0, glm::value_ptr(background));
+        const float farDepth = 1.0f;
+        glClearNamedFramebufferfv(framebuffer, GL_DEPTH, 0, &farDepth);
+        drawView(tree, index, settings, images, stats);
+        for (const auto& [child, image] : images)
+            pool.release(image);
+        if (own && settings.keepViewImages) {
+            viewImages.push_back({"view-" + std::to_string(index) + "-" + toString(view.kind) +
+                                      "-" + scene.portals[view.portal].name + "-d" +
+                                      std::to_string(view.depth),
+                                  readTexture(own->colour, view.width)});
+        }
+        return own;
+    }
 };
 
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -184,93 +514,58 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
     GLint renderbuffer = 0, viewport[2] = {0, 0};
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &impl->maxTextureSize);
     impl->maxSize = std::min({renderbuffer, viewport[0], viewport[1]});
     return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
 Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSettings& settings) {
     Impl& r = *impl_;
-    if (settings.width < 1 || settings.height < 1 || settings.width > r.maxSize ||
-        settings.height > r.maxSize)
+    if (Status valid = validate(settings); !valid)
+        return valid.error();
+    if (settings.width > r.maxSize || settings.height > r.maxSize)
         return Error{"size " + std::to_string(settings.width) + "x" +
                      std::to_string(settings.height) + ": width and height must be 1 to " +
                      std::to_string(r.maxSize) + " on this GL"};
-    if (settings.msaaSamples < 0 || settings.msaaSamples > r.maxSamples)
+    if (settings.msaaSamples > r.maxSamples)
         return Error{"MSAA " + std::to_string(settings.msaaSamples) +
                      ": this GL supports 0 to " + std::to_string(r.maxSamples) + " samples"};
+    const int portalLimit = std::min(r.maxTextureSize, r.maxSize);
+    if (settings.portalResolution > portalLimit)
+        return Error{"portal resolution " + std::to_string(settings.portalResolution) +
+                     ": this GL allows 1 to " + std::to_string(portalLimit)};
+    for (const Instance& instance : r.scene.instances)
+        if (instance.portalSettings.resolution && *instance.portalSettings.resolution > portalLimit)
+            return Error{r.scene.source + ": " + instance.name + ": portal resolution " +
+                         std::to_string(*instance.portalSettings.resolution) +
+                         ": this GL allows 1 to " + std::to_string(portalLimit)};
     if (Status resized = r.target.resize(settings.width, settings.height, settings.msaaSamples);
         !resized)
         return resized.error();
 
-    const Scene& scene = r.scene;
-    const float aspect = static_cast<float>(settings.width) / settings.height;
-    std::optional<float> zfar = camera.zfar;
-    if (!zfar) {
-        // glTF's infinite projection, made finite just beyond the scene for depth precision.
-        const Bounds b = scene.bounds();
-        zfar = b.empty() ? 1000.0f
-                         : 2.0f * (glm::length(b.center() - camera.position()) + b.extent()) +
-                               camera.znear;
-    }
-    const glm::mat4 viewProjection =
-        perspectiveProjection(camera.yfov, aspect, camera.znear, zfar) *
-        glm::inverse(rigidPart(camera.world));
+    FrameStats stats;
+    const auto planStart = std::chrono::steady_clock::now();
+    const ViewTree tree = planViews(r.scene, camera, settings);
+    stats.planMilliseconds = std::chrono::duration<double, std::milli>(
+                                 std::chrono::steady_clock::now() - planStart)
+                                 .count();
+    stats.views = tree.views.size();
 
-    glBindFramebuffer(GL_FRAMEBUFFER, r.target.framebuffer.id());
-    glViewport(0, 0, settings.width, settings.height);
+    r.viewImages.clear();
     if (settings.msaaSamples > 0)
         glEnable(GL_MULTISAMPLE);
     else
         glDisable(GL_MULTISAMPLE);
-    const glm::vec4 background(scene.settings.background, 1.0f);
-    glClearNamedFramebufferfv(r.target.framebuffer.id(), GL_COLOR, 0, glm::value_ptr(background));
-    const float farDepth = 1.0f;
-    glClearNamedFramebufferfv(r.target.framebuffer.id(), GL_DEPTH, 0, &farDepth);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-
+    glEnable(GL_CLIP_DISTANCE0);
     glUseProgram(r.forward.id());
-    glUniformMatrix4fv(kLocationViewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
-    glUniform3fv(kLocationAmbient, 1, glm::value_ptr(scene.settings.ambient));
-    glUniform1i(kLocationLightCount, r.gpu.lightCount);
+    glUniform3fv(kAmbient, 1, glm::value_ptr(r.scene.settings.ambient));
+    glUniform1i(kLightCount, r.gpu.lightCount);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, r.gpu.lights.id());
+    if (Result<PortalTarget*> drawn = r.drawSubtree(tree, 0, settings, stats); !drawn)
+        return drawn.error();
 
-    FrameStats stats;
-    for (const Instance& instance : scene.instances) {
-        const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(instance.world)));
-        glUniformMatrix4fv(kLocationModel, 1, GL_FALSE, glm::value_ptr(instance.world));
-        glUniformMatrix3fv(kLocationNormalMatrix, 1, GL_FALSE, glm::value_ptr(normalMatrix));
-        // A mirroring transform turns counter-clockwise faces clockwise on screen.
-        glFrontFace(glm::determinant(glm::mat3(instance.world)) < 0.0f ? GL_CW : GL_CCW);
-        const Mesh& mesh = scene.meshes[instance.mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const Material& material = scene.materials[mesh.primitives[p].material];
-            // Mirrors and glass show their base colour until portal views land; glass is
-            // always two-sided.
-            const bool lit = material.kind == MaterialKind::Lit;
-            const bool doubleSided = material.doubleSided || material.kind == MaterialKind::Glass;
-            if (doubleSided)
-                glDisable(GL_CULL_FACE);
-            else
-                glEnable(GL_CULL_FACE);
-            glUniform1i(kLocationShading, lit ? 1 : 0);
-            glUniform4fv(kLocationBaseColor, 1, glm::value_ptr(material.baseColorFactor));
-            glUniform1i(kLocationDoubleSided, doubleSided ? 1 : 0);
-            const bool textured = material.baseColorTexture >= 0;
-            glUniform1i(kLocationHasTexture, textured ? 1 : 0);
-            if (textured) {
-                const GpuTexture& texture = r.gpu.textures[material.baseColorTexture];
-                glBindTextureUnit(0, texture.texture.id());
-                glBindSampler(0, texture.sampler.id());
-            }
-            const GpuPrimitive& gpu = r.gpu.meshes[instance.mesh][p];
-            glBindVertexArray(gpu.vertexArray.id());
-            glDrawElements(GL_TRIANGLES, gpu.indexCount, GL_UNSIGNED_INT, nullptr);
-            stats.trianglesDrawn += static_cast<size_t>(gpu.indexCount / 3);
-            ++stats.drawCalls;
-        }
-    }
-    glBindVertexArray(0);
     if (settings.msaaSamples > 0)
         glBlitNamedFramebuffer(r.target.framebuffer.id(), r.target.resolved.id(), 0, 0,
                                settings.width, settings.height, 0, 0, settings.width,
@@ -279,6 +574,8 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
         return Error{"rendering failed (" + error + ")"};
     return stats;
 }
+
+const std::vector<ViewImage>& Renderer::viewImages() const { return impl_->viewImages; }
 
 void Renderer::finish() { glFinish(); }
 

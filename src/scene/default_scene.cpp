@@ -87,7 +87,7 @@ public:
         return static_cast<int>(scene.meshes.size()) - 1;
     }
     void instance(const std::string& name, int mesh, const glm::mat4& world) {
-        scene.instances.push_back({name, -1, mesh, world, 0});
+        scene.instances.push_back({name, -1, mesh, world, 0, {}});
     }
     void camera(const std::string& name, glm::vec3 eye, glm::vec3 target, float yfovDegrees) {
         Camera c;
@@ -137,7 +137,7 @@ Scene makeDefaultScene() {
     const int tiles = b.material(litMaterial("tiles", glm::vec3(1.0f), b.texture(tileTexture())));
     const int checker =
         b.material(litMaterial("checker", glm::vec3(1.0f), b.texture(checkerTexture())));
-    const int stone = b.material(litMaterial("stone", {0.62f, 0.6f, 0.56f}));
+    const int stone = b.material(litMaterial("stone", {0.45f, 0.43f, 0.4f}));
     const int red = b.material(litMaterial("red", {0.7f, 0.08f, 0.06f}));
     const int green = b.material(litMaterial("green", {0.1f, 0.5f, 0.15f}));
     const int blue = b.material(litMaterial("blue", {0.1f, 0.2f, 0.65f}));
@@ -178,11 +178,12 @@ Scene makeDefaultScene() {
     b.instance("wall_east", wallMesh, at({half, 0.5f * height, 0.0f}, -90.0f));
     b.instance("wall_west", wallMesh, at({-half, 0.5f * height, 0.0f}, 90.0f));
 
-    // Objects, some placed behind the cube so that refraction has something to show.
+    // Objects, some placed behind the cube so that refraction has something to show. The cube
+    // floats 1 mm above the pedestal: volumes do not touch other surfaces (SCENES.md).
     b.instance("pedestal", b.mesh("pedestal", makeBox({0.7f, 0.8f, 0.7f}, stone)),
                at({0.0f, 0.4f, 0.0f}));
     b.instance("glass_cube", b.mesh("glass_cube", makeBox(glm::vec3(0.6f), glassMaterial)),
-               at({0.0f, 1.1f, 0.0f}, 30.0f));
+               at({0.0f, 1.101f, 0.0f}, 30.0f));
     b.instance("red_box", b.mesh("red_box", makeBox(glm::vec3(0.6f), red)),
                at({-2.2f, 0.3f, -1.8f}, 20.0f));
     b.instance("green_panel", b.mesh("green_panel", makeBox({0.9f, 1.2f, 0.3f}, green)),
@@ -195,12 +196,12 @@ Scene makeDefaultScene() {
     b.instance("wall_mirror", b.mesh("wall_mirror", makeQuad(2.0f, 1.4f, mirrorMaterial)),
                at({1.8f, 1.5f, -half + 0.02f}));
 
-    b.pointLight("ceiling_lamp", {0.0f, 2.3f, 0.5f}, {1.0f, 0.95f, 0.85f}, 4.5f);
+    b.pointLight("ceiling_lamp", {0.0f, 2.3f, 0.5f}, {1.0f, 0.95f, 0.85f}, 3.0f);
     b.pointLight("fill_lamp", {-3.0f, 2.5f, 3.0f}, {0.85f, 0.9f, 1.0f}, 3.0f);
 
     b.camera("overview", {3.3f, 1.8f, 3.4f}, {0.0f, 1.0f, -0.5f}, 60.0f);
     b.camera("cube", {0.4f, 1.35f, 1.7f}, {0.0f, 1.1f, 0.0f}, 50.0f);
-    b.camera("mirror", {-1.5f, 1.6f, 2.0f}, {1.8f, 1.5f, -half}, 55.0f);
+    b.camera("mirror", {1.2f, 1.7f, 2.2f}, {1.7f, 1.35f, -half}, 50.0f);
     b.camera("corner", {-3.5f, 2.6f, 3.5f}, {0.5f, 0.8f, -1.0f}, 70.0f);
 
     // Made in code, so it cannot break the contract; finalizing only derives portals and cells.

@@ -13,6 +13,8 @@
 // - Cameras, lights and instances are named after their node, or "nodes[i]" when it has none.
 // - extras.vitrum.bounds is an axis-aligned box in world space; several boxes of one cell are
 //   joined. When the scene names cells, instances outside all of them go to a cell named "".
+// - extras.vitrum.resolution and .refraction (Instance::portalSettings) apply to the portals of
+//   the node's own mesh, not its children's, and are refused on a node without a mesh.
 #include "vitrum/scene_io.h"
 
 #include "scene/gltf_container.h"
@@ -50,6 +52,8 @@ namespace fs = std::filesystem;
 constexpr int maxImageSide = 16384;                            // 16384² RGBA8 is 1 GiB
 constexpr std::uint64_t maxPixels = std::uint64_t{1} << 30;    // decoded, all images together
 constexpr std::uint64_t maxElements = std::uint64_t{1} << 28;  // vertices and indices together
+// extras.vitrum.resolution: GL 4.5 guarantees textures of 16384 a side, no more.
+constexpr int maxPortalResolution = 16384;
 
 // ---- What tinygltf may read ----
 
@@ -253,6 +257,7 @@ struct NodeExtras {
     std::optional<std::string> cell;
     std::optional<Bounds> bounds;
     std::optional<std::array<std::string, 2>> portalCells;
+    PortalSettings portalSettings;
     int light = -1;
 };
 
@@ -665,7 +670,40 @@ private:
                 extras.portalCells =
                     std::array<std::string, 2>{a->get<std::string>(), b->get<std::string>()};
             }
+            extras.portalSettings = readPortalSettings(object, vitrum, model_.nodes[i].mesh != -1);
         }
+    }
+
+    // A node's own portal settings; its children do not inherit them, as each mesh's portals
+    // need their own image size and refraction.
+    static PortalSettings readPortalSettings(const std::string& object, const json* vitrum,
+                                             bool hasMesh) {
+        PortalSettings settings;
+        const json* resolution = member(vitrum, "resolution");
+        const json* refraction = member(vitrum, "refraction");
+        if (!hasMesh && (resolution != nullptr || refraction != nullptr))
+            refuse(object, std::string("extras.vitrum.") +
+                               (resolution != nullptr ? "resolution" : "refraction") +
+                               " needs a mesh: the portals it applies to");
+        if (resolution != nullptr) {
+            const auto v = number(resolution);
+            if (!v || *v != std::floor(*v) || *v < 1.0 || *v > maxPortalResolution)
+                refuse(object, "extras.vitrum.resolution " + resolution->dump() +
+                                   ": must be an integer from 1 to " +
+                                   std::to_string(maxPortalResolution));
+            settings.resolution = static_cast<int>(*v);
+        }
+        if (refraction != nullptr) {
+            RefractionMode mode = RefractionMode::Paper;
+            if (!refraction->is_string() ||
+                !parseRefractionMode(refraction->get<std::string>(), mode))
+                refuse(object, "extras.vitrum.refraction " +
+                                   (refraction->is_string() ? quoted(refraction->get<std::string>())
+                                                            : refraction->dump()) +
+                                   ": expected paper, paper-center, axis, apparent-depth or none");
+            settings.refraction = mode;
+        }
+        return settings;
     }
 
     void readSettings(int sceneIndex) {
@@ -761,6 +799,7 @@ private:
             instance.mesh = sceneMesh(node.mesh);
             instance.world = world;
             instance.cell = cell;
+            instance.portalSettings = extras.portalSettings;
             scene_.instances.push_back(instance);
         }
         if (node.camera != -1)

@@ -183,6 +183,11 @@ private:
         for (const Instance& instance : scene_.instances) {
             json n = node(instance.name, instance.world);
             n["mesh"] = instance.mesh;
+            const PortalSettings& portal = instance.portalSettings;
+            if (portal.resolution)
+                n["extras"]["vitrum"]["resolution"] = *portal.resolution;
+            if (portal.refraction)
+                n["extras"]["vitrum"]["refraction"] = toString(*portal.refraction);
             add(n);
         }
         for (const Camera& camera : scene_.cameras) {

@@ -16,6 +16,33 @@ const char* toString(PortalKind kind) {
     return kind == PortalKind::Mirror ? "mirror" : "glass";
 }
 
+namespace {
+constexpr struct {
+    RefractionMode mode;
+    const char* name;
+} kRefractionModes[] = {{RefractionMode::Paper, "paper"},
+                        {RefractionMode::PaperCenter, "paper-center"},
+                        {RefractionMode::Axis, "axis"},
+                        {RefractionMode::ApparentDepth, "apparent-depth"},
+                        {RefractionMode::None, "none"}};
+} // namespace
+
+const char* toString(RefractionMode mode) {
+    for (const auto& m : kRefractionModes)
+        if (m.mode == mode)
+            return m.name;
+    return "?";
+}
+
+bool parseRefractionMode(const std::string& text, RefractionMode& mode) {
+    for (const auto& m : kRefractionModes)
+        if (text == m.name) {
+            mode = m.mode;
+            return true;
+        }
+    return false;
+}
+
 Bounds Scene::bounds() const {
     Bounds b;
     for (const Instance& instance : instances)

@@ -1,5 +1,6 @@
 // The example scenes in scenes/ load and render as their files say.
 #include "gl/gl_environment.h"
+#include "support/test_scenes.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene_io.h"
 
@@ -26,7 +27,7 @@ TEST(ExampleScenes, UnlitPanelsShowTheirExactColoursOnTheBackground) {
     const Camera& camera = scene->cameras[0];
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
     ASSERT_TRUE(renderer);
-    ASSERT_TRUE((*renderer)->renderFrame(camera, {320, 180, 0}));
+    ASSERT_TRUE((*renderer)->renderFrame(camera, test::sized(320, 180, 0)));
     const Image8 image = toSrgb8((*renderer)->readFrame());
     EXPECT_NO_GL_ERROR();
     // Panel centres at x = -1.2, 0, 1.2 on z = -3; colours red, green and linear 0.2158605,
@@ -57,9 +58,12 @@ TEST(ExampleScenes, BlenderRoomLoadsItsHierarchyMaterialsLightsAndCamera) {
     EXPECT_EQ(mirrors, 1);
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
     ASSERT_TRUE(renderer);
-    Result<FrameStats> stats = (*renderer)->renderFrame(*scene->findCamera("Camera"), {64, 36, 0});
+    RenderSettings settings = test::sized(64, 36);
+    settings.maxDepth = 0;
+    Result<FrameStats> stats = (*renderer)->renderFrame(*scene->findCamera("Camera"), settings);
     ASSERT_TRUE(stats);
-    EXPECT_EQ(stats->trianglesDrawn, scene->triangleCount());
+    // Only the slab's faces turned away from the camera are hidden.
+    EXPECT_EQ(stats->trianglesDrawn, scene->triangleCount() - 6);
     EXPECT_NO_GL_ERROR();
 }
 

@@ -1,5 +1,6 @@
 // Rendering checked against facts known in advance (SCENES.md "Colour" and "Surfaces").
 #include "gl/gl_environment.h"
+#include "support/test_scenes.h"
 #include "scene/shapes.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene_io.h"
@@ -38,7 +39,7 @@ Scene quadScene(const Material& material) {
     scene.materials.push_back(material);
     scene.meshes.push_back({"quad", {makeQuad(1.0f, 1.0f, 0)}});
     scene.instances.push_back(
-        {"quad", -1, 0, glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, -1.0f}), 0});
+        {"quad", -1, 0, glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, -1.0f}), 0, {}});
     scene.settings.background = glm::vec3(0.0f);
     EXPECT_TRUE(finalizeScene(scene));
     return scene;
@@ -47,7 +48,7 @@ Scene quadScene(const Material& material) {
 Image8 render(const Scene& scene, const Camera& camera, int width = kSize, int height = kSize) {
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
     EXPECT_TRUE(renderer) << renderer.error().message;
-    Result<FrameStats> stats = (*renderer)->renderFrame(camera, {width, height, 0});
+    Result<FrameStats> stats = (*renderer)->renderFrame(camera, test::sized(width, height, 0));
     EXPECT_TRUE(stats) << stats.error().message;
     EXPECT_NO_GL_ERROR();
     return toSrgb8((*renderer)->readFrame());
@@ -172,7 +173,7 @@ TEST(Render, RefusesSizesBeyondTheGlLimitWithTheValueAndTheLimit) {
     const Scene scene = quadScene(unlit(glm::vec3(1.0f)));
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
     ASSERT_TRUE(renderer);
-    Result<FrameStats> stats = (*renderer)->renderFrame(straightCamera(), {99999, 99999, 0});
+    Result<FrameStats> stats = (*renderer)->renderFrame(straightCamera(), test::sized(99999, 99999, 0));
     ASSERT_FALSE(stats);
     EXPECT_NE(stats.error().message.find("size 99999x99999: width and height must be 1 to "),
               std::string::npos)
@@ -180,20 +181,45 @@ TEST(Render, RefusesSizesBeyondTheGlLimitWithTheValueAndTheLimit) {
     EXPECT_NO_GL_ERROR();
 }
 
-TEST(Render, DefaultSceneDrawsEveryTriangleOnce) {
+// Triangles a root view without portal views draws: all but the glass faces turned away from
+// the eye, which are hidden behind the faces turned towards it.
+size_t visibleTriangles(const Scene& scene, const glm::vec3& eye) {
+    size_t hidden = 0;
+    for (const Portal& portal : scene.portals)
+        if (portal.volume && portal.plane.signedDistance(eye) <= 0.0f)
+            hidden += portal.triangles.size();
+    return scene.triangleCount() - hidden;
+}
+
+TEST(Render, RootViewDrawsEveryTriangleButHiddenGlassOnce) {
     const Scene scene = makeDefaultScene();
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
     ASSERT_TRUE(renderer);
-    Result<FrameStats> stats = (*renderer)->renderFrame(scene.cameras[0], {160, 90, 4});
+    RenderSettings settings = test::sized(160, 90, 4);
+    settings.maxDepth = 0;
+    Result<FrameStats> stats = (*renderer)->renderFrame(scene.cameras[0], settings);
     ASSERT_TRUE(stats) << stats.error().message;
-    EXPECT_EQ(stats->trianglesDrawn, scene.triangleCount());
+    EXPECT_EQ(stats->views, 1u);
+    EXPECT_EQ(stats->trianglesDrawn, visibleTriangles(scene, scene.cameras[0].position()));
     EXPECT_NO_GL_ERROR();
-    // Closed and lit: no pixel shows the (black) background.
+}
+
+TEST(Render, DefaultSceneIsClosedAndLitWithPortalsFilledIn) {
+    // Every pixel sees a lit wall, an object, or a portal whose views show them; only paths
+    // that reach the depth limit inside the cube may be black.
+    const Scene scene = makeDefaultScene();
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    ASSERT_TRUE(renderer);
+    Result<FrameStats> stats = (*renderer)->renderFrame(scene.cameras[0], test::sized(160, 90));
+    ASSERT_TRUE(stats) << stats.error().message;
+    EXPECT_GT(stats->views, 1u);
     const Image8 image = toSrgb8((*renderer)->readFrame());
+    int black = 0;
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
-            ASSERT_GT(image.pixel(x, y)[0] + image.pixel(x, y)[1] + image.pixel(x, y)[2], 0)
-                << x << "," << y;
+            black += image.pixel(x, y)[0] + image.pixel(x, y)[1] + image.pixel(x, y)[2] == 0;
+    EXPECT_LT(black, image.width * image.height / 200) << black << " black pixels";
+    EXPECT_NO_GL_ERROR();
 }
 
 } // namespace

@@ -495,6 +495,81 @@ TEST(LoaderScene, SceneWithoutCellsGetsTheImplicitOne) {
     EXPECT_EQ(scene->instances[0].cell, 0);
 }
 
+// A glass triangle "Glass" carrying `vitrum` as its extras.vitrum, with a child "Inner" that has
+// none, and a plain node "Other" beside them.
+GltfBuilder glassWithSettings(const json& vitrum) {
+    GltfBuilder b;
+    b.push("materials",
+           {{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}}}}});
+    const int mesh = b.addTriangleMesh(0);
+    const int inner = b.addNode({{"name", "Inner"}, {"mesh", mesh}}, false);
+    b.addNode({{"name", "Glass"},
+               {"mesh", mesh},
+               {"children", {inner}},
+               {"extras", {{"vitrum", vitrum}}}});
+    b.addNode({{"name", "Other"}, {"mesh", mesh}, {"translation", {2.0, 0.0, 0.0}}});
+    return b;
+}
+
+TEST(LoaderScene, PortalSettingsApplyToTheirOwnNodeOnly) {
+    Result<Scene> scene = loadBuilt(
+        glassWithSettings({{"resolution", 512}, {"refraction", "apparent-depth"}}), "portal");
+    ASSERT_TRUE(scene) << scene.error().message;
+    ASSERT_EQ(scene->instances.size(), 3u);
+    EXPECT_EQ(scene->instances[0].name, "Glass");
+    EXPECT_EQ(scene->instances[0].portalSettings.resolution, 512);
+    EXPECT_EQ(scene->instances[0].portalSettings.refraction, RefractionMode::ApparentDepth);
+    for (const std::size_t i : {1u, 2u}) {
+        EXPECT_FALSE(scene->instances[i].portalSettings.resolution) << scene->instances[i].name;
+        EXPECT_FALSE(scene->instances[i].portalSettings.refraction) << scene->instances[i].name;
+    }
+}
+
+TEST(LoaderScene, PortalSettingsTakeEveryModeAndTheLimitsOfResolution) {
+    const std::pair<const char*, RefractionMode> modes[] = {
+        {"paper", RefractionMode::Paper},
+        {"paper-center", RefractionMode::PaperCenter},
+        {"axis", RefractionMode::Axis},
+        {"apparent-depth", RefractionMode::ApparentDepth},
+        {"none", RefractionMode::None}};
+    for (const auto& [name, mode] : modes) {
+        Result<Scene> scene = loadBuilt(glassWithSettings({{"refraction", name}}), "mode");
+        ASSERT_TRUE(scene) << scene.error().message;
+        EXPECT_EQ(scene->instances[0].portalSettings.refraction, mode) << name;
+        EXPECT_FALSE(scene->instances[0].portalSettings.resolution) << name;
+    }
+    // JSON does not tell 1 from 1.0; a whole number written either way is an integer.
+    for (const json& resolution : {json(1), json(16384), json(256.0)}) {
+        Result<Scene> scene =
+            loadBuilt(glassWithSettings({{"resolution", resolution}}), "resolution");
+        ASSERT_TRUE(scene) << scene.error().message;
+        EXPECT_EQ(scene->instances[0].portalSettings.resolution,
+                  static_cast<int>(resolution.get<double>()));
+        EXPECT_FALSE(scene->instances[0].portalSettings.refraction);
+    }
+}
+
+TEST(LoaderScene, PortalSettingsSurviveSavingAsGlb) {
+    Result<Scene> scene =
+        loadBuilt(glassWithSettings({{"resolution", 300}, {"refraction", "paper-center"}}), "save");
+    ASSERT_TRUE(scene) << scene.error().message;
+    scene->instances[2].portalSettings.refraction = RefractionMode::Axis;
+    const fs::path path = test::makeTempDir("save-portal") / "saved.glb";
+    ASSERT_TRUE(saveSceneGlb(*scene, path));
+    Result<Scene> loaded = loadScene(path);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    ASSERT_EQ(loaded->instances.size(), scene->instances.size());
+    for (std::size_t i = 0; i < scene->instances.size(); ++i) {
+        const PortalSettings& saved = scene->instances[i].portalSettings;
+        const PortalSettings& read = loaded->instances[i].portalSettings;
+        EXPECT_EQ(loaded->instances[i].name, scene->instances[i].name);
+        EXPECT_EQ(read.resolution, saved.resolution) << scene->instances[i].name;
+        EXPECT_EQ(read.refraction, saved.refraction) << scene->instances[i].name;
+    }
+    EXPECT_EQ(loaded->instances[0].portalSettings.resolution, 300);
+    EXPECT_EQ(loaded->instances[0].portalSettings.refraction, RefractionMode::PaperCenter);
+}
+
 // ---- Bad input: one line "FILE: OBJECT: reason" each ----
 
 struct BadInput {
@@ -525,6 +600,10 @@ json triangleWith(const std::function<void(json&)>& edit) {
     json doc = triangle().withBuffer();
     edit(doc);
     return doc;
+}
+
+fs::path glassWith(const fs::path& dir, const json& vitrum) {
+    return writeGltf(dir, glassWithSettings(vitrum).withBuffer());
 }
 
 std::string patchU32(std::string bytes, std::size_t offset, std::uint32_t value) {
@@ -895,6 +974,36 @@ const std::vector<BadInput>& badInputs() {
              return writeGltf(dir, twoRooms(bent).withBuffer());
          },
          "nodes[4] \"door\": extras.vitrum.portal: its mesh is not flat ..."},
+        {"portal resolution zero",
+         [](const fs::path& dir) { return glassWith(dir, {{"resolution", 0}}); },
+         "nodes[1] \"Glass\": extras.vitrum.resolution 0: must be an integer from 1 to 16384"},
+        {"portal resolution too large",
+         [](const fs::path& dir) { return glassWith(dir, {{"resolution", 16385}}); },
+         "nodes[1] \"Glass\": extras.vitrum.resolution 16385: must be an integer from 1 to "
+         "16384"},
+        {"portal resolution not whole",
+         [](const fs::path& dir) { return glassWith(dir, {{"resolution", 512.5}}); },
+         "nodes[1] \"Glass\": extras.vitrum.resolution 512.5: must be an integer from 1 to "
+         "16384"},
+        {"portal resolution a string",
+         [](const fs::path& dir) { return glassWith(dir, {{"resolution", "512"}}); },
+         "nodes[1] \"Glass\": extras.vitrum.resolution \"512\": must be an integer from 1 to "
+         "16384"},
+        {"unknown refraction mode",
+         [](const fs::path& dir) { return glassWith(dir, {{"refraction", "bogus"}}); },
+         "nodes[1] \"Glass\": extras.vitrum.refraction \"bogus\": expected paper, paper-center, "
+         "axis, apparent-depth or none"},
+        {"refraction mode not a string",
+         [](const fs::path& dir) { return glassWith(dir, {{"refraction", 2}}); },
+         "nodes[1] \"Glass\": extras.vitrum.refraction 2: expected paper, paper-center, axis, "
+         "apparent-depth or none"},
+        {"portal settings without a mesh",
+         [](const fs::path& dir) {
+             GltfBuilder b = glassWithSettings(json::object());
+             b.addNode({{"name", "Empty"}, {"extras", {{"vitrum", {{"refraction", "axis"}}}}}});
+             return writeGltf(dir, b.withBuffer());
+         },
+         "nodes[3] \"Empty\": extras.vitrum.refraction needs a mesh: the portals it applies to"},
         {"portal to an unknown cell",
          [](const fs::path& dir) {
              json doc = twoRooms(squareDoor).withBuffer();

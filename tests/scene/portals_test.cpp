@@ -35,7 +35,7 @@ Scene sceneWith(Primitive primitive, Material material, const glm::mat4& world =
     primitive.material = 0;
     scene.materials.push_back(material);
     scene.meshes.push_back({"mesh", {std::move(primitive)}});
-    scene.instances.push_back({"object", -1, 0, world, 0});
+    scene.instances.push_back({"object", -1, 0, world, 0, {}});
     EXPECT_TRUE(finalizeScene(scene));
     return scene;
 }

@@ -1,0 +1,36 @@
+// What a frame is rendered with: size, anti-aliasing and the portal settings. Per-portal
+// settings in a scene (Instance::portalSettings) override the global ones here.
+#pragma once
+
+#include "vitrum/error.h"
+#include "vitrum/scene.h"
+
+#include <optional>
+
+namespace vitrum {
+
+// How a portal image is mapped onto the portal: exact projective texturing, or the paper's
+// grid of texture coordinates computed at (N + 1)² points and interpolated linearly.
+struct Mapping {
+    enum class Kind { Projective, Grid } kind = Kind::Projective;
+    int gridSize = 1;  // N, for Kind::Grid
+};
+
+struct RenderSettings {
+    int width = 1280;
+    int height = 720;
+    int msaaSamples = 0;  // 0: one sample a pixel, at its centre (SCENES.md's convention)
+
+    RefractionMode refraction = RefractionMode::Paper;
+    Mapping mapping;
+    int portalResolution = 256;  // N for the N × N image of each portal view
+    int maxDepth = 6;            // portal views along one path, at most
+    int maxViews = 128;          // portal views in one frame, at most (breadth first)
+    std::optional<FresnelMode> fresnel;  // overrides the scene's extras.vitrum.fresnel
+    bool keepViewImages = false;         // read back every portal view (slow; for debugging)
+};
+
+// Where a value is refused, the message names it ("--portal-res 0: ...").
+Status validate(const RenderSettings& settings);
+
+} // namespace vitrum

@@ -1,0 +1,146 @@
+#include "math/portal_math.h"
+
+#include <glm/gtc/constants.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace vitrum {
+
+glm::mat4 mirrorMatrix(const Plane& plane) {
+    const glm::vec3 n = plane.normal;
+    glm::mat4 m(1.0f);
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+            m[c][r] -= 2.0f * n[r] * n[c];
+    m[3] = glm::vec4(-2.0f * plane.d * n, 1.0f);
+    return m;
+}
+
+std::optional<glm::vec3> refractDirection(const glm::vec3& v, const glm::vec3& n, float eta) {
+    const float cos1 = -glm::dot(n, v);
+    const float k = 1.0f - eta * eta * (1.0f - cos1 * cos1);
+    if (k < 0.0f)
+        return std::nullopt;
+    const float cos2 = std::sqrt(k);
+    return glm::normalize(eta * v + (eta * cos1 - cos2) * n);
+}
+
+glm::mat3 rotationBetween(const glm::vec3& from, const glm::vec3& to) {
+    const glm::vec3 axis = glm::cross(from, to);
+    const float s = glm::length(axis);
+    const float c = glm::dot(from, to);
+    if (s < 1e-7f) {
+        if (c > 0.0f)
+            return glm::mat3(1.0f);
+        // Opposite: a half turn about any perpendicular.
+        glm::vec3 p = glm::cross(from, glm::vec3(1.0f, 0.0f, 0.0f));
+        if (glm::length(p) < 1e-3f)
+            p = glm::cross(from, glm::vec3(0.0f, 1.0f, 0.0f));
+        return glm::mat3(glm::rotate(glm::mat4(1.0f), glm::pi<float>(), glm::normalize(p)));
+    }
+    return glm::mat3(glm::rotate(glm::mat4(1.0f), std::atan2(s, c), axis / s));
+}
+
+std::optional<glm::mat4> refractionTransform(const glm::vec3& eye, const glm::vec3& p,
+                                             const glm::vec3& n, float eta,
+                                             float distanceScale) {
+    const glm::vec3 vi = p - eye;
+    const float h = glm::length(vi);
+    if (h <= 0.0f)
+        return glm::mat4(1.0f);
+    const glm::vec3 v = vi / h;
+    const std::optional<glm::vec3> vref = refractDirection(v, n, eta);
+    if (!vref)
+        return std::nullopt;
+    // T(x) = O' + R (x - O): the camera turns by R and its eye lands on O'.
+    const glm::mat3 r = rotationBetween(v, *vref);
+    const glm::vec3 virtualEye = p - distanceScale * h * *vref;
+    glm::mat4 t(r);
+    t[3] = glm::vec4(virtualEye - r * eye, 1.0f);
+    return t;
+}
+
+glm::mat4 apparentDepthMatrix(const Plane& plane, float factor) {
+    // x' = x - (1 - factor) (n·x + d) n
+    const glm::vec3 n = plane.normal;
+    const float k = 1.0f - factor;
+    glm::mat4 m(1.0f);
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+            m[c][r] -= k * n[r] * n[c];
+    m[3] = glm::vec4(-k * plane.d * n, 1.0f);
+    return m;
+}
+
+namespace {
+// cos θ2 by Snell's law, or a negative value under total internal reflection.
+float transmittedCosine(float cosIncident, float n1, float n2) {
+    const float eta = n1 / n2;
+    const float k = 1.0f - eta * eta * (1.0f - cosIncident * cosIncident);
+    return k < 0.0f ? -1.0f : std::sqrt(k);
+}
+} // namespace
+
+float schlickFresnel(float cosIncident, float n1, float n2) {
+    const float cos2 = transmittedCosine(cosIncident, n1, n2);
+    if (cos2 < 0.0f)
+        return 1.0f;
+    const float cosine = n1 <= n2 ? cosIncident : cos2;
+    const float f0 = (n1 - n2) * (n1 - n2) / ((n1 + n2) * (n1 + n2));
+    return f0 + (1.0f - f0) * std::pow(1.0f - std::clamp(cosine, 0.0f, 1.0f), 5.0f);
+}
+
+float exactFresnel(float cosIncident, float n1, float n2) {
+    const float cos2 = transmittedCosine(cosIncident, n1, n2);
+    if (cos2 < 0.0f)
+        return 1.0f;
+    const float rs = (n1 * cosIncident - n2 * cos2) / (n1 * cosIncident + n2 * cos2);
+    const float rp = (n2 * cosIncident - n1 * cos2) / (n2 * cosIncident + n1 * cos2);
+    return 0.5f * (rs * rs + rp * rp);
+}
+
+std::vector<glm::vec3> clipPolygon(const std::vector<glm::vec3>& polygon,
+                                   const glm::vec4& plane) {
+    std::vector<glm::vec3> out;
+    const size_t n = polygon.size();
+    for (size_t i = 0; i < n; ++i) {
+        const glm::vec3& a = polygon[i];
+        const glm::vec3& b = polygon[(i + 1) % n];
+        const float da = glm::dot(glm::vec3(plane), a) + plane.w;
+        const float db = glm::dot(glm::vec3(plane), b) + plane.w;
+        if (da >= 0.0f)
+            out.push_back(a);
+        if ((da >= 0.0f) != (db >= 0.0f))
+            out.push_back(a + (b - a) * (da / (da - db)));
+    }
+    return out;
+}
+
+std::vector<glm::vec4> frustumPlanes(const glm::mat4& m) {
+    const glm::mat4 t = glm::transpose(m);  // rows of m as columns
+    std::vector<glm::vec4> planes = {t[3] + t[0], t[3] - t[0], t[3] + t[1],
+                                     t[3] - t[1], t[3] + t[2], t[3] - t[2]};
+    for (glm::vec4& p : planes)
+        p /= glm::length(glm::vec3(p));
+    return planes;
+}
+
+float projectedArea(const std::vector<glm::vec3>& polygon, const glm::mat4& viewProjection,
+                    int width, int height) {
+    std::vector<glm::vec2> screen;
+    for (const glm::vec3& p : polygon) {
+        const glm::vec4 clip = viewProjection * glm::vec4(p, 1.0f);
+        screen.emplace_back(0.5f * width * clip.x / clip.w, 0.5f * height * clip.y / clip.w);
+    }
+    float twiceArea = 0.0f;
+    for (size_t i = 0; i < screen.size(); ++i) {
+        const glm::vec2& a = screen[i];
+        const glm::vec2& b = screen[(i + 1) % screen.size()];
+        twiceArea += a.x * b.y - a.y * b.x;
+    }
+    return 0.5f * std::abs(twiceArea);
+}
+
+} // namespace vitrum

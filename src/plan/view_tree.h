@@ -1,0 +1,92 @@
+// The plan step (../shared/DESIGN.md): from the scene, the observer and the settings, the tree
+// of views one frame renders. Pure CPU; the renderer executes it.
+#pragma once
+
+#include "vitrum/settings.h"
+
+#include <glm/glm.hpp>
+
+#include <string>
+#include <vector>
+
+namespace vitrum {
+
+enum class ViewKind { Root, Reflection, Refraction };
+const char* toString(ViewKind kind);
+
+// Why a portal drawn in a view has no child view (or fewer than it could have).
+enum class StopReason {
+    None,
+    BackFacing,               // a mirror seen from behind: drawn black
+    OutOfView,                // outside the view's frustum or behind its clip plane
+    DepthLimit,               // the path reached RenderSettings::maxDepth: sees black
+    TooSmall,                 // covers fewer than kMinPortalPixels of its view's image
+    Faint,                    // the path's weight fell below 1/255
+    TotalInternalReflection,  // no refracted ray: the portal reflects instead
+    Budget,                   // RenderSettings::maxViews reached
+};
+const char* toString(StopReason reason);
+
+// Portals covering less than this many pixels of the final image get no child view.
+constexpr float kMinPortalPixels = 4.0f;
+
+// One portal as a view draws it: which child views its layers sample.
+struct PortalDraw {
+    int portal = -1;      // index into Scene::portals
+    int reflection = -1;  // index of the reflection view in ViewTree::views, or -1
+    int refraction = -1;  // index of the refraction view, or -1
+    float nNear = 1.0f;   // index on the viewer's side of the portal
+    float nFar = 1.0f;    // index on the far side (the material's for thin glass: Fresnel only)
+    StopReason stop = StopReason::None;
+    float coverage = 0.0f;  // pixels of the final image it covers (estimated below the root)
+    // The rectangle of the portal's plane bounding its visible part, from `gridOrigin` along
+    // `gridU` and `gridV` (world space, metres): where the paper's grid mapping lays its grid,
+    // since the child images cover just that part.
+    glm::vec3 gridOrigin{0.0f};
+    glm::vec3 gridU{0.0f};
+    glm::vec3 gridV{0.0f};
+};
+
+struct View {
+    int parent = -1;
+    int portal = -1;  // the portal it is seen through; -1 for the root
+    ViewKind kind = ViewKind::Root;
+    RefractionMode mode = RefractionMode::None;  // refraction views
+    int depth = 0;
+    // World to eye, including every portal transform along the path from the root (mirror
+    // matrices, refraction motions, apparent-depth scales).
+    glm::mat4 view{1.0f};
+    glm::mat4 projection{1.0f};
+    // World-space half-space kept when drawing: dot(clipPlane, (x, 1)) >= 0; the portal's
+    // plane for portal views, everything for the root.
+    glm::vec4 clipPlane{0.0f, 0.0f, 0.0f, 1.0f};
+    bool mirrored = false;  // an odd number of reflections: front faces wind clockwise
+    int volume = -1;        // the glass volume (instance index) the eye is in, -1 for air
+    float medium = 1.0f;    // that volume's index of refraction, or 1
+    int width = 0;
+    int height = 0;
+    float weight = 1.0f;    // product of tints and Fresnel factors along the path
+    glm::vec3 eye{0.0f};    // the (virtual) eye in world space
+    // Final-image pixels one pixel of this view's image stands for (area ratio; 1 for the
+    // root), so that a deep view's portals are judged by their size on screen.
+    float pixelScale = 1.0f;
+    std::vector<int> children;
+    std::vector<PortalDraw> portals;  // portals drawn specially here; other glass is hidden
+};
+
+struct ViewTree {
+    std::vector<View> views;  // breadth first: views[0] is the root, children follow parents
+};
+
+// Plans one frame. Never recurses endlessly: depth, weight, size and the view budget bound it.
+ViewTree planViews(const Scene& scene, const Camera& camera, const RenderSettings& settings);
+
+// The root camera's view and projection for a width × height image (glTF's infinite
+// projection made finite just beyond the scene).
+glm::mat4 cameraView(const Camera& camera);
+glm::mat4 cameraProjection(const Scene& scene, const Camera& camera, int width, int height);
+
+// A readable dump of the tree, one view a line, for `vitrum info --views`.
+std::string describe(const ViewTree& tree, const Scene& scene);
+
+} // namespace vitrum

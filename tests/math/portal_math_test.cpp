@@ -1,0 +1,194 @@
+// The portal view modes against values worked out by hand from the paper's Eqs. 8-13.
+#include "math/portal_math.h"
+
+#include <glm/gtc/constants.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace vitrum {
+namespace {
+
+constexpr float kPi = glm::pi<float>();
+
+void expectNear(glm::vec3 actual, glm::vec3 expected, float tolerance = 1e-5f) {
+    EXPECT_NEAR(actual.x, expected.x, tolerance);
+    EXPECT_NEAR(actual.y, expected.y, tolerance);
+    EXPECT_NEAR(actual.z, expected.z, tolerance);
+}
+
+glm::vec3 apply(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
+
+TEST(MirrorMatrix, ReflectsPointsAcrossAKnownPlane) {
+    const Plane plane{{0.0f, 0.0f, 1.0f}, -1.0f};  // z = 1
+    const glm::mat4 m = mirrorMatrix(plane);
+    expectNear(apply(m, {2.0f, 3.0f, 5.0f}), {2.0f, 3.0f, -3.0f});
+    expectNear(apply(m, {0.5f, 0.0f, 1.0f}), {0.5f, 0.0f, 1.0f});  // on the plane: fixed
+    EXPECT_NEAR(glm::determinant(m), -1.0f, 1e-6f);
+    const glm::mat4 twice = m * m;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            EXPECT_NEAR(twice[c][r], c == r ? 1.0f : 0.0f, 1e-6f);
+}
+
+TEST(MirrorMatrix, MirroredCameraSitsBehindThePlaneLookingBack) {
+    // Plane x + y = 2 (normal (1, 1, 0) / sqrt 2); the eye (0, 0, 0) mirrors to (2, 2, 0), and
+    // a view direction (1, 0, 0) to (0, -1, 0).
+    const glm::vec3 n = glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f));
+    const glm::mat4 m = mirrorMatrix(Plane::fromPointNormal({1.0f, 1.0f, 0.0f}, n));
+    expectNear(apply(m, glm::vec3(0.0f)), {2.0f, 2.0f, 0.0f});
+    expectNear(glm::vec3(m * glm::vec4(1.0f, 0.0f, 0.0f, 0.0f)), {0.0f, -1.0f, 0.0f});
+}
+
+TEST(Snell, RefractedDirectionMatchesEquationTen) {
+    // 30° incidence from air into glass: sin θ2 = 0.5 / 1.5, so θ2 = 19.4712°.
+    const glm::vec3 n(0.0f, 1.0f, 0.0f);
+    const glm::vec3 v(std::sin(kPi / 6), -std::cos(kPi / 6), 0.0f);
+    const std::optional<glm::vec3> r = refractDirection(v, n, 1.0f / 1.5f);
+    ASSERT_TRUE(r);
+    expectNear(*r, {1.0f / 3.0f, -std::sqrt(8.0f) / 3.0f, 0.0f});
+}
+
+TEST(Snell, TotalInternalReflectionStartsAtTheCriticalAngle) {
+    // From water (1.333) into air the critical angle is asin(1 / 1.333) = 48.61°.
+    const glm::vec3 n(0.0f, -1.0f, 0.0f);  // the surface seen from below
+    const float eta = 1.333f;
+    auto at = [&](float degrees) {
+        const float a = glm::radians(degrees);
+        return refractDirection(glm::vec3(std::sin(a), std::cos(a), 0.0f), n, eta);
+    };
+    EXPECT_NEAR(glm::degrees(std::asin(1.0f / eta)), 48.61f, 0.01f);
+    EXPECT_TRUE(at(48.5f));
+    EXPECT_FALSE(at(48.7f));
+    // Just below the critical angle the refracted ray grazes the surface.
+    EXPECT_NEAR(at(48.6f)->x, 1.0f, 1e-2f);
+}
+
+// The observer transform applied to the eye and to its view direction.
+struct Moved {
+    glm::vec3 eye, direction;
+};
+Moved move(const glm::mat4& t, glm::vec3 eye, glm::vec3 direction) {
+    return {apply(t, eye), glm::normalize(glm::vec3(t * glm::vec4(direction, 0.0f)))};
+}
+
+TEST(RefractionTransform, PaperModeMovesTheEyeToPMinusHVref) {
+    // The eye 2 m from P = origin at 30° incidence: O = P - 2 v. With n = 1 / 1.5,
+    // Vref = (1/3, -sqrt(8)/3, 0) and O' = P - 2 Vref = (-2/3, 2 sqrt(8)/3, 0).
+    const glm::vec3 n(0.0f, 1.0f, 0.0f);
+    const glm::vec3 v(0.5f, -std::sqrt(3.0f) / 2.0f, 0.0f);
+    const glm::vec3 eye = -2.0f * v;
+    const std::optional<glm::mat4> t = refractionTransform(eye, glm::vec3(0.0f), n, 1.0f / 1.5f);
+    ASSERT_TRUE(t);
+    const Moved moved = move(*t, eye, v);
+    expectNear(moved.eye, {-2.0f / 3.0f, 2.0f * std::sqrt(8.0f) / 3.0f, 0.0f});
+    expectNear(moved.direction, {1.0f / 3.0f, -std::sqrt(8.0f) / 3.0f, 0.0f});
+    // |P - O'| = |P - O| (Eq. 6).
+    EXPECT_NEAR(glm::length(moved.eye), 2.0f, 1e-5f);
+}
+
+TEST(RefractionTransform, AxisModePlacesTheEyeAtTheApparentDistance) {
+    // Same ray; O' = P - (n2/n1) |Vi| Vref = -3 Vref.
+    const glm::vec3 n(0.0f, 1.0f, 0.0f);
+    const glm::vec3 v(0.5f, -std::sqrt(3.0f) / 2.0f, 0.0f);
+    const glm::vec3 eye = -2.0f * v;
+    const std::optional<glm::mat4> t =
+        refractionTransform(eye, glm::vec3(0.0f), n, 1.0f / 1.5f, 1.5f);
+    ASSERT_TRUE(t);
+    expectNear(move(*t, eye, v).eye, {-1.0f, std::sqrt(8.0f), 0.0f});
+}
+
+TEST(RefractionTransform, IndexRatioOneIsTheIdentity) {
+    const glm::vec3 n(0.0f, 0.0f, 1.0f);
+    for (float degrees : {0.0f, 20.0f, 45.0f, 70.0f}) {
+        const float a = glm::radians(degrees);
+        const glm::vec3 v(std::sin(a), 0.0f, -std::cos(a));
+        const glm::vec3 eye = glm::vec3(0.3f, 0.2f, 0.0f) - 1.7f * v;
+        const std::optional<glm::mat4> t = refractionTransform(eye, {0.3f, 0.2f, 0.0f}, n, 1.0f);
+        ASSERT_TRUE(t);
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r)
+                EXPECT_NEAR((*t)[c][r], c == r ? 1.0f : 0.0f, 1e-5f) << degrees << "°";
+    }
+}
+
+TEST(RefractionTransform, NormalIncidenceKeepsTheLineOfSight) {
+    const glm::vec3 n(0.0f, 0.0f, 1.0f);
+    const glm::vec3 eye(0.0f, 0.0f, 2.0f);
+    // Paper: the eye stays where it is; axis: it moves back along the same line to 1.333 × 2.
+    const Moved paper = move(*refractionTransform(eye, glm::vec3(0.0f), n, 1.0f / 1.333f), eye,
+                             {0.0f, 0.0f, -1.0f});
+    expectNear(paper.eye, eye);
+    expectNear(paper.direction, {0.0f, 0.0f, -1.0f});
+    const Moved axis = move(*refractionTransform(eye, glm::vec3(0.0f), n, 1.0f / 1.333f, 1.333f),
+                            eye, {0.0f, 0.0f, -1.0f});
+    expectNear(axis.eye, {0.0f, 0.0f, 2.666f}, 1e-4f);
+    expectNear(axis.direction, {0.0f, 0.0f, -1.0f});
+}
+
+TEST(RefractionTransform, UpVectorTurnsWithTheCamera) {
+    // The camera frame rotates rigidly: right, up and forward stay orthonormal.
+    const glm::vec3 n(0.0f, 1.0f, 0.0f);
+    const glm::vec3 eye(-1.0f, 1.0f, 0.5f);
+    const std::optional<glm::mat4> t = refractionTransform(eye, glm::vec3(0.0f), n, 1.0f / 1.5f);
+    ASSERT_TRUE(t);
+    const glm::mat3 r(*t);
+    EXPECT_NEAR(glm::determinant(r), 1.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(r * glm::vec3(0, 1, 0), r * glm::vec3(0, 0, -1)), 0.0f, 1e-5f);
+}
+
+TEST(RefractionTransform, NoRefractedRayBeyondTheCriticalAngle) {
+    const glm::vec3 n(0.0f, -1.0f, 0.0f);
+    const glm::vec3 eye(-2.0f, -1.0f, 0.0f);  // 63.4° from the normal, under water
+    EXPECT_FALSE(refractionTransform(eye, glm::vec3(0.0f), n, 1.333f));
+}
+
+TEST(ApparentDepth, ScalesDepthBehindThePlaneByTheIndexRatio) {
+    // Looking down into water (n1/n2 = 0.75): a point 2 m under the surface appears 1.5 m down.
+    const glm::mat4 s = apparentDepthMatrix(Plane{{0.0f, 1.0f, 0.0f}, 0.0f}, 1.0f / 1.333f);
+    expectNear(apply(s, {0.4f, -2.0f, 0.1f}), {0.4f, -2.0f / 1.333f, 0.1f});
+    expectNear(apply(s, {0.4f, 0.0f, 0.1f}), {0.4f, 0.0f, 0.1f});
+}
+
+TEST(Fresnel, KnownValues) {
+    // Normal incidence air to glass: ((1 - 1.5) / 2.5)² = 0.04 for both formulas.
+    EXPECT_NEAR(schlickFresnel(1.0f, 1.0f, 1.5f), 0.04f, 1e-6f);
+    EXPECT_NEAR(exactFresnel(1.0f, 1.0f, 1.5f), 0.04f, 1e-6f);
+    // Grazing: everything reflects.
+    EXPECT_NEAR(schlickFresnel(0.0f, 1.0f, 1.5f), 1.0f, 1e-6f);
+    // Beyond the critical angle (from glass): F = 1.
+    EXPECT_EQ(schlickFresnel(std::cos(glm::radians(50.0f)), 1.5f, 1.0f), 1.0f);
+    EXPECT_EQ(exactFresnel(std::cos(glm::radians(50.0f)), 1.5f, 1.0f), 1.0f);
+    // From the dense side Schlick takes cos θ2: at 30° in glass, θ2 = 48.59° in air.
+    const float cos2 = std::cos(std::asin(1.5f * 0.5f));
+    EXPECT_NEAR(schlickFresnel(std::cos(glm::radians(30.0f)), 1.5f, 1.0f),
+                0.04f + 0.96f * std::pow(1.0f - cos2, 5.0f), 1e-6f);
+    // Exact at 45° into glass: rs² = 0.0920, rp² = 0.00846, mean 0.0502.
+    EXPECT_NEAR(exactFresnel(std::cos(glm::radians(45.0f)), 1.0f, 1.5f), 0.0502f, 1e-3f);
+}
+
+TEST(ClipPolygon, HalvesASquareAndKeepsTheRightSide) {
+    const std::vector<glm::vec3> square = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
+    const std::vector<glm::vec3> half = clipPolygon(square, {1.0f, 0.0f, 0.0f, -1.0f});  // x >= 1
+    ASSERT_EQ(half.size(), 4u);
+    for (const glm::vec3& p : half)
+        EXPECT_GE(p.x, 1.0f - 1e-6f);
+    EXPECT_TRUE(clipPolygon(square, {1.0f, 0.0f, 0.0f, -3.0f}).empty());
+}
+
+TEST(FrustumPlanes, KeepPointsInsideAndRejectPointsOutside) {
+    const glm::mat4 m = glm::mat4(1.0f);  // the NDC cube itself
+    const std::vector<glm::vec4> planes = frustumPlanes(m);
+    auto inside = [&](glm::vec3 p) {
+        for (const glm::vec4& plane : planes)
+            if (glm::dot(glm::vec3(plane), p) + plane.w < 0.0f)
+                return false;
+        return true;
+    };
+    EXPECT_TRUE(inside({0.5f, -0.5f, 0.9f}));
+    EXPECT_FALSE(inside({1.5f, 0.0f, 0.0f}));
+    EXPECT_FALSE(inside({0.0f, 0.0f, -1.2f}));
+}
+
+} // namespace
+} // namespace vitrum

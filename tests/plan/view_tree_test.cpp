@@ -1,0 +1,229 @@
+#include "plan/view_tree.h"
+
+#include "math/portal_math.h"
+#include "support/test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace vitrum {
+namespace {
+
+using test::facingMirrors;
+using test::lookingAt;
+using test::place;
+using test::translation;
+
+RenderSettings settings(int maxDepth = 6) {
+    RenderSettings s;
+    s.width = 320;
+    s.height = 240;
+    s.maxDepth = maxDepth;
+    return s;
+}
+
+TEST(ViewTree, FacingMirrorsGiveDepthLimitPlusOneViews) {
+    const Scene scene = facingMirrors();
+    // Between the mirrors, looking at mirror A (z = -1.5) along -Z.
+    const Camera camera = lookingAt({0.0f, 0.0f, 0.5f}, {0.0f, 0.0f, -1.5f}, 50.0f);
+    for (int depth = 0; depth <= 6; ++depth) {
+        const ViewTree tree = planViews(scene, camera, settings(depth));
+        EXPECT_EQ(tree.views.size(), static_cast<size_t>(depth + 1)) << "depth " << depth;
+        // A corridor: each view has one child, alternating mirrors, never its own portal.
+        for (size_t i = 1; i < tree.views.size(); ++i) {
+            EXPECT_EQ(tree.views[i].parent, static_cast<int>(i) - 1);
+            EXPECT_EQ(tree.views[i].kind, ViewKind::Reflection);
+            EXPECT_EQ(tree.views[i].mirrored, i % 2 == 1);
+            if (i > 1) {
+                EXPECT_NE(tree.views[i].portal, tree.views[i - 1].portal);
+            }
+        }
+    }
+}
+
+TEST(ViewTree, MirrorViewIsTheMirroredCamera) {
+    const Scene scene = facingMirrors();
+    const Camera camera = lookingAt({0.2f, 0.1f, 0.5f}, {0.0f, 0.0f, -1.5f}, 50.0f);
+    const ViewTree tree = planViews(scene, camera, settings(1));
+    ASSERT_EQ(tree.views.size(), 2u);
+    const View& child = tree.views[1];
+    // Mirror A is the plane z = -1.5: the eye (0.2, 0.1, 0.5) mirrors to (0.2, 0.1, -3.5).
+    EXPECT_NEAR(child.eye.x, 0.2f, 1e-5f);
+    EXPECT_NEAR(child.eye.y, 0.1f, 1e-5f);
+    EXPECT_NEAR(child.eye.z, -3.5f, 1e-5f);
+    // Its view is the root's times the mirror matrix, and it keeps the front of the mirror.
+    const glm::mat4 expected = tree.views[0].view * mirrorMatrix(Plane{{0, 0, 1}, 1.5f});
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            EXPECT_NEAR(child.view[c][r], expected[c][r], 1e-5f);
+    EXPECT_GT(glm::dot(child.clipPlane, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)), 0.0f);
+    EXPECT_LT(glm::dot(child.clipPlane, glm::vec4(0.0f, 0.0f, -2.0f, 1.0f)), 0.0f);
+}
+
+TEST(ViewTree, NarrowedFrustumMapsTheMirrorCornersOntoTheImageCorners) {
+    const Scene scene = facingMirrors();
+    const Camera camera = lookingAt({0.3f, 0.2f, 1.0f}, {0.0f, 0.0f, -1.5f}, 90.0f);
+    const ViewTree tree = planViews(scene, camera, settings(1));
+    ASSERT_EQ(tree.views.size(), 2u);
+    const View& child = tree.views[1];
+    const Portal& mirror = scene.portals[child.portal];
+    // The whole mirror is in view; its outline is a rectangle facing the virtual eye squarely
+    // in x and y, so its corners land on the image's corners, within half a pixel.
+    glm::vec2 lo(1e9f), hi(-1e9f);
+    for (const glm::vec3& corner : mirror.outline) {
+        const glm::vec4 clip = child.projection * child.view * glm::vec4(corner, 1.0f);
+        const glm::vec2 pixel = (0.5f * glm::vec2(clip) / clip.w + 0.5f) * float(child.width);
+        lo = glm::min(lo, pixel);
+        hi = glm::max(hi, pixel);
+    }
+    EXPECT_NEAR(lo.x, 0.0f, 0.5f);
+    EXPECT_NEAR(lo.y, 0.0f, 0.5f);
+    EXPECT_NEAR(hi.x, child.width, 0.5f);
+    EXPECT_NEAR(hi.y, child.height, 0.5f);
+}
+
+TEST(ViewTree, MirrorSeenFromBehindHasNoChild) {
+    const Scene scene = facingMirrors();
+    // Behind mirror A, looking at its back.
+    const Camera camera = lookingAt({0.0f, 0.0f, -3.0f}, {0.0f, 0.0f, -1.5f}, 50.0f);
+    const ViewTree tree = planViews(scene, camera, settings());
+    for (const View& view : tree.views) {
+        if (view.parent == 0) {
+            EXPECT_NE(scene.portals[view.portal].name, "mirror_a#0");
+        }
+    }
+    bool found = false;
+    for (const PortalDraw& draw : tree.views[0].portals)
+        if (scene.portals[draw.portal].name == "mirror_a#0") {
+            found = true;
+            EXPECT_EQ(draw.stop, StopReason::BackFacing);
+        }
+    EXPECT_TRUE(found);
+}
+
+TEST(ViewTree, DarkMirrorsStopWhenThePathFallsBelowOneIn255) {
+    // Tint 0.3: 0.3^4 = 0.0081 > 1/255 > 0.3^5 = 0.0024: four views below the root.
+    const Scene scene = facingMirrors(0.3f);
+    const Camera camera = lookingAt({0.0f, 0.0f, 0.5f}, {0.0f, 0.0f, -1.5f}, 50.0f);
+    const ViewTree tree = planViews(scene, camera, settings(10));
+    EXPECT_EQ(tree.views.size(), 5u);
+    EXPECT_EQ(tree.views.back().portals.back().stop, StopReason::Faint);
+}
+
+TEST(ViewTree, NeverRecursesBeyondTheViewBudget) {
+    // A box of six mirrors facing inwards, looked around from inside: every view sees five.
+    Scene scene;
+    scene.source = "mirror box";
+    place(scene, "box", makeBox(glm::vec3(4.0f), 0, true), test::mirrorMaterial(), glm::mat4(1));
+    (void)finalizeScene(scene);
+    RenderSettings s = settings(64);
+    s.maxViews = 300;
+    const ViewTree tree = planViews(scene, lookingAt({0.3f, 0.2f, 0.1f}, {1, 0.5f, -1}, 100.0f), s);
+    EXPECT_LE(tree.views.size(), 301u);
+    EXPECT_GE(tree.views.size(), 200u);
+    for (const View& view : tree.views)
+        for (const PortalDraw& draw : view.portals)
+            EXPECT_NE(draw.portal, view.portal);  // never rendered into its own image
+}
+
+Scene glassCube() {
+    Scene scene;
+    scene.source = "glass cube";
+    place(scene, "cube", makeBox(glm::vec3(1.0f), 0), test::glassVolume(1.5f), glm::mat4(1));
+    place(scene, "floor", makeQuad(10.0f, 10.0f, 0), test::unlitMaterial(glm::vec3(0.5f)),
+          glm::rotate(translation({0, -2, 0}), glm::radians(-90.0f), glm::vec3(1, 0, 0)));
+    (void)finalizeScene(scene);
+    return scene;
+}
+
+TEST(ViewTree, GlassCubeIsEnteredThroughTheFacesTowardsTheEyeAndLeftThroughTheOthers) {
+    const Scene scene = glassCube();
+    const Camera camera = lookingAt({2.0f, 1.5f, 3.0f}, glm::vec3(0.0f), 50.0f);
+    const ViewTree tree = planViews(scene, camera, settings(2));
+    const View& root = tree.views[0];
+    EXPECT_EQ(root.volume, -1);
+    std::set<std::string> entries;
+    for (const PortalDraw& draw : root.portals) {
+        const Portal& portal = scene.portals[draw.portal];
+        EXPECT_GT(portal.plane.signedDistance(root.eye), 0.0f) << portal.name;
+        if (draw.refraction >= 0) {
+            entries.insert(portal.name);
+            const View& inside = tree.views[draw.refraction];
+            EXPECT_EQ(inside.kind, ViewKind::Refraction);
+            EXPECT_EQ(inside.medium, 1.5f);
+            // Inside, only the faces turned away from the entry are exits into air.
+            for (const PortalDraw& exit : inside.portals) {
+                EXPECT_NE(exit.portal, draw.portal);
+                EXPECT_EQ(exit.nNear, 1.5f);
+                EXPECT_EQ(exit.nFar, 1.0f);
+                if (exit.refraction >= 0) {
+                    EXPECT_EQ(tree.views[exit.refraction].medium, 1.0f);
+                }
+            }
+        }
+    }
+    EXPECT_EQ(entries.size(), 3u);  // +X, +Y, +Z face the eye
+}
+
+TEST(ViewTree, ObserverInsideAVolumeSeesFromItsMedium) {
+    const Scene scene = glassCube();
+    const ViewTree tree =
+        planViews(scene, lookingAt({0.1f, 0.0f, 0.2f}, {0.1f, 1.0f, 0.0f}, 60.0f), settings(1));
+    EXPECT_EQ(tree.views[0].volume, 0);
+    EXPECT_EQ(tree.views[0].medium, 1.5f);
+}
+
+TEST(ViewTree, GrazingViewFromUnderWaterIsTotallyReflected) {
+    // Under a water surface (y = 0) looking at it 70° from its normal: beyond 48.6°.
+    Scene scene;
+    scene.source = "water";
+    place(scene, "water", makeBox({20.0f, 4.0f, 20.0f}, 0), test::glassVolume(1.333f),
+          translation({0, -2, 0}));
+    (void)finalizeScene(scene);
+    RenderSettings s = settings(1);
+    s.fresnel = FresnelMode::None;
+    const glm::vec3 eye(0.0f, -1.0f, 0.0f);
+    const glm::vec3 target = eye + glm::vec3(std::sin(glm::radians(70.0f)),
+                                             std::cos(glm::radians(70.0f)), 0.0f);
+    const ViewTree tree = planViews(scene, lookingAt(eye, target, 20.0f), s);
+    ASSERT_EQ(tree.views[0].volume, 0);
+    const PortalDraw* surface = nullptr;
+    for (const PortalDraw& draw : tree.views[0].portals)
+        if (scene.portals[draw.portal].plane.normal.y > 0.99f)
+            surface = &draw;
+    ASSERT_NE(surface, nullptr);
+    EXPECT_EQ(surface->stop, StopReason::TotalInternalReflection);
+    EXPECT_EQ(surface->refraction, -1);
+    ASSERT_GE(surface->reflection, 0);
+    EXPECT_EQ(tree.views[surface->reflection].kind, ViewKind::Reflection);
+}
+
+TEST(ViewTree, PerPortalRefractionModeOverridesTheGlobalOne) {
+    Scene scene = glassCube();
+    scene.instances[0].portalSettings.refraction = RefractionMode::Axis;
+    const ViewTree tree = planViews(scene, lookingAt({0.0f, 0.0f, 3.0f}, glm::vec3(0)), settings(1));
+    int refractions = 0;
+    for (const View& view : tree.views)
+        if (view.kind == ViewKind::Refraction) {
+            ++refractions;
+            EXPECT_EQ(view.mode, RefractionMode::Axis);
+        }
+    EXPECT_EQ(refractions, 1);
+}
+
+TEST(RenderSettingsValidation, NamesTheValueOutOfRange) {
+    RenderSettings s;
+    s.portalResolution = 0;
+    EXPECT_EQ(validate(s).error().message, "portal resolution 0: must be 1 to 16384");
+    s = RenderSettings{};
+    s.maxDepth = -1;
+    EXPECT_EQ(validate(s).error().message, "max depth -1: must be 0 to 64");
+    s = RenderSettings{};
+    s.mapping = {Mapping::Kind::Grid, 0};
+    EXPECT_EQ(validate(s).error().message, "mapping grid:0: N must be 1 to 64");
+    EXPECT_TRUE(validate(RenderSettings{}));
+}
+
+} // namespace
+} // namespace vitrum
