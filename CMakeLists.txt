@@ -50,6 +50,7 @@ endfunction()
 
 add_subdirectory(src)
 add_subdirectory(apps/vitrum)
+add_subdirectory(bench)
 
 if(VITRUM_BUILD_TESTS)
     enable_testing()

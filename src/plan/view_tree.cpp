@@ -120,8 +120,10 @@ private:
             if (static_cast<int>(p) == view.portal)
                 continue;  // never rendered into its own image
             const Portal& portal = scene_.portals[p];
-            // Inside a volume everything is seen through the volume's own faces.
-            if (view.volume >= 0 && portal.instance != view.volume)
+            // Inside a volume everything is seen through the volume's own faces; a view that
+            // passes a volume unbent sees none of them.
+            if ((view.volume >= 0 && portal.instance != view.volume) ||
+                portal.instance == view.seenThrough)
                 continue;
             const float side = portal.plane.signedDistance(view.eye);
             PortalDraw draw;
@@ -148,7 +150,6 @@ private:
                 draws.push_back(draw);
                 continue;
             }
-            setGridRectangle(portal, visible, draw);
             draw.coverage = view.pixelScale *
                             projectedArea(visible, viewProjection, view.width, view.height);
             if (view.depth >= settings_.maxDepth)
@@ -162,20 +163,24 @@ private:
         tree_.views[index].portals = std::move(draws);
     }
 
-    static void setGridRectangle(const Portal& portal, const std::vector<glm::vec3>& visible,
-                                 PortalDraw& draw) {
+    // The grid rectangle of `child`: the bounding rectangle, in the portal's plane, of the
+    // part of the portal its eye sees (`eyeSpace`, in the child's eye space).
+    static void setGridRectangle(const Portal& portal, const std::vector<glm::vec3>& eyeSpace,
+                                 View& child) {
+        const glm::mat4 eyeToWorld = glm::inverse(child.view);
         const glm::vec3 axisU = glm::normalize(portal.outline[1] - portal.outline[0]);
         const glm::vec3 axisV = glm::cross(portal.plane.normal, axisU);
         glm::vec2 lo(1e30f), hi(-1e30f);
-        for (const glm::vec3& corner : visible) {
+        for (const glm::vec3& e : eyeSpace) {
+            const glm::vec3 corner(eyeToWorld * glm::vec4(e, 1.0f));
             const glm::vec2 q(glm::dot(corner - portal.outline[0], axisU),
                               glm::dot(corner - portal.outline[0], axisV));
             lo = glm::min(lo, q);
             hi = glm::max(hi, q);
         }
-        draw.gridOrigin = portal.outline[0] + lo.x * axisU + lo.y * axisV;
-        draw.gridU = (hi.x - lo.x) * axisU;
-        draw.gridV = (hi.y - lo.y) * axisV;
+        child.gridOrigin = portal.outline[0] + lo.x * axisU + lo.y * axisV;
+        child.gridU = (hi.x - lo.x) * axisU;
+        child.gridV = (hi.y - lo.y) * axisV;
     }
 
     void addChildren(int parent, const View& view, const Portal& portal,
@@ -244,9 +249,11 @@ private:
         }
         View& child = tree_.views[draw.refraction];
         child.mode = refraction.mode;
-        // Without bending (mode none) light passes the volume as it would a thin pane: the
-        // view stays in its medium and sees straight past the far faces.
-        if (portal.volume && refraction.mode != RefractionMode::None) {
+        // Without bending (mode none) light passes the volume as if it were not there: the
+        // view stays in its medium and sees straight past all of the volume's faces.
+        if (portal.volume && refraction.mode == RefractionMode::None)
+            child.seenThrough = portal.instance;
+        else if (portal.volume) {
             const bool leaving = view.volume == portal.instance;
             child.volume = leaving ? -1 : portal.instance;
             child.medium = leaving ? 1.0f : portal.ior;
@@ -361,6 +368,7 @@ private:
         zFar = std::max(1.05f * zFar, 2.0f * zNear);
         child.projection = glm::frustum(left * zNear, right * zNear, bottom * zNear, top * zNear,
                                         zNear, zFar);
+        setGridRectangle(portal, eyeSpace, child);
         const float portalPixels = view.pixelScale * projectedArea(visible, view.projection * view.view,
                                                                    view.width, view.height);
         const float imagePixels =

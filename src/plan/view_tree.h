@@ -39,12 +39,6 @@ struct PortalDraw {
     float nFar = 1.0f;    // index on the far side (the material's for thin glass: Fresnel only)
     StopReason stop = StopReason::None;
     float coverage = 0.0f;  // pixels of the final image it covers (estimated below the root)
-    // The rectangle of the portal's plane bounding its visible part, from `gridOrigin` along
-    // `gridU` and `gridV` (world space, metres): where the paper's grid mapping lays its grid,
-    // since the child images cover just that part.
-    glm::vec3 gridOrigin{0.0f};
-    glm::vec3 gridU{0.0f};
-    glm::vec3 gridV{0.0f};
 };
 
 struct View {
@@ -62,6 +56,7 @@ struct View {
     glm::vec4 clipPlane{0.0f, 0.0f, 0.0f, 1.0f};
     bool mirrored = false;  // an odd number of reflections: front faces wind clockwise
     int volume = -1;        // the glass volume (instance index) the eye is in, -1 for air
+    int seenThrough = -1;   // a volume this view sees straight past (mode none), or -1
     float medium = 1.0f;    // that volume's index of refraction, or 1
     int width = 0;
     int height = 0;
@@ -70,6 +65,12 @@ struct View {
     // Final-image pixels one pixel of this view's image stands for (area ratio; 1 for the
     // root), so that a deep view's portals are judged by their size on screen.
     float pixelScale = 1.0f;
+    // The rectangle of the portal's plane bounding the part of it this view's image shows,
+    // from `gridOrigin` along `gridU` and `gridV` (world space, metres): where the paper's grid
+    // mapping lays its grid, so that every grid point lies in front of this view's eye.
+    glm::vec3 gridOrigin{0.0f};
+    glm::vec3 gridU{0.0f};
+    glm::vec3 gridV{0.0f};
     std::vector<int> children;
     std::vector<PortalDraw> portals;  // portals drawn specially here; other glass is hidden
 };

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <map>
 
 namespace vitrum {
@@ -52,9 +53,17 @@ struct Light {
     vec4 cone;           // cos(outer), cos(inner)
 };
 layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
-// The paper's grid mapping: (N + 1)² texture coordinates for the reflection image, then as
-// many for the refraction image.
-layout(std430, binding = 1) readonly buffer Grid { vec2 gridCoords[]; };
+// The paper's grid mapping: for the reflection (0) and refraction (1) image, the grid's
+// rectangle in the portal's plane and (N + 1)² texture coordinates at its corners.
+struct GridFrame {
+    vec4 origin;
+    vec4 u;
+    vec4 v;
+};
+layout(std430, binding = 1) readonly buffer Grid {
+    GridFrame gridFrames[2];
+    vec2 gridCoords[];
+};
 
 layout(location = 3) uniform int shading;  // 0: L = B, 1: lit, 2: mirror, 3: glass
 layout(location = 4) uniform vec4 baseColorFactor;
@@ -73,9 +82,6 @@ layout(location = 16) uniform float transmission;
 layout(location = 17) uniform int fresnelMode;        // 0 Schlick, 1 exact, 2 none
 layout(location = 18) uniform vec3 eyePosition;       // the view's (virtual) eye, world space
 layout(location = 20) uniform int gridSize;           // 0: projective mapping
-layout(location = 21) uniform vec3 gridOrigin;
-layout(location = 22) uniform vec3 gridU;
-layout(location = 23) uniform vec3 gridV;
 layout(binding = 0) uniform sampler2D baseColorTexture;
 layout(binding = 1) uniform sampler2D reflectionImage;
 layout(binding = 2) uniform sampler2D refractionImage;
@@ -122,9 +128,11 @@ vec2 portalCoord(mat4 toClip, int gridSet) {
         vec4 clip = toClip * vec4(worldPosition, 1.0);
         return 0.5 * clip.xy / clip.w + 0.5;
     }
-    vec3 d = worldPosition - gridOrigin;
-    vec2 ab = clamp(vec2(dot(d, gridU) / dot(gridU, gridU), dot(d, gridV) / dot(gridV, gridV)),
-                    0.0, 1.0) * float(gridSize);
+    vec3 d = worldPosition - gridFrames[gridSet].origin.xyz;
+    vec3 u = gridFrames[gridSet].u.xyz;
+    vec3 v = gridFrames[gridSet].v.xyz;
+    vec2 ab = clamp(vec2(dot(d, u) / dot(u, u), dot(d, v) / dot(v, v)), 0.0, 1.0) *
+              float(gridSize);
     ivec2 cell = min(ivec2(ab), ivec2(gridSize - 1));
     vec2 f = ab - vec2(cell);
     int row = gridSize + 1;
@@ -207,9 +215,6 @@ enum Location {
     kEyePosition = 18,
     kClipPlane = 19,
     kGridSize = 20,
-    kGridOrigin = 21,
-    kGridU = 22,
-    kGridV = 23,
 };
 
 enum Shading { kBaseColour = 0, kLit = 1, kMirror = 2, kGlass = 3 };
@@ -305,14 +310,19 @@ private:
     std::vector<std::unique_ptr<PortalTarget>> inUse_;
 };
 
+// GL's row 0 is the bottom; images keep the top row first.
+void flipRows(LinearImage& image) {
+    const size_t row = static_cast<size_t>(image.width) * 4;
+    for (int y = 0; y < image.height / 2; ++y)
+        std::swap_ranges(image.rgba.begin() + y * row, image.rgba.begin() + (y + 1) * row,
+                         image.rgba.begin() + (image.height - 1 - y) * row);
+}
+
 LinearImage readTexture(const gl::Texture& texture, int size) {
     LinearImage image{size, size, std::vector<float>(static_cast<size_t>(size) * size * 4)};
     glGetTextureImage(texture.id(), 0, GL_RGBA, GL_FLOAT,
                       static_cast<GLsizei>(image.rgba.size() * sizeof(float)), image.rgba.data());
-    const size_t row = static_cast<size_t>(size) * 4;
-    for (int y = 0; y < size / 2; ++y)
-        std::swap_ranges(image.rgba.begin() + y * row, image.rgba.begin() + (y + 1) * row,
-                         image.rgba.begin() + (size - 1 - y) * row);
+    flipRows(image);
     return image;
 }
 
@@ -325,7 +335,8 @@ struct Renderer::Impl {
     FrameTarget target;
     TargetPool pool;
     gl::Buffer grid{gl::NoCreate};
-    size_t gridCapacity = 0;
+    std::vector<std::vector<size_t>> gridOffsets;  // [view][portal draw] byte offset in `grid`
+    size_t gridBytesPerDraw = 0;
     std::vector<ViewImage> viewImages;
     int maxSamples = 0;
     int maxSize = 0;
@@ -334,29 +345,48 @@ struct Renderer::Impl {
     Impl(const Scene& s, GpuScene g, gl::Program p)
         : scene(s), gpu(std::move(g)), forward(std::move(p)) {}
 
-    // The paper's grid: texture coordinates of the child's image at the (N + 1)² corners of
-    // the portal's bounding rectangle, for the reflection and then the refraction image.
-    void uploadGrid(const PortalDraw& portal, const glm::mat4& reflection,
-                    const glm::mat4& refraction, int n) {
-        std::vector<glm::vec2> coords;
-        for (const glm::mat4* m : {&reflection, &refraction})
-            for (int j = 0; j <= n; ++j)
-                for (int i = 0; i <= n; ++i) {
-                    const glm::vec3 x = portal.gridOrigin +
-                                        (static_cast<float>(i) / n) * portal.gridU +
-                                        (static_cast<float>(j) / n) * portal.gridV;
-                    const glm::vec4 clip = *m * glm::vec4(x, 1.0f);
-                    coords.push_back(0.5f * glm::vec2(clip) / clip.w + 0.5f);
+    // The paper's grid for every portal drawn this frame, in one buffer made for the frame:
+    // for each draw, the grid rectangles of its reflection and refraction views and the
+    // texture coordinates of their images at the (N + 1)² corners of each grid. Each draw gets
+    // a range of its own, so no draw's data is rewritten while an earlier draw may still read
+    // it (llvmpipe was seen to let queued draws read data updated after them).
+    void uploadGrids(const ViewTree& tree, int n) {
+        GLint alignment = 256;
+        glGetIntegerv(GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT, &alignment);
+        std::vector<std::uint8_t> data;
+        gridOffsets.assign(tree.views.size(), {});
+        for (size_t viewIndex = 0; viewIndex < tree.views.size(); ++viewIndex)
+            for (const PortalDraw& draw : tree.views[viewIndex].portals) {
+                data.resize((data.size() + alignment - 1) / alignment * alignment);
+                gridOffsets[viewIndex].push_back(data.size());
+                // std430: two frames of three vec4, then the vec2 coordinates of both grids.
+                std::vector<glm::vec4> frames;
+                std::vector<glm::vec2> coords;
+                for (int child : {draw.reflection, draw.refraction}) {
+                    const View* v = child >= 0 ? &tree.views[child] : nullptr;
+                    const glm::vec3 origin = v ? v->gridOrigin : glm::vec3(0.0f);
+                    const glm::vec3 u = v ? v->gridU : glm::vec3(1.0f, 0.0f, 0.0f);
+                    const glm::vec3 w = v ? v->gridV : glm::vec3(0.0f, 1.0f, 0.0f);
+                    frames.insert(frames.end(), {glm::vec4(origin, 1.0f), glm::vec4(u, 0.0f),
+                                                 glm::vec4(w, 0.0f)});
+                    const glm::mat4 toClip = v ? v->projection * v->view : glm::mat4(1.0f);
+                    for (int j = 0; j <= n; ++j)
+                        for (int i = 0; i <= n; ++i) {
+                            const glm::vec3 x = origin + (static_cast<float>(i) / n) * u +
+                                                (static_cast<float>(j) / n) * w;
+                            const glm::vec4 clip = toClip * glm::vec4(x, 1.0f);
+                            coords.push_back(0.5f * glm::vec2(clip) / clip.w + 0.5f);
+                        }
                 }
-        const size_t bytes = coords.size() * sizeof(glm::vec2);
-        if (bytes > gridCapacity) {
-            grid = gl::Buffer();
-            glNamedBufferStorage(grid.id(), static_cast<GLsizeiptr>(bytes), nullptr,
-                                 GL_DYNAMIC_STORAGE_BIT);
-            gridCapacity = bytes;
-        }
-        glNamedBufferSubData(grid.id(), 0, static_cast<GLsizeiptr>(bytes), coords.data());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, grid.id());
+                const auto* f = reinterpret_cast<const std::uint8_t*>(frames.data());
+                const auto* c = reinterpret_cast<const std::uint8_t*>(coords.data());
+                data.insert(data.end(), f, f + frames.size() * sizeof(glm::vec4));
+                data.insert(data.end(), c, c + coords.size() * sizeof(glm::vec2));
+            }
+        gridBytesPerDraw = 6 * sizeof(glm::vec4) + 2 * (n + 1) * (n + 1) * sizeof(glm::vec2);
+        grid = gl::Buffer();
+        if (!data.empty())
+            glNamedBufferStorage(grid.id(), static_cast<GLsizeiptr>(data.size()), data.data(), 0);
     }
 
     void drawView(const ViewTree& tree, int index, const RenderSettings& settings,
@@ -391,7 +421,8 @@ struct Renderer::Impl {
                                                                   : 2);
         const bool grid = settings.mapping.kind == Mapping::Kind::Grid;
         glUniform1i(kGridSize, grid ? settings.mapping.gridSize : 0);
-        for (const PortalDraw& draw : view.portals) {
+        for (size_t d = 0; d < view.portals.size(); ++d) {
+            const PortalDraw& draw = view.portals[d];
             const Portal& portal = scene.portals[draw.portal];
             const Material& material = scene.materials[portal.material];
             setInstance(scene.instances[portal.instance], view);
@@ -418,12 +449,10 @@ struct Renderer::Impl {
             glUniformMatrix4fv(kReflectionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[0]));
             glUniformMatrix4fv(kRefractionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[1]));
             const GpuPortal& gpuPortal = gpu.portals[draw.portal];
-            if (grid) {
-                uploadGrid(draw, matrices[0], matrices[1], settings.mapping.gridSize);
-                glUniform3fv(kGridOrigin, 1, glm::value_ptr(draw.gridOrigin));
-                glUniform3fv(kGridU, 1, glm::value_ptr(draw.gridU));
-                glUniform3fv(kGridV, 1, glm::value_ptr(draw.gridV));
-            }
+            if (grid)
+                glBindBufferRange(GL_SHADER_STORAGE_BUFFER, 1, this->grid.id(),
+                                  static_cast<GLintptr>(gridOffsets[index][d]),
+                                  static_cast<GLsizeiptr>(gridBytesPerDraw));
             glBindVertexArray(gpuPortal.vertexArray.id());
             glDrawElements(GL_TRIANGLES, gpuPortal.indexCount, GL_UNSIGNED_INT, nullptr);
             stats.trianglesDrawn += static_cast<size_t>(gpuPortal.indexCount / 3);
@@ -563,6 +592,8 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
     glUniform3fv(kAmbient, 1, glm::value_ptr(r.scene.settings.ambient));
     glUniform1i(kLightCount, r.gpu.lightCount);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, r.gpu.lights.id());
+    if (settings.mapping.kind == Mapping::Kind::Grid)
+        r.uploadGrids(tree, settings.mapping.gridSize);
     if (Result<PortalTarget*> drawn = r.drawSubtree(tree, 0, settings, stats); !drawn)
         return drawn.error();
 
@@ -587,11 +618,7 @@ LinearImage Renderer::readFrame() {
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glReadPixels(0, 0, target.width, target.height, GL_RGBA, GL_FLOAT, image.rgba.data());
-    // GL's row 0 is the bottom; images keep the top row first.
-    const size_t row = static_cast<size_t>(target.width) * 4;
-    for (int y = 0; y < target.height / 2; ++y)
-        std::swap_ranges(image.rgba.begin() + y * row, image.rgba.begin() + (y + 1) * row,
-                         image.rgba.begin() + (target.height - 1 - y) * row);
+    flipRows(image);
     return image;
 }
 

@@ -77,10 +77,18 @@ expect_refusal "size not a size" "^vitrum: error: --size 'big': expected WIDTHxH
 expect_refusal "unwritable output" "^vitrum: error: $work/no/such/dir/x.png|^vitrum: error: /proc/x.png: " render --size 8x8 --out /proc/x.png
 expect_refusal "export to a missing folder" "^vitrum: error: $work/missing/x.glb: " export-default "$work/missing/x.glb"
 
+expect_refusal "portal resolution 0" "^vitrum: error: --portal-res 0: must be 1 to 16384" render --portal-res 0 "${out[@]}"
+expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': expected paper, paper-center, axis, apparent-depth or none" render --refraction bent "${out[@]}"
+expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" render --max-depth -1 "${out[@]}"
+expect_refusal "bad mapping" "^vitrum: error: --mapping 'grid:0': expected projective or grid:N with N from 1 to 64" render --mapping grid:0 "${out[@]}"
+expect_refusal "bad fresnel" "^vitrum: error: --fresnel 'maybe': expected schlick, exact or none" render --fresnel maybe "${out[@]}"
+
 expect_output "render the default scene" "rendered <default>, camera 'overview', 64x48 -> $work/out.png" render --size 64x48 --frames 1 "${out[@]}"
 [[ -s "$work/out.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL no out.png"; }
 expect_output "render a file with its camera" "rendered $work/good.gltf, camera 'cam', 32x32" render "$work/good.gltf" --size 32x32 --frames 1 "${out[@]}"
 expect_output "info on the default scene" "7 portals found \(1 mirror, 6 glass\)" info
+expect_output "info --views prints the tree" "^  view [0-9]+: reflection of wall_mirror#0 mirrored eye" info --views --camera mirror --max-depth 1
+expect_output "render writes the debug views" "wrote [0-9]+ view images to $work/views" render --size 64x48 --frames 1 --max-depth 1 --debug-views "$work/views" "${out[@]}"
 expect_output "info --gl" "^renderer: +[^ ]" info --gl
 expect_output "export-default" "wrote the default scene to $work/default.glb" export-default "$work/default.glb"
 expect_output "info on the exported scene" "7 portals found \(1 mirror, 6 glass\)" info "$work/default.glb"

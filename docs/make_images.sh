@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Renders docs/images/: every example scene (and the default one) in each refraction mode, and
+# the paper's grid mapping beside the exact projective one; writes docs/IMAGES.md to show
+# them. Run after `make build`: bash docs/make_images.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+vitrum=build/apps/vitrum/vitrum
+[[ -x $vitrum ]] || { echo "make_images: build first (make build)" >&2; exit 1; }
+out=docs/images
+page=docs/IMAGES.md
+size=400x225
+mkdir -p "$out"
+
+# table OPTION VALUES... -- VIEWS...: one table row a view ("scene.glb:camera", an empty scene
+# for the default one), one column a value of the render option.
+table() {
+    local option=$1
+    shift
+    local values=()
+    while [[ $1 != -- ]]; do
+        values+=("$1")
+        shift
+    done
+    shift
+    local header="| view" rule="|---"
+    for value in "${values[@]}"; do
+        header="$header | $value"
+        rule="$rule|---"
+    done
+    printf '%s |\n%s|\n' "$header" "$rule" >>"$page"
+    for view in "$@"; do
+        local scene=${view%%:*} camera=${view##*:}
+        local name
+        name=$(basename "${scene:-default}" .glb)-$camera
+        local row="| $name"
+        for value in "${values[@]}"; do
+            local file=$name-${value/:/}.png
+            echo "make_images: $file"
+            $vitrum render $scene --camera "$camera" --size $size --frames 1 "$option" "$value" \
+                --out "$out/$file" >/dev/null
+            row="$row | ![$name $value](images/$file)"
+        done
+        echo "$row |" >>"$page"
+    done
+}
+
+cat >"$page" <<TEXT
+# Pictures
+
+Made by \`bash docs/make_images.sh\` ($size, portal images 256², depth 6, llvmpipe).
+
+## Refraction modes
+
+Each row is one view of a scene; each column a refraction mode (\`--refraction\`).
+
+TEXT
+table --refraction paper paper-center axis apparent-depth none -- \
+    ":cube" ":mirror" "scenes/glass_cube.glb:corner" "scenes/glass_cylinder.glb:front" \
+    "scenes/water_pool.glb:above" "scenes/water_pool.glb:under_water" \
+    "scenes/facing_mirrors.glb:corridor"
+
+cat >>"$page" <<TEXT
+
+## The paper's grid mapping against projective mapping
+
+\`--mapping grid:1\` interpolates texture coordinates linearly between the corners of the
+portal's visible part (the paper's Figures 8 and 11); \`projective\` divides per pixel and is
+exact.
+
+TEXT
+table --mapping grid:1 grid:4 projective -- \
+    ":cube" "scenes/glass_cube.glb:corner" "scenes/facing_mirrors.glb:corridor"
+echo "make_images: wrote $page"
