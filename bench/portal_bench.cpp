@@ -30,8 +30,8 @@ double median(std::vector<double> v) {
 }
 
 struct Timing {
-    double frameMs = 0.0;  // plan + draw + glFinish, median
-    double planMs = 0.0;   // planning alone, median
+    double frameMs = 0.0; // plan + draw + glFinish, median
+    double planMs = 0.0;  // planning alone, median
     std::size_t views = 0;
 };
 
@@ -44,7 +44,7 @@ Timing timeFrames(const Scene& scene, const Camera& camera, const RenderSettings
     }
     std::vector<double> frameMs, planMs;
     Timing timing;
-    for (int i = 0; i < frames + 2; ++i) {  // two warm-up frames
+    for (int i = 0; i < frames + 2; ++i) { // two warm-up frames
         const auto start = Clock::now();
         Result<FrameStats> stats = (*renderer)->renderFrame(camera, settings);
         (*renderer)->finish();
@@ -116,10 +116,12 @@ Scene facingMirrors() {
     scene.instances.push_back(
         {"a", -1, 0, glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, -1.9f}), 0, {}});
     scene.instances.push_back(
-        {"b", -1, 0,
-         glm::rotate(glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, 1.9f}), glm::radians(180.0f),
-                     up),
-         0, {}});
+        {"b",
+         -1,
+         0,
+         glm::rotate(glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, 1.9f}), glm::radians(180.0f), up),
+         0,
+         {}});
     scene.instances.push_back({"room", -1, 1, glm::mat4(1.0f), 0, {}});
     scene.instances.push_back(
         {"ball", -1, 2, glm::translate(glm::mat4(1.0f), {0.4f, -0.3f, 0.0f}), 0, {}});
@@ -161,8 +163,9 @@ int main(int argc, char** argv) {
     settings.height = height;
     settings.portalResolution = 256;
     settings.maxDepth = 1;
-    settings.fresnel = FresnelMode::None;  // one refraction view a pane
-    std::printf("| glass panes in view | views | ms per frame | planning ms |\n|---|---|---|---|\n");
+    settings.fresnel = FresnelMode::None; // one refraction view a pane
+    std::printf(
+        "| glass panes in view | views | ms per frame | planning ms |\n|---|---|---|---|\n");
     for (int panes : {0, 1, 6, 12}) {
         const Scene scene = roomWithPanes(panes);
         const Timing t = timeFrames(scene, *scene.findCamera("overview"), settings, frames);
@@ -171,9 +174,8 @@ int main(int argc, char** argv) {
 
     const Scene mirrors = facingMirrors();
     Camera camera;
-    camera.world = glm::inverse(glm::lookAt(glm::vec3(0.3f, 0.2f, 0.8f),
-                                            glm::vec3(0.0f, 0.0f, -1.9f),
-                                            glm::vec3(0.0f, 1.0f, 0.0f)));
+    camera.world = glm::inverse(glm::lookAt(
+        glm::vec3(0.3f, 0.2f, 0.8f), glm::vec3(0.0f, 0.0f, -1.9f), glm::vec3(0.0f, 1.0f, 0.0f)));
     camera.yfov = glm::radians(60.0f);
     camera.znear = 0.05f;
     camera.zfar = 50.0f;

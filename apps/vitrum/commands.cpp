@@ -55,10 +55,13 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         settings.mapping = {Mapping::Kind::Projective, 1};
     } else {
         const std::string prefix = "grid:";
-        const std::string n = options.mapping.substr(std::min(prefix.size(), options.mapping.size()));
-        const bool digits = !n.empty() && n.size() <= 3 &&
-                            std::all_of(n.begin(), n.end(), [](char c) { return c >= '0' && c <= '9'; });
-        if (options.mapping.rfind(prefix, 0) != 0 || !digits || std::stoi(n) < 1 || std::stoi(n) > 64)
+        const std::string n =
+            options.mapping.substr(std::min(prefix.size(), options.mapping.size()));
+        const bool digits =
+            !n.empty() && n.size() <= 3 &&
+            std::all_of(n.begin(), n.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (options.mapping.rfind(prefix, 0) != 0 || !digits || std::stoi(n) < 1 ||
+            std::stoi(n) > 64)
             return Error{"--mapping '" + options.mapping +
                          "': expected projective or grid:N with N from 1 to 64"};
         settings.mapping = {Mapping::Kind::Grid, std::stoi(n)};
@@ -172,9 +175,9 @@ int runRender(const RenderOptions& options) {
         std::error_code ignored;
         std::filesystem::create_directories(options.debugViews, ignored);
         for (const ViewImage& view : (*renderer)->viewImages())
-            if (Status written = writePng(std::filesystem::path(options.debugViews) /
-                                              (view.name + ".png"),
-                                          toSrgb8(view.image));
+            if (Status written =
+                    writePng(std::filesystem::path(options.debugViews) / (view.name + ".png"),
+                             toSrgb8(view.image));
                 !written)
                 return fail(written.error().message);
     }
@@ -251,9 +254,9 @@ int runInfo(const InfoOptions& options) {
     std::printf("lights: %zu\n", s.lights.size());
     std::printf("%s\n", portalSummary(s).c_str());
     for (const Portal& p : s.portals)
-        std::printf("  %-20s %-6s plane n=%s d=%.4f, area %.4f m2, %zu corners%s\n",
-                    p.name.c_str(), toString(p.kind), vec3Text(p.plane.normal).c_str(),
-                    p.plane.d, p.area, p.outline.size(),
+        std::printf("  %-20s %-6s plane n=%s d=%.4f, area %.4f m2, %zu corners%s\n", p.name.c_str(),
+                    toString(p.kind), vec3Text(p.plane.normal).c_str(), p.plane.d, p.area,
+                    p.outline.size(),
                     p.volume ? (", volume n=" + std::to_string(p.ior).substr(0, 5)).c_str() : "");
     std::printf("cells: %zu%s\n", s.cells.size(),
                 s.cells.size() == 1 && s.cells[0].name.empty() ? " (the whole scene)" : "");

@@ -14,18 +14,18 @@ struct PortalOptions {
     int portalResolution = 256;
     int maxDepth = 6;
     int maxViews = 128;
-    std::string fresnel;  // empty: the scene's
+    std::string fresnel; // empty: the scene's
 };
 
 struct RenderOptions {
-    std::string scene;   // empty: the built-in default scene
-    std::string camera;  // empty: the scene's first camera
+    std::string scene;  // empty: the built-in default scene
+    std::string camera; // empty: the scene's first camera
     std::string size = "1280x720";
     std::string out = "out/render.png";
     int msaa = 0;
     int frames = 5;
     PortalOptions portals;
-    std::string debugViews;  // a folder for every view's image, or empty
+    std::string debugViews; // a folder for every view's image, or empty
 };
 
 struct InfoOptions {

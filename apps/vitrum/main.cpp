@@ -5,19 +5,23 @@
 namespace {
 
 void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
-    command->add_option("--refraction", options.refraction,
-                        "Refraction mode: paper, paper-center, axis, apparent-depth or none")
+    command
+        ->add_option("--refraction", options.refraction,
+                     "Refraction mode: paper, paper-center, axis, apparent-depth or none")
         ->capture_default_str();
-    command->add_option("--mapping", options.mapping,
-                        "Portal image mapping: projective, or grid:N (the paper's N x N grid)")
+    command
+        ->add_option("--mapping", options.mapping,
+                     "Portal image mapping: projective, or grid:N (the paper's N x N grid)")
         ->capture_default_str();
-    command->add_option("--portal-res", options.portalResolution,
-                        "Size N of each portal's N x N image")
+    command
+        ->add_option("--portal-res", options.portalResolution,
+                     "Size N of each portal's N x N image")
         ->capture_default_str();
     command->add_option("--max-depth", options.maxDepth, "Portal views along one path, at most")
         ->capture_default_str();
-    command->add_option("--max-views", options.maxViews,
-                        "Portal views in one frame, at most (the deepest are cut first)")
+    command
+        ->add_option("--max-views", options.maxViews,
+                     "Portal views in one frame, at most (the deepest are cut first)")
         ->capture_default_str();
     command->add_option("--fresnel", options.fresnel,
                         "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");
@@ -43,8 +47,7 @@ int main(int argc, char** argv) {
     renderCommand->add_option("--msaa", render.msaa, "Samples a pixel, 0 for none")
         ->capture_default_str()
         ->check(CLI::Range(0, 64));
-    renderCommand->add_option("--frames", render.frames,
-                              "Frames to time; the median is reported")
+    renderCommand->add_option("--frames", render.frames, "Frames to time; the median is reported")
         ->capture_default_str()
         ->check(CLI::Range(1, 10000));
     addPortalOptions(renderCommand, render.portals);
@@ -52,8 +55,8 @@ int main(int argc, char** argv) {
                               "Also write every portal view's image into this folder");
 
     InfoOptions info;
-    CLI::App* infoCommand = app.add_subcommand(
-        "info", "Describe a scene: cameras, meshes, materials, portals, cells");
+    CLI::App* infoCommand =
+        app.add_subcommand("info", "Describe a scene: cameras, meshes, materials, portals, cells");
     infoCommand->add_option("scene", info.scene, "A .gltf or .glb file (omit for the default)");
     infoCommand->add_flag("--gl", info.gl, "Print the OpenGL renderer and version instead");
     infoCommand->add_flag("--views", info.views,

@@ -30,9 +30,7 @@ struct Image8 {
     int height = 0;
     std::vector<std::uint8_t> rgba;
 
-    std::uint8_t* pixel(int x, int y) {
-        return &rgba[(static_cast<size_t>(y) * width + x) * 4];
-    }
+    std::uint8_t* pixel(int x, int y) { return &rgba[(static_cast<size_t>(y) * width + x) * 4]; }
     const std::uint8_t* pixel(int x, int y) const {
         return &rgba[(static_cast<size_t>(y) * width + x) * 4];
     }

@@ -13,15 +13,15 @@
 namespace vitrum {
 
 struct FrameStats {
-    std::size_t trianglesDrawn = 0;  // over every view
+    std::size_t trianglesDrawn = 0; // over every view
     std::size_t drawCalls = 0;
-    std::size_t views = 0;           // the root and every portal view
-    double planMilliseconds = 0.0;   // CPU time spent planning the view tree
+    std::size_t views = 0;         // the root and every portal view
+    double planMilliseconds = 0.0; // CPU time spent planning the view tree
 };
 
 // One view's image, kept when asked for (RenderSettings::keepViewImages).
 struct ViewImage {
-    std::string name;  // "view-3-refraction-glass_cube#2-d1"
+    std::string name; // "view-3-refraction-glass_cube#2-d1"
     LinearImage image;
 };
 

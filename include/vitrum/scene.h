@@ -20,9 +20,9 @@ const char* toString(MaterialKind kind);
 
 // glTF sampler codes (the GL enums), with glTF's defaults.
 struct Sampler {
-    int magFilter = 9729;  // GL_LINEAR
-    int minFilter = 9987;  // GL_LINEAR_MIPMAP_LINEAR
-    int wrapS = 10497;     // GL_REPEAT
+    int magFilter = 9729; // GL_LINEAR
+    int minFilter = 9987; // GL_LINEAR_MIPMAP_LINEAR
+    int wrapS = 10497;    // GL_REPEAT
     int wrapT = 10497;
 };
 
@@ -35,7 +35,7 @@ struct TextureImage {
 };
 
 struct Texture {
-    int image = -1;  // index into Scene::images
+    int image = -1; // index into Scene::images
     Sampler sampler;
 };
 
@@ -43,14 +43,14 @@ struct Material {
     std::string name;
     MaterialKind kind = MaterialKind::Lit;
     glm::vec4 baseColorFactor{1.0f};
-    int baseColorTexture = -1;  // index into Scene::textures, or -1
-    int baseColorTexCoord = 0;  // only TEXCOORD_0 is read; other sets are refused
+    int baseColorTexture = -1; // index into Scene::textures, or -1
+    int baseColorTexCoord = 0; // only TEXCOORD_0 is read; other sets are refused
     float metallic = 1.0f;
     float roughness = 1.0f;
     bool hasMetallicRoughnessTexture = false;
-    float transmission = 0.0f;  // KHR_materials_transmission
-    float thickness = 0.0f;     // KHR_materials_volume; > 0 makes the mesh a closed volume
-    float ior = 1.5f;           // KHR_materials_ior
+    float transmission = 0.0f; // KHR_materials_transmission
+    float thickness = 0.0f;    // KHR_materials_volume; > 0 makes the mesh a closed volume
+    float ior = 1.5f;          // KHR_materials_ior
     bool doubleSided = false;
 
     bool isVolume() const { return kind == MaterialKind::Glass && thickness > 0.0f; }
@@ -68,7 +68,7 @@ struct Vertex {
 struct Primitive {
     std::vector<Vertex> vertices;
     std::vector<std::uint32_t> indices;
-    int material = 0;  // index into Scene::materials; a glTF primitive without one gets the default
+    int material = 0; // index into Scene::materials; a glTF primitive without one gets the default
 };
 
 struct Mesh {
@@ -78,11 +78,11 @@ struct Mesh {
 
 // How a refraction portal transforms the observer (the paper's Eqs. 10-13 and variants).
 enum class RefractionMode {
-    Paper,          // P where the view direction meets the plane, O' = P - |Vi| Vref
-    PaperCenter,    // the same with P = the portal's centre
-    Axis,           // O' = P - (n2/n1) |Vi| Vref: the virtual eye at the apparent distance
-    ApparentDepth,  // the real eye; what lies behind the plane scaled by n1/n2 along its normal
-    None,           // straight through
+    Paper,         // P where the view direction meets the plane, O' = P - |Vi| Vref
+    PaperCenter,   // the same with P = the portal's centre
+    Axis,          // O' = P - (n2/n1) |Vi| Vref: the virtual eye at the apparent distance
+    ApparentDepth, // the real eye; what lies behind the plane scaled by n1/n2 along its normal
+    None,          // straight through
 };
 const char* toString(RefractionMode mode);
 // Parses the names above as written on the command line and in extras ("paper",
@@ -98,22 +98,22 @@ struct PortalSettings {
 
 // One node that draws a mesh, with its flattened world matrix.
 struct Instance {
-    std::string name;  // the node's name, or "nodes[i]" when it has none
-    int node = -1;     // the glTF node index, or -1 for scenes made in code
-    int mesh = -1;     // index into Scene::meshes
+    std::string name; // the node's name, or "nodes[i]" when it has none
+    int node = -1;    // the glTF node index, or -1 for scenes made in code
+    int mesh = -1;    // index into Scene::meshes
     glm::mat4 world{1.0f};
-    int cell = 0;      // index into Scene::cells
+    int cell = 0; // index into Scene::cells
     PortalSettings portalSettings;
 };
 
 // A perspective camera; `world` is rigid (scale removed) and the camera looks down its -Z.
 struct Camera {
-    std::string name;  // the node's name
+    std::string name; // the node's name
     glm::mat4 world{1.0f};
-    float yfov = 0.8f;  // radians
+    float yfov = 0.8f; // radians
     float znear = 0.05f;
-    std::optional<float> zfar;  // absent: infinite
-    std::optional<float> aspectRatio;  // ignored for rendering: the viewport's aspect wins
+    std::optional<float> zfar;        // absent: infinite
+    std::optional<float> aspectRatio; // ignored for rendering: the viewport's aspect wins
 
     glm::vec3 position() const { return glm::vec3(world[3]); }
     glm::vec3 forward() const { return -glm::normalize(glm::vec3(world[2])); }
@@ -131,8 +131,8 @@ struct Light {
     float intensity = 1.0f;
     std::optional<float> range;
     glm::vec3 position{0.0f};
-    glm::vec3 direction{0.0f, 0.0f, -1.0f};  // where the light points (unit)
-    float innerConeAngle = 0.0f;             // radians
+    glm::vec3 direction{0.0f, 0.0f, -1.0f}; // where the light points (unit)
+    float innerConeAngle = 0.0f;            // radians
     float outerConeAngle = 0.7853982f;
 };
 
@@ -152,24 +152,24 @@ const char* toString(PortalKind kind);
 
 // One connected group of coplanar faces of a mirror or glass mesh (SCENES.md "Portals").
 struct Portal {
-    std::string name;      // "<instance>#<k>"
+    std::string name; // "<instance>#<k>"
     PortalKind kind = PortalKind::Mirror;
-    int instance = -1;     // index into Scene::instances
-    int primitive = -1;    // index into the instance mesh's primitives
-    int material = -1;     // index into Scene::materials
-    Plane plane;           // normal from the faces' winding: the front (outside of a volume)
-    std::vector<glm::vec3> outline;  // outer boundary, counter-clockwise seen from the front
-    std::vector<std::uint32_t> triangles;  // indices into the primitive's triangle list
-    float area = 0.0f;     // m²
-    glm::vec3 centroid{0.0f};  // area-weighted
-    bool volume = false;   // a face of a closed glass volume (its outside is the front)
-    float ior = 1.0f;      // index inside the volume (glass), 1 otherwise
+    int instance = -1;  // index into Scene::instances
+    int primitive = -1; // index into the instance mesh's primitives
+    int material = -1;  // index into Scene::materials
+    Plane plane;        // normal from the faces' winding: the front (outside of a volume)
+    std::vector<glm::vec3> outline;       // outer boundary, counter-clockwise seen from the front
+    std::vector<std::uint32_t> triangles; // indices into the primitive's triangle list
+    float area = 0.0f;                    // m²
+    glm::vec3 centroid{0.0f};             // area-weighted
+    bool volume = false; // a face of a closed glass volume (its outside is the front)
+    float ior = 1.0f;    // index inside the volume (glass), 1 otherwise
 };
 
 // A cell for visibility (SCENES.md "Cells"). A scene without cells has one, named "".
 struct Cell {
     std::string name;
-    Bounds bounds;  // extras.vitrum.bounds, or the world bounds of what the cell holds
+    Bounds bounds; // extras.vitrum.bounds, or the world bounds of what the cell holds
     bool explicitBounds = false;
 };
 
@@ -178,11 +178,11 @@ struct CellPortal {
     std::string name;
     int cells[2] = {-1, -1};
     Plane plane;
-    std::vector<glm::vec3> polygon;  // convex, world space
+    std::vector<glm::vec3> polygon; // convex, world space
 };
 
 struct Scene {
-    std::string source;  // the file it came from, or "<default>"
+    std::string source; // the file it came from, or "<default>"
     std::vector<TextureImage> images;
     std::vector<Texture> textures;
     std::vector<Material> materials;

@@ -13,21 +13,21 @@ namespace vitrum {
 // grid of texture coordinates computed at (N + 1)² points and interpolated linearly.
 struct Mapping {
     enum class Kind { Projective, Grid } kind = Kind::Projective;
-    int gridSize = 1;  // N, for Kind::Grid
+    int gridSize = 1; // N, for Kind::Grid
 };
 
 struct RenderSettings {
     int width = 1280;
     int height = 720;
-    int msaaSamples = 0;  // 0: one sample a pixel, at its centre (SCENES.md's convention)
+    int msaaSamples = 0; // 0: one sample a pixel, at its centre (SCENES.md's convention)
 
     RefractionMode refraction = RefractionMode::Paper;
     Mapping mapping;
-    int portalResolution = 256;  // N for the N × N image of each portal view
-    int maxDepth = 6;            // portal views along one path, at most
-    int maxViews = 128;          // portal views in one frame, at most (breadth first)
-    std::optional<FresnelMode> fresnel;  // overrides the scene's extras.vitrum.fresnel
-    bool keepViewImages = false;         // read back every portal view (slow; for debugging)
+    int portalResolution = 256;         // N for the N × N image of each portal view
+    int maxDepth = 6;                   // portal views along one path, at most
+    int maxViews = 128;                 // portal views in one frame, at most (breadth first)
+    std::optional<FresnelMode> fresnel; // overrides the scene's extras.vitrum.fresnel
+    bool keepViewImages = false;        // read back every portal view (slow; for debugging)
 };
 
 // Where a value is refused, the message names it ("--portal-res 0: ...").

@@ -10,7 +10,7 @@
 namespace vitrum::gl {
 
 struct ContextInfo {
-    std::string platform;  // "EGL device", "EGL surfaceless", "GLFW window"
+    std::string platform; // "EGL device", "EGL surfaceless", "GLFW window"
     std::string vendor;
     std::string renderer;
     std::string version;
@@ -23,7 +23,7 @@ struct ContextInfo {
 };
 
 struct ContextOptions {
-    bool debug = true;  // a KHR_debug context whose messages go to vitrum::log
+    bool debug = true; // a KHR_debug context whose messages go to vitrum::log
 };
 
 // An OpenGL 4.5 core context; current on the creating thread until destroyed.

@@ -84,8 +84,8 @@ Result<std::unique_ptr<Context>> createHeadlessContext(const ContextOptions& opt
     }
     if (display == EGL_NO_DISPLAY && choice != "device" &&
         hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless")) {
-        display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
-                                           nullptr);
+        display =
+            eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         platform = "EGL surfaceless";
     }
     if (display == EGL_NO_DISPLAY)
@@ -113,12 +113,15 @@ Result<std::unique_ptr<Context>> createHeadlessContext(const ContextOptions& opt
         if (!eglChooseConfig(display, configAttributes, &config, 1, &found) || found == 0)
             return fail("no EGL config renders OpenGL");
     }
-    const EGLint contextAttributes[] = {
-        EGL_CONTEXT_MAJOR_VERSION, 4,
-        EGL_CONTEXT_MINOR_VERSION, 5,
-        EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-        EGL_CONTEXT_OPENGL_DEBUG, options.debug ? EGL_TRUE : EGL_FALSE,
-        EGL_NONE};
+    const EGLint contextAttributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                        4,
+                                        EGL_CONTEXT_MINOR_VERSION,
+                                        5,
+                                        EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                        EGL_CONTEXT_OPENGL_DEBUG,
+                                        options.debug ? EGL_TRUE : EGL_FALSE,
+                                        EGL_NONE};
     EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, contextAttributes);
     if (context == EGL_NO_CONTEXT)
         return fail("cannot create an OpenGL 4.5 core context");

@@ -20,8 +20,8 @@ template <class Traits> class Object {
 public:
     // Creates the object; arguments are those of Traits::create (a target or a shader type).
     template <class... Args>
-        requires(!(std::is_same_v<std::decay_t<Args>, Object> || ...))
-    explicit Object(Args... args) : id_(Traits::create(args...)) {}
+    requires(!(std::is_same_v<std::decay_t<Args>, Object> || ...)) explicit Object(Args... args)
+        : id_(Traits::create(args...)) {}
     // An empty handle, to be moved into later.
     explicit Object(NoCreateT) noexcept {}
 

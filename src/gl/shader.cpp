@@ -23,8 +23,7 @@ Result<Shader> compile(std::string_view name, GLenum type, std::string_view sour
     GLint ok = GL_FALSE;
     glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &ok);
     if (!ok)
-        return Error{std::string(name) +
-                     (type == GL_VERTEX_SHADER ? ": vertex" : ": fragment") +
+        return Error{std::string(name) + (type == GL_VERTEX_SHADER ? ": vertex" : ": fragment") +
                      " shader does not compile: " + shaderLog(shader.id())};
     return shader;
 }

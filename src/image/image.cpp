@@ -17,13 +17,11 @@
 namespace vitrum {
 
 float srgbToLinear(float encoded) {
-    return encoded <= 0.04045f ? encoded / 12.92f
-                               : std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+    return encoded <= 0.04045f ? encoded / 12.92f : std::pow((encoded + 0.055f) / 1.055f, 2.4f);
 }
 
 float linearToSrgb(float linear) {
-    return linear <= 0.0031308f ? 12.92f * linear
-                                : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
+    return linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
 }
 
 namespace {
@@ -60,8 +58,9 @@ Result<Image8> decodeImage(std::span<const std::uint8_t> bytes, const std::strin
                                             &height, &channels, 4);
     if (!pixels)
         return Error{what + ": cannot decode image (" + stbi_failure_reason() + ")"};
-    Image8 image{width, height,
-                 std::vector<std::uint8_t>(pixels, pixels + static_cast<size_t>(width) * height * 4)};
+    Image8 image{
+        width, height,
+        std::vector<std::uint8_t>(pixels, pixels + static_cast<size_t>(width) * height * 4)};
     stbi_image_free(pixels);
     return image;
 }
@@ -87,8 +86,7 @@ std::vector<std::uint8_t> encodePng(const Image8& image) {
     return out;
 }
 
-Status writeFileAtomically(const std::filesystem::path& path,
-                           std::span<const std::uint8_t> bytes) {
+Status writeFileAtomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
     const std::string target = path.string();
     std::string temporary = target + ".tmp-XXXXXX";
     const int fd = mkstemp(temporary.data());

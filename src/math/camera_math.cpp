@@ -17,8 +17,7 @@ glm::mat4 rigidPart(const glm::mat4& m) {
     return r;
 }
 
-glm::mat4 perspectiveProjection(float yfov, float aspect, float znear,
-                                std::optional<float> zfar) {
+glm::mat4 perspectiveProjection(float yfov, float aspect, float znear, std::optional<float> zfar) {
     const float f = 1.0f / std::tan(0.5f * yfov);
     glm::mat4 p(0.0f);
     p[0][0] = f / aspect;

@@ -44,8 +44,7 @@ glm::mat3 rotationBetween(const glm::vec3& from, const glm::vec3& to) {
 }
 
 std::optional<glm::mat4> refractionTransform(const glm::vec3& eye, const glm::vec3& p,
-                                             const glm::vec3& n, float eta,
-                                             float distanceScale) {
+                                             const glm::vec3& n, float eta, float distanceScale) {
     const glm::vec3 vi = p - eye;
     const float h = glm::length(vi);
     if (h <= 0.0f)
@@ -83,6 +82,10 @@ float transmittedCosine(float cosIncident, float n1, float n2) {
 }
 } // namespace
 
+bool totalInternalReflection(float cosIncident, float n1, float n2) {
+    return transmittedCosine(cosIncident, n1, n2) < 0.0f;
+}
+
 float schlickFresnel(float cosIncident, float n1, float n2) {
     const float cos2 = transmittedCosine(cosIncident, n1, n2);
     if (cos2 < 0.0f)
@@ -101,8 +104,7 @@ float exactFresnel(float cosIncident, float n1, float n2) {
     return 0.5f * (rs * rs + rp * rp);
 }
 
-std::vector<glm::vec3> clipPolygon(const std::vector<glm::vec3>& polygon,
-                                   const glm::vec4& plane) {
+std::vector<glm::vec3> clipPolygon(const std::vector<glm::vec3>& polygon, const glm::vec4& plane) {
     std::vector<glm::vec3> out;
     const size_t n = polygon.size();
     for (size_t i = 0; i < n; ++i) {
@@ -119,7 +121,7 @@ std::vector<glm::vec3> clipPolygon(const std::vector<glm::vec3>& polygon,
 }
 
 std::vector<glm::vec4> frustumPlanes(const glm::mat4& m) {
-    const glm::mat4 t = glm::transpose(m);  // rows of m as columns
+    const glm::mat4 t = glm::transpose(m); // rows of m as columns
     std::vector<glm::vec4> planes = {t[3] + t[0], t[3] - t[0], t[3] + t[1],
                                      t[3] - t[1], t[3] + t[2], t[3] - t[2]};
     for (glm::vec4& p : planes)

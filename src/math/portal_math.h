@@ -41,6 +41,7 @@ glm::mat4 apparentDepthMatrix(const Plane& plane, float factor);
 // index n1 into n2 with cos θ1 = `cosIncident` (> 0). Both return 1 under total internal
 // reflection; Schlick takes its cosine on the less dense side.
 float schlickFresnel(float cosIncident, float n1, float n2);
+bool totalInternalReflection(float cosIncident, float n1, float n2);
 float exactFresnel(float cosIncident, float n1, float n2);
 
 // Clips a convex polygon to the half-space dot(plane, (x, 1)) >= 0 (Sutherland-Hodgman).

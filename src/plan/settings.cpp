@@ -13,15 +13,15 @@ Status validate(const RenderSettings& s) {
     if (s.msaaSamples < 0)
         return Error{"MSAA " + std::to_string(s.msaaSamples) + ": must be 0 or more"};
     if (s.portalResolution < 1 || s.portalResolution > kMaxImage)
-        return Error{"portal resolution " + std::to_string(s.portalResolution) +
-                     ": must be 1 to " + std::to_string(kMaxImage)};
+        return Error{"portal resolution " + std::to_string(s.portalResolution) + ": must be 1 to " +
+                     std::to_string(kMaxImage)};
     if (s.maxDepth < 0 || s.maxDepth > 64)
         return Error{"max depth " + std::to_string(s.maxDepth) + ": must be 0 to 64"};
     if (s.maxViews < 0)
         return Error{"max views " + std::to_string(s.maxViews) + ": must be 0 or more"};
-    if (s.mapping.kind == Mapping::Kind::Grid && (s.mapping.gridSize < 1 || s.mapping.gridSize > 64))
-        return Error{"mapping grid:" + std::to_string(s.mapping.gridSize) +
-                     ": N must be 1 to 64"};
+    if (s.mapping.kind == Mapping::Kind::Grid &&
+        (s.mapping.gridSize < 1 || s.mapping.gridSize > 64))
+        return Error{"mapping grid:" + std::to_string(s.mapping.gridSize) + ": N must be 1 to 64"};
     return {};
 }
 

@@ -97,15 +97,14 @@ private:
         }
     }
 
-    FresnelMode fresnelMode() const {
-        return settings_.fresnel.value_or(scene_.settings.fresnel);
-    }
+    FresnelMode fresnelMode() const { return settings_.fresnel.value_or(scene_.settings.fresnel); }
 
     float fresnel(float cosIncident, float nNear, float nFar) const {
         switch (fresnelMode()) {
         case FresnelMode::Schlick: return schlickFresnel(cosIncident, nNear, nFar);
         case FresnelMode::Exact: return exactFresnel(cosIncident, nNear, nFar);
-        case FresnelMode::None: return schlickFresnel(cosIncident, nNear, nFar) >= 1.0f ? 1.0f : 0.0f;
+        case FresnelMode::None:
+            return totalInternalReflection(cosIncident, nNear, nFar) ? 1.0f : 0.0f;
         }
         return 0.0f;
     }
@@ -118,7 +117,7 @@ private:
         std::vector<PortalDraw> draws;
         for (size_t p = 0; p < scene_.portals.size(); ++p) {
             if (static_cast<int>(p) == view.portal)
-                continue;  // never rendered into its own image
+                continue; // never rendered into its own image
             const Portal& portal = scene_.portals[p];
             // Inside a volume everything is seen through the volume's own faces; a view that
             // passes a volume unbent sees none of them.
@@ -150,8 +149,8 @@ private:
                 draws.push_back(draw);
                 continue;
             }
-            draw.coverage = view.pixelScale *
-                            projectedArea(visible, viewProjection, view.width, view.height);
+            draw.coverage =
+                view.pixelScale * projectedArea(visible, viewProjection, view.width, view.height);
             if (view.depth >= settings_.maxDepth)
                 draw.stop = StopReason::DepthLimit;
             else if (draw.coverage < kMinPortalPixels)
@@ -189,8 +188,8 @@ private:
         const glm::vec3 tint(material.baseColorFactor);
         const float side = portal.plane.signedDistance(view.eye);
         // The plane turned to face the eye.
-        const Plane facing = side >= 0.0f ? portal.plane
-                                          : Plane{-portal.plane.normal, -portal.plane.d};
+        const Plane facing =
+            side >= 0.0f ? portal.plane : Plane{-portal.plane.normal, -portal.plane.d};
         const glm::vec4 nearSide(facing.normal, facing.d - clipOffset_);
         const glm::vec4 farSide(-facing.normal, -facing.d - clipOffset_);
 
@@ -225,9 +224,9 @@ private:
         const float reflectionWeight = view.weight * t * fMax;
         const float refractionWeight = view.weight * t * (1.0f - fMin) * maxComponent(tint);
         if (reflectionWeight >= kFaintWeight)
-            draw.reflection = addView(parent, view, portal, ViewKind::Reflection,
-                                      mirrorMatrix(portal.plane), nearSide, reflectionWeight,
-                                      visible);
+            draw.reflection =
+                addView(parent, view, portal, ViewKind::Reflection, mirrorMatrix(portal.plane),
+                        nearSide, reflectionWeight, visible);
         if (fMin >= 1.0f) {
             draw.stop = StopReason::TotalInternalReflection;
             return;
@@ -236,13 +235,13 @@ private:
             draw.stop = StopReason::Faint;
             return;
         }
-        const InstanceRefraction refraction = refractionMotion(view, portal, facing, draw);
+        const RefractionMotion refraction = refractionMotion(view, portal, facing, draw);
         if (!refraction.transform) {
             draw.stop = StopReason::TotalInternalReflection;
             return;
         }
-        draw.refraction = addView(parent, view, portal, ViewKind::Refraction,
-                                  *refraction.transform, farSide, refractionWeight, visible);
+        draw.refraction = addView(parent, view, portal, ViewKind::Refraction, *refraction.transform,
+                                  farSide, refractionWeight, visible);
         if (draw.refraction < 0) {
             draw.stop = stopOfLastAttempt_;
             return;
@@ -260,19 +259,19 @@ private:
         }
     }
 
-    struct InstanceRefraction {
+    struct RefractionMotion {
         RefractionMode mode;
-        std::optional<glm::mat4> transform;  // W: child view = parent view × W
+        std::optional<glm::mat4> transform; // W: child view = parent view × W
     };
 
     // The world transform W of a refraction view (child view = parent view × W), by the
     // portal's mode; empty under total internal reflection at the mode's point.
-    InstanceRefraction refractionMotion(const View& view, const Portal& portal,
-                                        const Plane& facing, const PortalDraw& draw) const {
+    RefractionMotion refractionMotion(const View& view, const Portal& portal, const Plane& facing,
+                                        const PortalDraw& draw) const {
         const PortalSettings& own = scene_.instances[portal.instance].portalSettings;
         RefractionMode mode = own.refraction.value_or(settings_.refraction);
         if (!portal.volume)
-            mode = RefractionMode::None;  // thin glass: light passes straight through
+            mode = RefractionMode::None; // thin glass: light passes straight through
         const float eta = draw.nNear / draw.nFar;
         switch (mode) {
         case RefractionMode::None: return {mode, glm::mat4(1.0f)};
@@ -366,11 +365,12 @@ private:
             zFar = std::max(zFar, -(child.view * glm::vec4(c, 1.0f)).z);
         }
         zFar = std::max(1.05f * zFar, 2.0f * zNear);
-        child.projection = glm::frustum(left * zNear, right * zNear, bottom * zNear, top * zNear,
-                                        zNear, zFar);
+        child.projection =
+            glm::frustum(left * zNear, right * zNear, bottom * zNear, top * zNear, zNear, zFar);
         setGridRectangle(portal, eyeSpace, child);
-        const float portalPixels = view.pixelScale * projectedArea(visible, view.projection * view.view,
-                                                                   view.width, view.height);
+        const float portalPixels =
+            view.pixelScale *
+            projectedArea(visible, view.projection * view.view, view.width, view.height);
         const float imagePixels =
             projectedArea(visible, child.projection * child.view, child.width, child.height);
         child.pixelScale = portalPixels / std::max(imagePixels, 1.0f);
@@ -383,7 +383,7 @@ private:
     const Scene& scene_;
     const RenderSettings& settings_;
     const Bounds bounds_;
-    const float clipOffset_;  // m; the clip plane sits this far off the portal (no z-fighting)
+    const float clipOffset_; // m; the clip plane sits this far off the portal (no z-fighting)
     ViewTree tree_;
     StopReason stopOfLastAttempt_ = StopReason::None;
 };
@@ -407,16 +407,19 @@ void describeView(const ViewTree& tree, const Scene& scene, size_t i, std::strin
     {
         const View& v = tree.views[i];
         const glm::vec3 forward = glm::normalize(-glm::vec3(glm::inverse(v.view)[2]));
-        std::snprintf(line, sizeof line, "%*sview %zu: %s%s%s%s eye %s looking %s, %s, %dx%d, depth %d, weight %.3f\n",
-                      2 * v.depth, "", i, toString(v.kind),
-                      v.portal >= 0 ? (" of " + scene.portals[v.portal].name).c_str() : "",
-                      v.kind == ViewKind::Refraction ? (std::string(" (") + toString(v.mode) + ")").c_str() : "",
-                      v.mirrored ? " mirrored" : "", vec3Text(v.eye).c_str(),
-                      vec3Text(forward).c_str(),
-                      v.volume >= 0 ? ("in " + scene.instances[v.volume].name + " n=" +
-                                       std::to_string(v.medium).substr(0, 5)).c_str()
-                                    : "in air",
-                      v.width, v.height, v.depth, v.weight);
+        std::snprintf(
+            line, sizeof line,
+            "%*sview %zu: %s%s%s%s eye %s looking %s, %s, %dx%d, depth %d, weight %.3f\n",
+            2 * v.depth, "", i, toString(v.kind),
+            v.portal >= 0 ? (" of " + scene.portals[v.portal].name).c_str() : "",
+            v.kind == ViewKind::Refraction ? (std::string(" (") + toString(v.mode) + ")").c_str()
+                                           : "",
+            v.mirrored ? " mirrored" : "", vec3Text(v.eye).c_str(), vec3Text(forward).c_str(),
+            v.volume >= 0 ? ("in " + scene.instances[v.volume].name +
+                             " n=" + std::to_string(v.medium).substr(0, 5))
+                                .c_str()
+                          : "in air",
+            v.width, v.height, v.depth, v.weight);
         out += line;
         for (const PortalDraw& d : v.portals)
             if (d.stop != StopReason::None) {

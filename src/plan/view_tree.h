@@ -17,13 +17,13 @@ const char* toString(ViewKind kind);
 // Why a portal drawn in a view has no child view (or fewer than it could have).
 enum class StopReason {
     None,
-    BackFacing,               // a mirror seen from behind: drawn black
-    OutOfView,                // outside the view's frustum or behind its clip plane
-    DepthLimit,               // the path reached RenderSettings::maxDepth: sees black
-    TooSmall,                 // covers fewer than kMinPortalPixels of its view's image
-    Faint,                    // the path's weight fell below 1/255
-    TotalInternalReflection,  // no refracted ray: the portal reflects instead
-    Budget,                   // RenderSettings::maxViews reached
+    BackFacing,              // a mirror seen from behind: drawn black
+    OutOfView,               // outside the view's frustum or behind its clip plane
+    DepthLimit,              // the path reached RenderSettings::maxDepth: sees black
+    TooSmall,                // covers fewer than kMinPortalPixels of its view's image
+    Faint,                   // the path's weight fell below 1/255
+    TotalInternalReflection, // no refracted ray: the portal reflects instead
+    Budget,                  // RenderSettings::maxViews reached
 };
 const char* toString(StopReason reason);
 
@@ -32,20 +32,20 @@ constexpr float kMinPortalPixels = 4.0f;
 
 // One portal as a view draws it: which child views its layers sample.
 struct PortalDraw {
-    int portal = -1;      // index into Scene::portals
-    int reflection = -1;  // index of the reflection view in ViewTree::views, or -1
-    int refraction = -1;  // index of the refraction view, or -1
-    float nNear = 1.0f;   // index on the viewer's side of the portal
-    float nFar = 1.0f;    // index on the far side (the material's for thin glass: Fresnel only)
+    int portal = -1;     // index into Scene::portals
+    int reflection = -1; // index of the reflection view in ViewTree::views, or -1
+    int refraction = -1; // index of the refraction view, or -1
+    float nNear = 1.0f;  // index on the viewer's side of the portal
+    float nFar = 1.0f;   // index on the far side (the material's for thin glass: Fresnel only)
     StopReason stop = StopReason::None;
-    float coverage = 0.0f;  // pixels of the final image it covers (estimated below the root)
+    float coverage = 0.0f; // pixels of the final image it covers (estimated below the root)
 };
 
 struct View {
     int parent = -1;
-    int portal = -1;  // the portal it is seen through; -1 for the root
+    int portal = -1; // the portal it is seen through; -1 for the root
     ViewKind kind = ViewKind::Root;
-    RefractionMode mode = RefractionMode::None;  // refraction views
+    RefractionMode mode = RefractionMode::None; // refraction views
     int depth = 0;
     // World to eye, including every portal transform along the path from the root (mirror
     // matrices, refraction motions, apparent-depth scales).
@@ -54,14 +54,14 @@ struct View {
     // World-space half-space kept when drawing: dot(clipPlane, (x, 1)) >= 0; the portal's
     // plane for portal views, everything for the root.
     glm::vec4 clipPlane{0.0f, 0.0f, 0.0f, 1.0f};
-    bool mirrored = false;  // an odd number of reflections: front faces wind clockwise
-    int volume = -1;        // the glass volume (instance index) the eye is in, -1 for air
-    int seenThrough = -1;   // a volume this view sees straight past (mode none), or -1
-    float medium = 1.0f;    // that volume's index of refraction, or 1
+    bool mirrored = false; // an odd number of reflections: front faces wind clockwise
+    int volume = -1;       // the glass volume (instance index) the eye is in, -1 for air
+    int seenThrough = -1;  // a volume this view sees straight past (mode none), or -1
+    float medium = 1.0f;   // that volume's index of refraction, or 1
     int width = 0;
     int height = 0;
-    float weight = 1.0f;    // product of tints and Fresnel factors along the path
-    glm::vec3 eye{0.0f};    // the (virtual) eye in world space
+    float weight = 1.0f; // product of tints and Fresnel factors along the path
+    glm::vec3 eye{0.0f}; // the (virtual) eye in world space
     // Final-image pixels one pixel of this view's image stands for (area ratio; 1 for the
     // root), so that a deep view's portals are judged by their size on screen.
     float pixelScale = 1.0f;
@@ -72,11 +72,11 @@ struct View {
     glm::vec3 gridU{0.0f};
     glm::vec3 gridV{0.0f};
     std::vector<int> children;
-    std::vector<PortalDraw> portals;  // portals drawn specially here; other glass is hidden
+    std::vector<PortalDraw> portals; // portals drawn specially here; other glass is hidden
 };
 
 struct ViewTree {
-    std::vector<View> views;  // breadth first: views[0] is the root, children follow parents
+    std::vector<View> views; // breadth first: views[0] is the root, children follow parents
 };
 
 // Plans one frame. Never recurses endlessly: depth, weight, size and the view budget bound it.

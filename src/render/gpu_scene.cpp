@@ -11,10 +11,10 @@ namespace {
 
 // std430 layout of one light; must match `struct Light` in the forward shader.
 struct GpuLight {
-    glm::vec4 positionType;     // xyz world position (m), w: 0 directional, 1 point, 2 spot
-    glm::vec4 directionRange;   // xyz unit direction the light points, w: range (m, 0 = none)
-    glm::vec4 colorIntensity;   // rgb linear colour, w: intensity
-    glm::vec4 cone;             // x: cos(outer), y: cos(inner)
+    glm::vec4 positionType;   // xyz world position (m), w: 0 directional, 1 point, 2 spot
+    glm::vec4 directionRange; // xyz unit direction the light points, w: range (m, 0 = none)
+    glm::vec4 colorIntensity; // rgb linear colour, w: intensity
+    glm::vec4 cone;           // x: cos(outer), y: cos(inner)
 };
 
 void bindVertexFormat(GLuint vao, const gl::Buffer& vertices) {
@@ -105,8 +105,8 @@ Result<GpuScene> uploadScene(const Scene& scene) {
         lights.push_back({glm::vec4(light.position, type),
                           glm::vec4(light.direction, light.range.value_or(0.0f)),
                           glm::vec4(light.color, light.intensity),
-                          glm::vec4(std::cos(light.outerConeAngle),
-                                    std::cos(light.innerConeAngle), 0.0f, 0.0f)});
+                          glm::vec4(std::cos(light.outerConeAngle), std::cos(light.innerConeAngle),
+                                    0.0f, 0.0f)});
     }
     // An empty storage buffer cannot be bound; one unused light keeps the binding valid.
     if (lights.empty())

@@ -30,8 +30,8 @@ struct GpuPortal {
 };
 
 struct GpuScene {
-    std::vector<std::vector<GpuPrimitive>> meshes;  // [mesh][primitive]
-    std::vector<GpuPortal> portals;                 // [Scene::portals index]
+    std::vector<std::vector<GpuPrimitive>> meshes; // [mesh][primitive]
+    std::vector<GpuPortal> portals;                // [Scene::portals index]
     std::vector<GpuTexture> textures;
     gl::Buffer lights;
     int lightCount = 0;

@@ -145,6 +145,13 @@ vec2 portalCoord(mat4 toClip, int gridSet) {
     return c00 + f.y * (c01 - c00) + f.x * (c11 - c01);
 }
 
+// What the reflection view shows at this point; black where there is none (a path that
+// stopped sees black).
+vec3 reflection() {
+    return hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0)).rgb
+                         : vec3(0.0);
+}
+
 float fresnel(float cos1) {
     float eta = nNear / nFar;
     float k = 1.0 - eta * eta * (1.0 - cos1 * cos1);
@@ -175,17 +182,14 @@ void main() {
             n = -n;
         color *= ambient + irradiance(n);
     } else if (shading == 2) {
-        vec3 reflected = hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0)).rgb
-                                       : vec3(0.0);
-        color = baseColorFactor.rgb * reflected;
+        color = baseColorFactor.rgb * reflection();
     } else if (shading == 3) {
         vec3 lit = base.rgb * (ambient + irradiance(facingNormal));
         float cos1 = abs(dot(normalize(eyePosition - worldPosition), facingNormal));
         float f = fresnel(cos1);
-        vec3 reflected = hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0)).rgb
-                                       : vec3(0.0);
-        vec3 refracted = hasRefraction ? texture(refractionImage, portalCoord(refractionMatrix, 1)).rgb
-                                       : vec3(0.0);
+        vec3 reflected = reflection();
+        vec3 refracted = hasRefraction
+            ? texture(refractionImage, portalCoord(refractionMatrix, 1)).rgb : vec3(0.0);
         color = (1.0 - transmission) * lit +
                 transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
     }
@@ -335,7 +339,7 @@ struct Renderer::Impl {
     FrameTarget target;
     TargetPool pool;
     gl::Buffer grid{gl::NoCreate};
-    std::vector<std::vector<size_t>> gridOffsets;  // [view][portal draw] byte offset in `grid`
+    std::vector<std::vector<size_t>> gridOffsets; // [view][portal draw] byte offset in `grid`
     size_t gridBytesPerDraw = 0;
     std::vector<ViewImage> viewImages;
     int maxSamples = 0;
@@ -557,8 +561,8 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
                      std::to_string(settings.height) + ": width and height must be 1 to " +
                      std::to_string(r.maxSize) + " on this GL"};
     if (settings.msaaSamples > r.maxSamples)
-        return Error{"MSAA " + std::to_string(settings.msaaSamples) +
-                     ": this GL supports 0 to " + std::to_string(r.maxSamples) + " samples"};
+        return Error{"MSAA " + std::to_string(settings.msaaSamples) + ": this GL supports 0 to " +
+                     std::to_string(r.maxSamples) + " samples"};
     const int portalLimit = std::min(r.maxTextureSize, r.maxSize);
     if (settings.portalResolution > portalLimit)
         return Error{"portal resolution " + std::to_string(settings.portalResolution) +
@@ -575,9 +579,9 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
     FrameStats stats;
     const auto planStart = std::chrono::steady_clock::now();
     const ViewTree tree = planViews(r.scene, camera, settings);
-    stats.planMilliseconds = std::chrono::duration<double, std::milli>(
-                                 std::chrono::steady_clock::now() - planStart)
-                                 .count();
+    stats.planMilliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - planStart)
+            .count();
     stats.views = tree.views.size();
 
     r.viewImages.clear();

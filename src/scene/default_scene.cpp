@@ -16,8 +16,8 @@ constexpr int kTextureSize = 256;
 
 // A deterministic hash in [0, 1) for per-brick and per-tile colour variation.
 float hash01(int a, int b) {
-    std::uint32_t h = static_cast<std::uint32_t>(a) * 73856093u ^ static_cast<std::uint32_t>(b) *
-                                                                      19349663u;
+    std::uint32_t h =
+        static_cast<std::uint32_t>(a) * 73856093u ^ static_cast<std::uint32_t>(b) * 19349663u;
     h ^= h >> 13;
     h *= 0x5bd1e995u;
     h ^= h >> 15;

@@ -15,9 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uint32_t glbMagic = 0x46546C67;   // "glTF"
-constexpr std::uint32_t chunkJson = 0x4E4F534A;  // "JSON"
-constexpr std::uint32_t chunkBin = 0x004E4942;   // "BIN\0"
+constexpr std::uint32_t glbMagic = 0x46546C67;  // "glTF"
+constexpr std::uint32_t chunkJson = 0x4E4F534A; // "JSON"
+constexpr std::uint32_t chunkBin = 0x004E4942;  // "BIN\0"
 constexpr std::size_t glbHeaderBytes = 12;
 constexpr std::size_t chunkHeaderBytes = 8;
 
@@ -173,7 +173,7 @@ bool isInside(const fs::path& folder, const fs::path& path) {
     return f == folder.end() || (std::next(f) == folder.end() && f->empty());
 }
 
-}  // namespace
+} // namespace
 
 std::vector<std::uint8_t> readSceneFile(const fs::path& path) {
     std::error_code ec;
@@ -301,4 +301,4 @@ std::optional<std::string> dataUriMediaType(std::string_view uri) {
     return std::string(uri.substr(prefix.size(), end - prefix.size()));
 }
 
-}  // namespace vitrum::gltf
+} // namespace vitrum::gltf

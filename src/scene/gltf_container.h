@@ -24,7 +24,7 @@ struct Container {
     bool binary = false;
     std::string_view json;
     bool hasBin = false;
-    std::span<const std::uint8_t> bin;  // the GLB BIN chunk
+    std::span<const std::uint8_t> bin; // the GLB BIN chunk
     // tinygltf 2.7 reads only "JSON chunk, then BIN chunk or nothing": a valid GLB with other
     // chunks is rewritten into that form here; empty when the original bytes already are.
     std::vector<std::uint8_t> tinygltfGlb;
@@ -52,7 +52,7 @@ public:
     const std::filesystem::path& folder() const { return folder_; }
 
 private:
-    std::filesystem::path folder_;  // canonical and absolute, or empty
+    std::filesystem::path folder_; // canonical and absolute, or empty
 };
 
 // The decoded length of a base64 data URI's payload (everything after the first ','), or
@@ -62,4 +62,4 @@ std::optional<std::uint64_t> base64DecodedLength(std::string_view uri);
 // The media type of a "data:TYPE;base64," URI, or nullopt when it is not of that form.
 std::optional<std::string> dataUriMediaType(std::string_view uri);
 
-}  // namespace vitrum::gltf
+} // namespace vitrum::gltf

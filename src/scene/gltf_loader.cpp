@@ -49,9 +49,9 @@ namespace fs = std::filesystem;
 
 // Limits on what a file may make the loader allocate, whatever its size: accessors may share
 // one buffer view, so a small file can name a huge mesh many times over.
-constexpr int maxImageSide = 16384;                            // 16384² RGBA8 is 1 GiB
-constexpr std::uint64_t maxPixels = std::uint64_t{1} << 30;    // decoded, all images together
-constexpr std::uint64_t maxElements = std::uint64_t{1} << 28;  // vertices and indices together
+constexpr int maxImageSide = 16384;                           // 16384² RGBA8 is 1 GiB
+constexpr std::uint64_t maxPixels = std::uint64_t{1} << 30;   // decoded, all images together
+constexpr std::uint64_t maxElements = std::uint64_t{1} << 28; // vertices and indices together
 // extras.vitrum.resolution: GL 4.5 guarantees textures of 16384 a side, no more.
 constexpr int maxPortalResolution = 16384;
 
@@ -962,15 +962,15 @@ private:
     const tinygltf::Model& model_;
     const json& root_;
     Scene& scene_;
-    std::vector<Mesh> meshes_;        // every glTF mesh, by glTF index, materials still glTF's
-    std::map<int, int> sceneMeshes_;  // glTF mesh index to Scene::meshes index
-    std::vector<Light> lights_;       // KHR_lights_punctual.lights, placed by their nodes
+    std::vector<Mesh> meshes_;       // every glTF mesh, by glTF index, materials still glTF's
+    std::map<int, int> sceneMeshes_; // glTF mesh index to Scene::meshes index
+    std::vector<Light> lights_;      // KHR_lights_punctual.lights, placed by their nodes
     std::vector<NodeExtras> nodeExtras_;
     std::vector<PortalNode> portalNodes_;
     std::map<std::string, int> cellIndex_;
     int defaultMaterial_ = -1;
-    std::uint64_t pixels_ = 0;    // spent of maxPixels
-    std::uint64_t elements_ = 0;  // spent of maxElements
+    std::uint64_t pixels_ = 0;   // spent of maxPixels
+    std::uint64_t elements_ = 0; // spent of maxElements
 };
 
 Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& name,
@@ -1033,7 +1033,7 @@ Result<Scene> loadGuarded(const std::string& name, const auto& body) {
     }
 }
 
-}  // namespace
+} // namespace
 
 Result<Scene> loadScene(const fs::path& path) {
     const std::string name = path.string();
@@ -1049,4 +1049,4 @@ Result<Scene> loadSceneFromMemory(const std::vector<std::uint8_t>& bytes, const 
     return loadGuarded(name, [&]() -> Result<Scene> { return load(bytes, name, folder); });
 }
 
-}  // namespace vitrum
+} // namespace vitrum

@@ -11,7 +11,7 @@ namespace vitrum::gltf {
 
 // Deliberately not a std::exception, so that handlers for parser exceptions never catch it.
 struct Refusal {
-    std::string object;  // e.g. `accessors[2] "Cube_pos"`, or "file", "GLB", "JSON"
+    std::string object; // e.g. `accessors[2] "Cube_pos"`, or "file", "GLB", "JSON"
     std::string reason;
 };
 
@@ -55,4 +55,4 @@ inline std::string objectName(const char* array, std::size_t index, const std::s
     return out;
 }
 
-}  // namespace vitrum::gltf
+} // namespace vitrum::gltf

@@ -748,7 +748,7 @@ void checkCameras(const tinygltf::Model& model) {
     }
 }
 
-}  // namespace
+} // namespace
 
 int componentBytes(int componentType) {
     switch (componentType) {
@@ -788,4 +788,4 @@ void checkModel(const tinygltf::Model& model) {
     }
 }
 
-}  // namespace vitrum::gltf
+} // namespace vitrum::gltf

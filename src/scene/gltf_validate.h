@@ -23,4 +23,4 @@ void checkModel(const tinygltf::Model& model);
 // Bytes per component of a glTF componentType, 0 for an unknown one.
 int componentBytes(int componentType);
 
-}  // namespace vitrum::gltf
+} // namespace vitrum::gltf

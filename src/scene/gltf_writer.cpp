@@ -59,11 +59,11 @@ private:
 
     int accessor(const std::vector<float>& values, int components, const char* type,
                  bool withBounds) {
-        json a = {{"bufferView", bufferView(values.data(), values.size() * sizeof(float),
-                                            kArrayBuffer)},
-                  {"componentType", kFloat},
-                  {"count", values.size() / components},
-                  {"type", type}};
+        json a = {
+            {"bufferView", bufferView(values.data(), values.size() * sizeof(float), kArrayBuffer)},
+            {"componentType", kFloat},
+            {"count", values.size() / components},
+            {"type", type}};
         if (withBounds) {
             std::vector<float> lo(components, std::numeric_limits<float>::max());
             std::vector<float> hi(components, -std::numeric_limits<float>::max());
@@ -99,8 +99,9 @@ private:
 
     void writeMaterials() {
         for (const Material& m : scene_.materials) {
-            json pbr = {{"baseColorFactor", {m.baseColorFactor.r, m.baseColorFactor.g,
-                                             m.baseColorFactor.b, m.baseColorFactor.a}},
+            json pbr = {{"baseColorFactor",
+                         {m.baseColorFactor.r, m.baseColorFactor.g, m.baseColorFactor.b,
+                          m.baseColorFactor.a}},
                         {"metallicFactor", m.metallic},
                         {"roughnessFactor", m.roughness}};
             if (m.baseColorTexture >= 0)
@@ -112,8 +113,7 @@ private:
             if (m.kind == MaterialKind::Unlit)
                 extensions["KHR_materials_unlit"] = json::object();
             if (m.transmission > 0.0f)
-                extensions["KHR_materials_transmission"] = {
-                    {"transmissionFactor", m.transmission}};
+                extensions["KHR_materials_transmission"] = {{"transmissionFactor", m.transmission}};
             if (m.thickness > 0.0f)
                 extensions["KHR_materials_volume"] = {{"thicknessFactor", m.thickness}};
             if (m.kind == MaterialKind::Glass)
@@ -143,8 +143,8 @@ private:
                 if (coloured)
                     attributes["COLOR_0"] = accessor(colours, 4, "VEC4", false);
                 doc_["accessors"].push_back(
-                    {{"bufferView", bufferView(p.indices.data(), p.indices.size() * 4,
-                                               kElementArrayBuffer)},
+                    {{"bufferView",
+                      bufferView(p.indices.data(), p.indices.size() * 4, kElementArrayBuffer)},
                      {"componentType", kUnsignedInt},
                      {"count", p.indices.size()},
                      {"type", "SCALAR"}});
@@ -220,8 +220,8 @@ private:
             glm::vec3 up(0.0f, 1.0f, 0.0f);
             if (std::abs(glm::dot(up, light.direction)) > 0.99f)
                 up = glm::vec3(1.0f, 0.0f, 0.0f);
-            const glm::mat4 world = glm::inverse(
-                glm::lookAt(light.position, light.position + light.direction, up));
+            const glm::mat4 world =
+                glm::inverse(glm::lookAt(light.position, light.position + light.direction, up));
             json n = node(light.name, world);
             n["extensions"] = {{"KHR_lights_punctual", {{"light", lights.size() - 1}}}};
             add(n);
@@ -229,10 +229,9 @@ private:
         if (!lights.empty())
             doc_["extensions"] = {{"KHR_lights_punctual", {{"lights", lights}}}};
         const SceneSettings& s = scene_.settings;
-        json settings = {
-            {"background", {s.background.r, s.background.g, s.background.b}},
-            {"ambient", {s.ambient.r, s.ambient.g, s.ambient.b}},
-            {"fresnel", s.fresnel == FresnelMode::None ? "none" : "schlick"}};
+        json settings = {{"background", {s.background.r, s.background.g, s.background.b}},
+                         {"ambient", {s.ambient.r, s.ambient.g, s.ambient.b}},
+                         {"fresnel", s.fresnel == FresnelMode::None ? "none" : "schlick"}};
         doc_["scenes"] = json::array({{{"nodes", roots}, {"extras", {{"vitrum", settings}}}}});
         doc_["scene"] = 0;
     }
@@ -250,14 +249,14 @@ private:
                 out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
         };
         const auto total = static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin_.size());
-        u32(0x46546C67);  // "glTF"
+        u32(0x46546C67); // "glTF"
         u32(2);
         u32(total);
         u32(static_cast<std::uint32_t>(text.size()));
-        u32(0x4E4F534A);  // "JSON"
+        u32(0x4E4F534A); // "JSON"
         out.insert(out.end(), text.begin(), text.end());
         u32(static_cast<std::uint32_t>(bin_.size()));
-        u32(0x004E4942);  // "BIN\0"
+        u32(0x004E4942); // "BIN\0"
         out.insert(out.end(), bin_.begin(), bin_.end());
         return out;
     }

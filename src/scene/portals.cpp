@@ -51,8 +51,10 @@ public:
 private:
     struct KeyLess {
         bool operator()(const glm::i64vec3& a, const glm::i64vec3& b) const {
-            if (a.x != b.x) return a.x < b.x;
-            if (a.y != b.y) return a.y < b.y;
+            if (a.x != b.x)
+                return a.x < b.x;
+            if (a.y != b.y)
+                return a.y < b.y;
             return a.z < b.z;
         }
     };
@@ -153,9 +155,9 @@ void extractPortals(Scene& scene) {
             for (size_t t = 0; t < triangles.size(); ++t) {
                 glm::vec3 corner[3];
                 for (int k = 0; k < 3; ++k)
-                    corner[k] = glm::vec3(instance.world *
-                                          glm::vec4(primitive.vertices[primitive.indices[3 * t + k]]
-                                                        .position, 1.0f));
+                    corner[k] = glm::vec3(
+                        instance.world *
+                        glm::vec4(primitive.vertices[primitive.indices[3 * t + k]].position, 1.0f));
                 if (mirrored)
                     std::swap(corner[1], corner[2]);
                 const glm::vec3 c = glm::cross(corner[1] - corner[0], corner[2] - corner[0]);
@@ -171,6 +173,12 @@ void extractPortals(Scene& scene) {
                     usable[t] = true;
                 }
             }
+            const auto degenerate = std::count(usable.begin(), usable.end(), false);
+            if (degenerate > 0)
+                log(LogLevel::Warning, scene.source + ": " + instance.name + ": " +
+                                           std::to_string(degenerate) + " zero-area faces of its " +
+                                           toString(material.kind) +
+                                           " mesh belong to no portal; skipped");
             std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edgeTriangles;
             for (std::uint32_t t = 0; t < triangles.size(); ++t)
                 if (usable[t])
@@ -192,8 +200,8 @@ void extractPortals(Scene& scene) {
                 for (size_t g = 0; g < group.size(); ++g) {
                     const WorldTriangle& tri = triangles[group[g]];
                     for (int e = 0; e < 3; ++e) {
-                        for (std::uint32_t n : edgeTriangles[edgeKey(tri.corner[e],
-                                                                     tri.corner[(e + 1) % 3])]) {
+                        for (std::uint32_t n :
+                             edgeTriangles[edgeKey(tri.corner[e], tri.corner[(e + 1) % 3])]) {
                             const glm::vec3& normal = triangles[n].normal;
                             if (assigned[n] || glm::dot(normal, seedNormal) <= 0.0f ||
                                 glm::length(glm::cross(normal, seedNormal)) > sinNormalTolerance)
@@ -219,9 +227,10 @@ void extractPortals(Scene& scene) {
                 glm::vec3 weightedNormal(0.0f), weightedCentroid(0.0f);
                 for (std::uint32_t t : group) {
                     const WorldTriangle& tri = triangles[t];
-                    const glm::vec3 centre = (welder.position(tri.corner[0]) +
-                                              welder.position(tri.corner[1]) +
-                                              welder.position(tri.corner[2])) / 3.0f;
+                    const glm::vec3 centre =
+                        (welder.position(tri.corner[0]) + welder.position(tri.corner[1]) +
+                         welder.position(tri.corner[2])) /
+                        3.0f;
                     weightedNormal += tri.area * tri.normal;
                     weightedCentroid += tri.area * centre;
                     portal.area += tri.area;
@@ -229,10 +238,10 @@ void extractPortals(Scene& scene) {
                 std::sort(group.begin(), group.end());
                 portal.triangles = group;
                 portal.centroid = weightedCentroid / portal.area;
-                portal.plane = Plane::fromPointNormal(portal.centroid,
-                                                      glm::normalize(weightedNormal));
-                portal.outline = outerOutline(triangles, group, welder, portal.plane.normal,
-                                              offsetTolerance);
+                portal.plane =
+                    Plane::fromPointNormal(portal.centroid, glm::normalize(weightedNormal));
+                portal.outline =
+                    outerOutline(triangles, group, welder, portal.plane.normal, offsetTolerance);
                 portal.volume = material.isVolume();
                 portal.ior = portal.volume ? material.ior : 1.0f;
                 if (portal.outline.size() < 3) {

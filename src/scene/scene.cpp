@@ -12,9 +12,7 @@ const char* toString(MaterialKind kind) {
     return "?";
 }
 
-const char* toString(PortalKind kind) {
-    return kind == PortalKind::Mirror ? "mirror" : "glass";
-}
+const char* toString(PortalKind kind) { return kind == PortalKind::Mirror ? "mirror" : "glass"; }
 
 namespace {
 constexpr struct {

@@ -33,12 +33,12 @@ Primitive makeBox(const glm::vec3& size, int material, bool inward, float uvScal
         glm::vec3 origin, u, v;
     };
     const Face faces[6] = {
-        {{h.x, -h.y, h.z}, {0, 0, -size.z}, {0, size.y, 0}},    // +X
-        {{-h.x, -h.y, -h.z}, {0, 0, size.z}, {0, size.y, 0}},   // -X
-        {{-h.x, h.y, h.z}, {size.x, 0, 0}, {0, 0, -size.z}},    // +Y
-        {{-h.x, -h.y, -h.z}, {size.x, 0, 0}, {0, 0, size.z}},   // -Y
-        {{-h.x, -h.y, h.z}, {size.x, 0, 0}, {0, size.y, 0}},    // +Z
-        {{h.x, -h.y, -h.z}, {-size.x, 0, 0}, {0, size.y, 0}},   // -Z
+        {{h.x, -h.y, h.z}, {0, 0, -size.z}, {0, size.y, 0}},  // +X
+        {{-h.x, -h.y, -h.z}, {0, 0, size.z}, {0, size.y, 0}}, // -X
+        {{-h.x, h.y, h.z}, {size.x, 0, 0}, {0, 0, -size.z}},  // +Y
+        {{-h.x, -h.y, -h.z}, {size.x, 0, 0}, {0, 0, size.z}}, // -Y
+        {{-h.x, -h.y, h.z}, {size.x, 0, 0}, {0, size.y, 0}},  // +Z
+        {{h.x, -h.y, -h.z}, {-size.x, 0, 0}, {0, size.y, 0}}, // -Z
     };
     for (const Face& f : faces) {
         if (inward)
@@ -52,8 +52,8 @@ Primitive makeBox(const glm::vec3& size, int material, bool inward, float uvScal
 Primitive makeQuad(float width, float height, int material, float uvScale) {
     Primitive quad;
     quad.material = material;
-    addQuad(quad, {-0.5f * width, -0.5f * height, 0.0f}, {width, 0.0f, 0.0f},
-            {0.0f, height, 0.0f}, uvScale);
+    addQuad(quad, {-0.5f * width, -0.5f * height, 0.0f}, {width, 0.0f, 0.0f}, {0.0f, height, 0.0f},
+            uvScale);
     return quad;
 }
 
@@ -100,10 +100,11 @@ Primitive makeSphere(float radius, int slices, int stacks, int material) {
             const float phi = glm::two_pi<float>() * static_cast<float>(i) / slices;
             const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
                               -std::sin(theta) * std::sin(phi));
-            sphere.vertices.push_back({radius * n, n,
-                                       {static_cast<float>(i) / slices,
-                                        static_cast<float>(j) / stacks},
-                                       glm::vec4(1.0f)});
+            sphere.vertices.push_back(
+                {radius * n,
+                 n,
+                 {static_cast<float>(i) / slices, static_cast<float>(j) / stacks},
+                 glm::vec4(1.0f)});
         }
     }
     const auto row = static_cast<std::uint32_t>(slices + 1);

@@ -8,8 +8,7 @@ namespace vitrum {
 
 // An axis-aligned box of `size` centred on the origin, 24 vertices and 12 triangles; `inward`
 // turns the faces (and normals) towards the inside, as for the walls of a room.
-Primitive makeBox(const glm::vec3& size, int material, bool inward = false,
-                  float uvScale = 1.0f);
+Primitive makeBox(const glm::vec3& size, int material, bool inward = false, float uvScale = 1.0f);
 
 // A rectangle in the XY plane centred on the origin, facing +Z.
 Primitive makeQuad(float width, float height, int material, float uvScale = 1.0f);

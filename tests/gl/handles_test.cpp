@@ -28,7 +28,7 @@ TEST(GlHandles, MoveTransfersOwnership) {
     const GLuint id = a.id();
     Texture b(std::move(a));
     EXPECT_EQ(b.id(), id);
-    EXPECT_EQ(a.id(), 0u);  // NOLINT(bugprone-use-after-move): checking the moved-from state
+    EXPECT_EQ(a.id(), 0u); // NOLINT(bugprone-use-after-move): checking the moved-from state
     Texture c(NoCreate);
     c = std::move(b);
     EXPECT_EQ(c.id(), id);

@@ -37,7 +37,8 @@ RenderSettings square(int portalResolution = 512) {
 Scene mirrorWall() {
     Scene scene;
     scene.source = "mirror wall";
-    place(scene, "mirror", makeQuad(4.0f, 4.0f, 0), test::mirrorMaterial(), translation({0, 0, -2}));
+    place(scene, "mirror", makeQuad(4.0f, 4.0f, 0), test::mirrorMaterial(),
+          translation({0, 0, -2}));
     return scene;
 }
 
@@ -50,8 +51,7 @@ TEST(PortalRender, MarkerInFrontOfAMirrorAppearsAtItsMirroredPixel) {
     Scene scene = mirrorWall();
     // A red square behind the camera facing the mirror: seen only in the mirror. Its image is
     // the square mirrored about z = -2, centred on (0.4, 0.2, -4.5).
-    place(scene, "marker",
-          makeQuad(0.3f, 0.3f, 0), test::unlitMaterial({1, 0, 0}),
+    place(scene, "marker", makeQuad(0.3f, 0.3f, 0), test::unlitMaterial({1, 0, 0}),
           glm::rotate(translation({0.4f, 0.2f, 0.5f}), glm::radians(180.0f), glm::vec3(0, 1, 0)));
     (void)finalizeScene(scene);
     const Image8 image = render(scene, lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f), square());
@@ -88,7 +88,7 @@ TEST(PortalRender, NothingBehindTheMirrorLeaksIntoItsImage) {
             blue += image.pixel(x, y)[2] > 128;
         }
     EXPECT_EQ(green, 0);
-    EXPECT_GT(blue, 0);  // what lies in front of the mirror is reflected
+    EXPECT_GT(blue, 0); // what lies in front of the mirror is reflected
 }
 
 TEST(PortalRender, FacingMirrorsRenderTheCorridorToTheDepthLimit) {
@@ -145,8 +145,8 @@ TEST(PortalRender, GridMappingApproachesTheProjectiveMappingAsItsGridGrows) {
         const glm::vec3 colour = i % 2 ? glm::vec3(1.0f, 0.8f, 0.1f) : glm::vec3(0.1f, 0.2f, 0.9f);
         place(scene, "stripe" + std::to_string(i), makeQuad(0.5f, 8.0f, 0),
               test::unlitMaterial(colour),
-              glm::rotate(translation({-6.0f + 0.5f * i + 0.25f, 0.0f, 2.0f}),
-                          glm::radians(180.0f), glm::vec3(0, 1, 0)));
+              glm::rotate(translation({-6.0f + 0.5f * i + 0.25f, 0.0f, 2.0f}), glm::radians(180.0f),
+                          glm::vec3(0, 1, 0)));
     }
     (void)finalizeScene(scene);
     const Camera camera = lookingAt({0.0f, 0.3f, 0.0f}, {0.0f, 0.0f, -2.0f}, 70.0f);

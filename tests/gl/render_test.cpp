@@ -1,7 +1,7 @@
 // Rendering checked against facts known in advance (SCENES.md "Colour" and "Surfaces").
 #include "gl/gl_environment.h"
-#include "support/test_scenes.h"
 #include "scene/shapes.h"
+#include "support/test_scenes.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene_io.h"
 
@@ -77,7 +77,7 @@ TEST(Render, RowZeroIsTheTopOfTheImage) {
     Scene scene = quadScene(unlit(glm::vec3(1.0f)));
     scene.instances[0].world = glm::translate(glm::mat4(1.0f), {0.0f, 0.5f, -1.0f});
     const Image8 image = render(scene, straightCamera());
-    EXPECT_EQ(image.pixel(32, 2)[0], 255);   // y from 0 to 1 in world: rows 0 to 31
+    EXPECT_EQ(image.pixel(32, 2)[0], 255); // y from 0 to 1 in world: rows 0 to 31
     EXPECT_EQ(image.pixel(32, 40)[0], 0);
 }
 
@@ -109,16 +109,16 @@ TEST(Render, LitFaceUnderDirectionalAndPointLightsHasTheColourScenesMdGives) {
     scene.settings.ambient = glm::vec3(0.1f);
     Light sun;
     sun.type = LightType::Directional;
-    sun.direction = glm::normalize(glm::vec3(0.0f, -1.0f, -1.0f));  // 45° onto the +Z face
+    sun.direction = glm::normalize(glm::vec3(0.0f, -1.0f, -1.0f)); // 45° onto the +Z face
     sun.color = glm::vec3(1.0f, 0.8f, 0.6f);
     sun.intensity = 0.5f;
     Light lamp;
     lamp.type = LightType::Point;
-    lamp.position = glm::vec3(0.0f, 0.0f, 1.0f);  // 2 m in front of the quad's centre
+    lamp.position = glm::vec3(0.0f, 0.0f, 1.0f); // 2 m in front of the quad's centre
     lamp.color = glm::vec3(1.0f);
     lamp.intensity = 2.0f;
     Light outOfRange = lamp;
-    outOfRange.range = 1.5f;  // the quad is 2 m or more away: it contributes nothing
+    outOfRange.range = 1.5f; // the quad is 2 m or more away: it contributes nothing
     scene.lights = {sun, lamp, outOfRange};
     const Image8 image = render(scene, straightCamera());
 
@@ -129,10 +129,9 @@ TEST(Render, LitFaceUnderDirectionalAndPointLightsHasTheColourScenesMdGives) {
         const glm::vec3 n(0.0f, 0.0f, 1.0f);
         const glm::vec3 toLamp = lamp.position - point;
         const float d2 = glm::dot(toLamp, toLamp);
-        const glm::vec3 e = glm::max(glm::dot(n, -sun.direction), 0.0f) * sun.color *
-                                sun.intensity +
-                            glm::max(glm::dot(n, glm::normalize(toLamp)), 0.0f) * lamp.color *
-                                lamp.intensity / d2;
+        const glm::vec3 e =
+            glm::max(glm::dot(n, -sun.direction), 0.0f) * sun.color * sun.intensity +
+            glm::max(glm::dot(n, glm::normalize(toLamp)), 0.0f) * lamp.color * lamp.intensity / d2;
         const glm::vec3 expected = glm::vec3(lit.baseColorFactor) * (scene.settings.ambient + e);
         for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(image.pixel(pixel.x, pixel.y)[c], encodeSrgb8(expected[c]), 1)
@@ -146,8 +145,8 @@ TEST(Render, SingleSidedFaceSeenFromBehindIsCulledAndDoubleSidedIsLitFromItsSide
     lit.baseColorFactor = glm::vec4(1.0f);
     Scene scene = quadScene(lit);
     // Turn the quad away from the camera.
-    scene.instances[0].world = glm::rotate(scene.instances[0].world, glm::radians(180.0f),
-                                           glm::vec3(0.0f, 1.0f, 0.0f));
+    scene.instances[0].world =
+        glm::rotate(scene.instances[0].world, glm::radians(180.0f), glm::vec3(0.0f, 1.0f, 0.0f));
     scene.settings.ambient = glm::vec3(0.25f);
     EXPECT_EQ(render(scene, straightCamera()).pixel(32, 32)[0], 0);
     scene.materials[0].doubleSided = true;
@@ -161,7 +160,7 @@ TEST(Render, TexturedQuadSamplesTheSrgbTextureDecodedToLinear) {
     // A 2 × 1 texture: left texel code 200, right texel code 60; nearest filtering.
     scene.images.push_back({"two", 2, 1, {200, 200, 200, 255, 60, 60, 60, 255}});
     Sampler nearest;
-    nearest.magFilter = 9728;  // GL_NEAREST
+    nearest.magFilter = 9728; // GL_NEAREST
     nearest.minFilter = 9728;
     scene.textures.push_back({0, nearest});
     const Image8 image = render(scene, straightCamera());
@@ -173,7 +172,8 @@ TEST(Render, RefusesSizesBeyondTheGlLimitWithTheValueAndTheLimit) {
     const Scene scene = quadScene(unlit(glm::vec3(1.0f)));
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
     ASSERT_TRUE(renderer);
-    Result<FrameStats> stats = (*renderer)->renderFrame(straightCamera(), test::sized(99999, 99999, 0));
+    Result<FrameStats> stats =
+        (*renderer)->renderFrame(straightCamera(), test::sized(99999, 99999, 0));
     ASSERT_FALSE(stats);
     EXPECT_NE(stats.error().message.find("size 99999x99999: width and height must be 1 to "),
               std::string::npos)

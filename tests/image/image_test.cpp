@@ -13,10 +13,10 @@ TEST(Srgb, EncodesKnownLinearValuesToTheirCodes) {
     // Values worked out from IEC 61966-2-1: 1.055 x^(1/2.4) - 0.055, times 255, rounded.
     EXPECT_EQ(encodeSrgb8(0.0f), 0);
     EXPECT_EQ(encodeSrgb8(1.0f), 255);
-    EXPECT_EQ(encodeSrgb8(0.5f), 188);      // 187.52
-    EXPECT_EQ(encodeSrgb8(0.1f), 89);       // 89.04
-    EXPECT_EQ(encodeSrgb8(0.002f), 7);      // linear segment: 12.92 * 0.002 * 255 = 6.59
-    EXPECT_EQ(encodeSrgb8(2.0f), 255);      // clamped
+    EXPECT_EQ(encodeSrgb8(0.5f), 188); // 187.52
+    EXPECT_EQ(encodeSrgb8(0.1f), 89);  // 89.04
+    EXPECT_EQ(encodeSrgb8(0.002f), 7); // linear segment: 12.92 * 0.002 * 255 = 6.59
+    EXPECT_EQ(encodeSrgb8(2.0f), 255); // clamped
     EXPECT_EQ(encodeSrgb8(-1.0f), 0);
 }
 

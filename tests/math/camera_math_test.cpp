@@ -16,8 +16,8 @@ void expectNear(const glm::mat4& a, const glm::mat4& b, float tolerance) {
 }
 
 TEST(CameraMath, RigidPartRemovesScaleAndKeepsViewDirection) {
-    const glm::mat4 rigid = glm::rotate(glm::translate(glm::mat4(1.0f), {1.0f, 2.0f, 3.0f}),
-                                        0.7f, glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f)));
+    const glm::mat4 rigid = glm::rotate(glm::translate(glm::mat4(1.0f), {1.0f, 2.0f, 3.0f}), 0.7f,
+                                        glm::normalize(glm::vec3(1.0f, 1.0f, 0.0f)));
     const glm::mat4 scaled = glm::scale(rigid, {2.0f, 3.0f, 0.5f});
     expectNear(rigidPart(scaled), rigid, 1e-5f);
 }

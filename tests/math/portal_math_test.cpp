@@ -20,10 +20,10 @@ void expectNear(glm::vec3 actual, glm::vec3 expected, float tolerance = 1e-5f) {
 glm::vec3 apply(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
 
 TEST(MirrorMatrix, ReflectsPointsAcrossAKnownPlane) {
-    const Plane plane{{0.0f, 0.0f, 1.0f}, -1.0f};  // z = 1
+    const Plane plane{{0.0f, 0.0f, 1.0f}, -1.0f}; // z = 1
     const glm::mat4 m = mirrorMatrix(plane);
     expectNear(apply(m, {2.0f, 3.0f, 5.0f}), {2.0f, 3.0f, -3.0f});
-    expectNear(apply(m, {0.5f, 0.0f, 1.0f}), {0.5f, 0.0f, 1.0f});  // on the plane: fixed
+    expectNear(apply(m, {0.5f, 0.0f, 1.0f}), {0.5f, 0.0f, 1.0f}); // on the plane: fixed
     EXPECT_NEAR(glm::determinant(m), -1.0f, 1e-6f);
     const glm::mat4 twice = m * m;
     for (int c = 0; c < 4; ++c)
@@ -51,7 +51,7 @@ TEST(Snell, RefractedDirectionMatchesEquationTen) {
 
 TEST(Snell, TotalInternalReflectionStartsAtTheCriticalAngle) {
     // From water (1.333) into air the critical angle is asin(1 / 1.333) = 48.61°.
-    const glm::vec3 n(0.0f, -1.0f, 0.0f);  // the surface seen from below
+    const glm::vec3 n(0.0f, -1.0f, 0.0f); // the surface seen from below
     const float eta = 1.333f;
     auto at = [&](float degrees) {
         const float a = glm::radians(degrees);
@@ -139,7 +139,7 @@ TEST(RefractionTransform, UpVectorTurnsWithTheCamera) {
 
 TEST(RefractionTransform, NoRefractedRayBeyondTheCriticalAngle) {
     const glm::vec3 n(0.0f, -1.0f, 0.0f);
-    const glm::vec3 eye(-2.0f, -1.0f, 0.0f);  // 63.4° from the normal, under water
+    const glm::vec3 eye(-2.0f, -1.0f, 0.0f); // 63.4° from the normal, under water
     EXPECT_FALSE(refractionTransform(eye, glm::vec3(0.0f), n, 1.333f));
 }
 
@@ -169,7 +169,7 @@ TEST(Fresnel, KnownValues) {
 
 TEST(ClipPolygon, HalvesASquareAndKeepsTheRightSide) {
     const std::vector<glm::vec3> square = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
-    const std::vector<glm::vec3> half = clipPolygon(square, {1.0f, 0.0f, 0.0f, -1.0f});  // x >= 1
+    const std::vector<glm::vec3> half = clipPolygon(square, {1.0f, 0.0f, 0.0f, -1.0f}); // x >= 1
     ASSERT_EQ(half.size(), 4u);
     for (const glm::vec3& p : half)
         EXPECT_GE(p.x, 1.0f - 1e-6f);
@@ -177,7 +177,7 @@ TEST(ClipPolygon, HalvesASquareAndKeepsTheRightSide) {
 }
 
 TEST(FrustumPlanes, KeepPointsInsideAndRejectPointsOutside) {
-    const glm::mat4 m = glm::mat4(1.0f);  // the NDC cube itself
+    const glm::mat4 m = glm::mat4(1.0f); // the NDC cube itself
     const std::vector<glm::vec4> planes = frustumPlanes(m);
     auto inside = [&](glm::vec3 p) {
         for (const glm::vec4& plane : planes)
@@ -189,6 +189,43 @@ TEST(FrustumPlanes, KeepPointsInsideAndRejectPointsOutside) {
     EXPECT_FALSE(inside({1.5f, 0.0f, 0.0f}));
     EXPECT_FALSE(inside({0.0f, 0.0f, -1.2f}));
 }
+
+} // namespace
+} // namespace vitrum
+
+namespace vitrum {
+namespace {
+
+// Eqs. 10-13 worked out in closed form for a ray in the XY plane meeting y = 0 from above:
+// sin θ2 = sin θ1 / n, Vref = (sin θ2, -cos θ2, 0), O' = P - h Vref (paper) or
+// P - n h Vref (axis), for several angles and indices.
+class RefractionByHand : public ::testing::TestWithParam<std::tuple<float, float>> {};
+
+TEST_P(RefractionByHand, PaperAndAxisMatchTheClosedForm) {
+    const auto [degrees, n] = GetParam();
+    const float a = glm::radians(degrees);
+    const float h = 1.7f;
+    const glm::vec3 p(0.2f, 0.0f, -0.3f);
+    const glm::vec3 v(std::sin(a), -std::cos(a), 0.0f);
+    const glm::vec3 eye = p - h * v;
+    const float sin2 = std::sin(a) / n;
+    const glm::vec3 vref(sin2, -std::sqrt(1.0f - sin2 * sin2), 0.0f);
+    for (const float scale : {1.0f, n}) {
+        const std::optional<glm::mat4> t =
+            refractionTransform(eye, p, {0.0f, 1.0f, 0.0f}, 1.0f / n, scale);
+        ASSERT_TRUE(t);
+        const glm::vec3 movedEye(*t * glm::vec4(eye, 1.0f));
+        const glm::vec3 movedDirection = glm::normalize(glm::vec3(*t * glm::vec4(v, 0.0f)));
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(movedEye[c], (p - scale * h * vref)[c], 1e-5f) << degrees << "° n " << n;
+            EXPECT_NEAR(movedDirection[c], vref[c], 1e-5f) << degrees << "° n " << n;
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(AnglesAndIndices, RefractionByHand,
+                         ::testing::Combine(::testing::Values(10.0f, 30.0f, 45.0f, 60.0f, 80.0f),
+                                            ::testing::Values(1.333f, 1.5f, 2.4f)));
 
 } // namespace
 } // namespace vitrum

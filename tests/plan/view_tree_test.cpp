@@ -124,7 +124,7 @@ TEST(ViewTree, NeverRecursesBeyondTheViewBudget) {
     EXPECT_GE(tree.views.size(), 200u);
     for (const View& view : tree.views)
         for (const PortalDraw& draw : view.portals)
-            EXPECT_NE(draw.portal, view.portal);  // never rendered into its own image
+            EXPECT_NE(draw.portal, view.portal); // never rendered into its own image
 }
 
 Scene glassCube() {
@@ -163,7 +163,7 @@ TEST(ViewTree, GlassCubeIsEnteredThroughTheFacesTowardsTheEyeAndLeftThroughTheOt
             }
         }
     }
-    EXPECT_EQ(entries.size(), 3u);  // +X, +Y, +Z face the eye
+    EXPECT_EQ(entries.size(), 3u); // +X, +Y, +Z face the eye
 }
 
 TEST(ViewTree, ObserverInsideAVolumeSeesFromItsMedium) {
@@ -184,8 +184,8 @@ TEST(ViewTree, GrazingViewFromUnderWaterIsTotallyReflected) {
     RenderSettings s = settings(1);
     s.fresnel = FresnelMode::None;
     const glm::vec3 eye(0.0f, -1.0f, 0.0f);
-    const glm::vec3 target = eye + glm::vec3(std::sin(glm::radians(70.0f)),
-                                             std::cos(glm::radians(70.0f)), 0.0f);
+    const glm::vec3 target =
+        eye + glm::vec3(std::sin(glm::radians(70.0f)), std::cos(glm::radians(70.0f)), 0.0f);
     const ViewTree tree = planViews(scene, lookingAt(eye, target, 20.0f), s);
     ASSERT_EQ(tree.views[0].volume, 0);
     const PortalDraw* surface = nullptr;
@@ -202,7 +202,8 @@ TEST(ViewTree, GrazingViewFromUnderWaterIsTotallyReflected) {
 TEST(ViewTree, PerPortalRefractionModeOverridesTheGlobalOne) {
     Scene scene = glassCube();
     scene.instances[0].portalSettings.refraction = RefractionMode::Axis;
-    const ViewTree tree = planViews(scene, lookingAt({0.0f, 0.0f, 3.0f}, glm::vec3(0)), settings(1));
+    const ViewTree tree =
+        planViews(scene, lookingAt({0.0f, 0.0f, 3.0f}, glm::vec3(0)), settings(1));
     int refractions = 0;
     for (const View& view : tree.views)
         if (view.kind == ViewKind::Refraction) {
@@ -223,6 +224,74 @@ TEST(RenderSettingsValidation, NamesTheValueOutOfRange) {
     s.mapping = {Mapping::Kind::Grid, 0};
     EXPECT_EQ(validate(s).error().message, "mapping grid:0: N must be 1 to 64");
     EXPECT_TRUE(validate(RenderSettings{}));
+}
+
+} // namespace
+} // namespace vitrum
+
+namespace vitrum {
+namespace {
+
+// A 1 m glass cube at the origin, seen from (0.3, 0.5, 3) looking at (0.25, 0, 0): the view
+// direction meets the +Z face off its centre.
+ViewTree cubeFrom(RefractionMode mode) {
+    Scene scene;
+    scene.source = "cube";
+    test::place(scene, "cube", makeBox(glm::vec3(1.0f), 0), test::glassVolume(1.5f),
+                glm::mat4(1.0f));
+    (void)finalizeScene(scene);
+    RenderSettings s;
+    s.width = s.height = 200;
+    s.maxDepth = 1;
+    s.refraction = mode;
+    s.fresnel = FresnelMode::None;
+    return planViews(scene, test::lookingAt({0.3f, 0.5f, 3.0f}, {0.25f, 0.0f, 0.0f}, 60.0f), s);
+}
+
+glm::vec3 virtualEyeOfFrontFace(const ViewTree& tree) {
+    for (const View& view : tree.views)
+        if (view.kind == ViewKind::Refraction &&
+            std::abs(glm::dot(glm::normalize(-glm::vec3(glm::inverse(view.view)[2])),
+                              glm::vec3(0, 0, 1))) > 0.5f)
+            return view.eye;
+    ADD_FAILURE() << "no refraction view through the +Z face";
+    return glm::vec3(0.0f);
+}
+
+TEST(ViewTree, PaperCenterTurnsTheEyeAboutThePortalsCentreAndPaperAboutTheHitPoint) {
+    const glm::vec3 eye(0.3f, 0.5f, 3.0f);
+    auto expected = [&](glm::vec3 p) {
+        const glm::vec3 vi = p - eye;
+        const std::optional<glm::vec3> vref =
+            refractDirection(glm::normalize(vi), {0.0f, 0.0f, 1.0f}, 1.0f / 1.5f);
+        return p - glm::length(vi) * *vref;
+    };
+    // The view direction meets z = 0.5 at this point; the face's centre is (0, 0, 0.5).
+    const glm::vec3 forward = glm::normalize(glm::vec3(0.25f, 0.0f, 0.0f) - eye);
+    const glm::vec3 hit = eye + forward * ((0.5f - eye.z) / forward.z);
+    const glm::vec3 paper = virtualEyeOfFrontFace(cubeFrom(RefractionMode::Paper));
+    const glm::vec3 centre = virtualEyeOfFrontFace(cubeFrom(RefractionMode::PaperCenter));
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(paper[c], expected(hit)[c], 1e-4f);
+        EXPECT_NEAR(centre[c], expected({0.0f, 0.0f, 0.5f})[c], 1e-4f);
+    }
+}
+
+TEST(ViewTree, MirrorSeenNearlyEdgeOnGivesAFiniteViewOrNone) {
+    const Scene scene = test::facingMirrors();
+    for (float degrees : {85.0f, 89.0f, 89.9f}) {
+        // From 1 m in front of mirror A's centre line, at `degrees` from its normal.
+        const float a = glm::radians(degrees);
+        const glm::vec3 eye(std::sin(a) * 2.0f, 0.1f, -1.5f + std::cos(a) * 2.0f);
+        const ViewTree tree =
+            planViews(scene, lookingAt(eye, {0.0f, 0.0f, -1.5f}, 60.0f), settings(1));
+        for (const View& view : tree.views)
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) {
+                    ASSERT_TRUE(std::isfinite(view.projection[c][r])) << degrees;
+                    ASSERT_TRUE(std::isfinite(view.view[c][r])) << degrees;
+                }
+    }
 }
 
 } // namespace

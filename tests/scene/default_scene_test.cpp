@@ -13,14 +13,16 @@ TEST(DefaultScene, HasTheFigureNineSet) {
     const Scene scene = makeDefaultScene();
     for (const char* name : {"overview", "cube", "mirror", "corner"})
         EXPECT_NE(scene.findCamera(name), nullptr) << name;
-    const auto mirrors = std::count_if(scene.portals.begin(), scene.portals.end(),
-                                       [](const Portal& p) { return p.kind == PortalKind::Mirror; });
-    const auto glass = std::count_if(scene.portals.begin(), scene.portals.end(), [](const Portal& p) {
-        return p.kind == PortalKind::Glass && p.volume && p.ior == 1.5f;
-    });
+    const auto mirrors =
+        std::count_if(scene.portals.begin(), scene.portals.end(),
+                      [](const Portal& p) { return p.kind == PortalKind::Mirror; });
+    const auto glass =
+        std::count_if(scene.portals.begin(), scene.portals.end(), [](const Portal& p) {
+            return p.kind == PortalKind::Glass && p.volume && p.ior == 1.5f;
+        });
     EXPECT_EQ(mirrors, 1);
     EXPECT_EQ(glass, 6);
-    EXPECT_EQ(scene.images.size(), 3u);  // brick, tiles, checker
+    EXPECT_EQ(scene.images.size(), 3u); // brick, tiles, checker
     EXPECT_FALSE(scene.lights.empty());
     // A closed room: every camera is inside the walls.
     const Bounds room = scene.bounds();
@@ -46,8 +48,8 @@ TEST(DefaultScene, ExportedGlbLoadsBackTheSameScene) {
         EXPECT_EQ(loaded->materials[i].kind, scene.materials[i].kind) << scene.materials[i].name;
     for (size_t i = 0; i < scene.cameras.size(); ++i) {
         EXPECT_EQ(loaded->cameras[i].name, scene.cameras[i].name);
-        EXPECT_NEAR(glm::distance(loaded->cameras[i].position(), scene.cameras[i].position()),
-                    0.0f, 1e-5f);
+        EXPECT_NEAR(glm::distance(loaded->cameras[i].position(), scene.cameras[i].position()), 0.0f,
+                    1e-5f);
         EXPECT_NEAR(glm::dot(loaded->cameras[i].forward(), scene.cameras[i].forward()), 1.0f,
                     1e-5f);
     }

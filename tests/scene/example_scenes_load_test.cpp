@@ -15,7 +15,7 @@ const std::string kScenes = std::string(VITRUM_SOURCE_DIR) + "/scenes/";
 struct ExampleScene {
     const char* file;
     int mirrors;
-    int glassFaces;  // faces of closed volumes of index `ior`
+    int glassFaces; // faces of closed volumes of index `ior`
     float ior;
     std::vector<const char*> cameras;
 };

@@ -45,7 +45,7 @@ constexpr int kFloat = 5126;
 class GltfBuilder {
 public:
     nlohmann::json doc;
-    std::string bin;  // buffers[0]
+    std::string bin; // buffers[0]
 
     GltfBuilder() {
         doc["asset"] = {{"version", "2.0"}};
@@ -159,4 +159,4 @@ public:
     }
 };
 
-}  // namespace vitrum::test
+} // namespace vitrum::test

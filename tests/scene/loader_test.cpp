@@ -146,7 +146,7 @@ TEST(LoaderScene, MissingNormalsBecomeFlatFaceNormals) {
     Result<Scene> scene = loadBuilt(b, "normals");
     ASSERT_TRUE(scene) << scene.error().message;
     const Primitive& p = scene->meshes[0].primitives[0];
-    ASSERT_EQ(p.vertices.size(), 6u);  // flat: no corner shared
+    ASSERT_EQ(p.vertices.size(), 6u); // flat: no corner shared
     ASSERT_EQ(p.indices.size(), 6u);
     for (const Vertex& v : p.vertices) {
         EXPECT_NEAR(v.normal.x, 0.0f, 1e-6f);
@@ -455,7 +455,7 @@ TEST(LoaderScene, CellsAndACellPortal) {
     ASSERT_EQ(scene->cells.size(), 3u);
     EXPECT_EQ(scene->cells[0].name, "A");
     EXPECT_EQ(scene->cells[1].name, "B");
-    EXPECT_EQ(scene->cells[2].name, "");  // what lies outside every named cell
+    EXPECT_EQ(scene->cells[2].name, ""); // what lies outside every named cell
     EXPECT_TRUE(scene->cells[0].explicitBounds);
     EXPECT_EQ(scene->cells[0].bounds.min, glm::vec3(-4, 0, -2));
     EXPECT_EQ(scene->cells[0].bounds.max, glm::vec3(0, 3, 2));
@@ -463,7 +463,7 @@ TEST(LoaderScene, CellsAndACellPortal) {
     EXPECT_EQ(scene->cells[1].bounds.min, glm::vec3(2, 0, -1));
     EXPECT_EQ(scene->cells[1].bounds.max, glm::vec3(3, 0, 0));
 
-    ASSERT_EQ(scene->instances.size(), 3u);  // the door is never drawn
+    ASSERT_EQ(scene->instances.size(), 3u); // the door is never drawn
     EXPECT_EQ(scene->instances[0].name, "a-floor");
     EXPECT_EQ(scene->instances[0].cell, 0);
     EXPECT_EQ(scene->instances[1].cell, 1);
@@ -576,7 +576,7 @@ struct BadInput {
     const char* what;
     // Writes the input into `dir` and returns the file to load.
     std::function<fs::path(const fs::path& dir)> make;
-    std::string expected;  // the message after "FILE: "
+    std::string expected; // the message after "FILE: "
 };
 
 fs::path writeGltf(const fs::path& dir, const json& doc) {
@@ -975,26 +975,38 @@ const std::vector<BadInput>& badInputs() {
          },
          "nodes[4] \"door\": extras.vitrum.portal: its mesh is not flat ..."},
         {"portal resolution zero",
-         [](const fs::path& dir) { return glassWith(dir, {{"resolution", 0}}); },
+         [](const fs::path& dir) {
+             return glassWith(dir, {{"resolution", 0}});
+         },
          "nodes[1] \"Glass\": extras.vitrum.resolution 0: must be an integer from 1 to 16384"},
         {"portal resolution too large",
-         [](const fs::path& dir) { return glassWith(dir, {{"resolution", 16385}}); },
+         [](const fs::path& dir) {
+             return glassWith(dir, {{"resolution", 16385}});
+         },
          "nodes[1] \"Glass\": extras.vitrum.resolution 16385: must be an integer from 1 to "
          "16384"},
         {"portal resolution not whole",
-         [](const fs::path& dir) { return glassWith(dir, {{"resolution", 512.5}}); },
+         [](const fs::path& dir) {
+             return glassWith(dir, {{"resolution", 512.5}});
+         },
          "nodes[1] \"Glass\": extras.vitrum.resolution 512.5: must be an integer from 1 to "
          "16384"},
         {"portal resolution a string",
-         [](const fs::path& dir) { return glassWith(dir, {{"resolution", "512"}}); },
+         [](const fs::path& dir) {
+             return glassWith(dir, {{"resolution", "512"}});
+         },
          "nodes[1] \"Glass\": extras.vitrum.resolution \"512\": must be an integer from 1 to "
          "16384"},
         {"unknown refraction mode",
-         [](const fs::path& dir) { return glassWith(dir, {{"refraction", "bogus"}}); },
+         [](const fs::path& dir) {
+             return glassWith(dir, {{"refraction", "bogus"}});
+         },
          "nodes[1] \"Glass\": extras.vitrum.refraction \"bogus\": expected paper, paper-center, "
          "axis, apparent-depth or none"},
         {"refraction mode not a string",
-         [](const fs::path& dir) { return glassWith(dir, {{"refraction", 2}}); },
+         [](const fs::path& dir) {
+             return glassWith(dir, {{"refraction", 2}});
+         },
          "nodes[1] \"Glass\": extras.vitrum.refraction 2: expected paper, paper-center, axis, "
          "apparent-depth or none"},
         {"portal settings without a mesh",
@@ -1080,5 +1092,5 @@ TEST(LoaderBadInput, EveryPrefixOfAGlbIsRefusedWithoutACrash) {
     }
 }
 
-}  // namespace
-}  // namespace vitrum
+} // namespace
+} // namespace vitrum

@@ -1,4 +1,5 @@
 #include "scene/shapes.h"
+#include "vitrum/log.h"
 #include "vitrum/scene_io.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -97,7 +98,7 @@ TEST(Portals, MirroringTransformKeepsNormalsOutward) {
 TEST(Portals, NonPlanarMeshSplitsAtEveryFold) {
     // A tent: two rectangles meeting at a ridge, 90° apart, sharing an edge.
     Primitive tent;
-    const glm::vec3 corners[6] = {{-1, 0, 0}, {0, 1, 0}, {1, 0, 0},
+    const glm::vec3 corners[6] = {{-1, 0, 0},  {0, 1, 0},  {1, 0, 0},
                                   {-1, 0, -2}, {0, 1, -2}, {1, 0, -2}};
     for (const glm::vec3& c : corners)
         tent.vertices.push_back({c, {0, 1, 0}, {0, 0}, glm::vec4(1)});
@@ -135,7 +136,16 @@ TEST(Portals, OpaqueMaterialsMakeNoPortalsAndDegenerateFacesAreSkipped) {
     for (const glm::vec3& c : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(2, 0, 0)})
         sliver.vertices.push_back({c, {0, 1, 0}, {0, 0}, glm::vec4(1)});
     sliver.indices = {0, 1, 2};
+    std::vector<std::string> warnings;
+    setLogSink([&](LogLevel level, std::string_view message) {
+        if (level == LogLevel::Warning)
+            warnings.emplace_back(message);
+    });
     EXPECT_TRUE(sceneWith(sliver, mirrorMaterial()).portals.empty());
+    setLogSink({});
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0],
+              "test: object: 1 zero-area faces of its mirror mesh belong to no portal; skipped");
 }
 
 TEST(Portals, SceneWithoutCellsIsOneCell) {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <vector>
 
-#include <stdlib.h>  // mkdtemp (POSIX)
+#include <stdlib.h> // mkdtemp (POSIX)
 
 namespace vitrum::test {
 
@@ -16,7 +16,7 @@ namespace {
     std::abort();
 }
 
-}  // namespace
+} // namespace
 
 std::filesystem::path makeTempDir(const std::string& tag) {
     std::string pattern =
@@ -40,4 +40,4 @@ void writeFile(const std::filesystem::path& path, std::string_view bytes) {
         fail("cannot write " + path.string());
 }
 
-}  // namespace vitrum::test
+} // namespace vitrum::test

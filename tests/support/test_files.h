@@ -15,4 +15,4 @@ std::filesystem::path makeTempDir(const std::string& tag);
 // program when it cannot, since no test can go on without its input.
 void writeFile(const std::filesystem::path& path, std::string_view bytes);
 
-}  // namespace vitrum::test
+} // namespace vitrum::test

@@ -48,8 +48,7 @@ inline int place(Scene& scene, const std::string& name, Primitive primitive,
     scene.materials.push_back(material);
     primitive.material = static_cast<int>(scene.materials.size()) - 1;
     scene.meshes.push_back({name, {std::move(primitive)}});
-    scene.instances.push_back(
-        {name, -1, static_cast<int>(scene.meshes.size()) - 1, world, 0, {}});
+    scene.instances.push_back({name, -1, static_cast<int>(scene.meshes.size()) - 1, world, 0, {}});
     return static_cast<int>(scene.instances.size()) - 1;
 }
 
