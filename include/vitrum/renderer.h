@@ -21,7 +21,7 @@ struct FrameStats {
 
 // One view's image, kept when asked for (RenderSettings::keepViewImages).
 struct ViewImage {
-    std::string name; // "view-3-refraction-glass_cube#2-d1"
+    std::string name; // "view-3-refraction-glass_cube#2-d1": letters, digits, #, _ and -
     LinearImage image;
 };
 

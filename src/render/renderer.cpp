@@ -11,6 +11,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -314,6 +315,15 @@ private:
     std::vector<std::unique_ptr<PortalTarget>> inUse_;
 };
 
+// A portal's name as part of a file name: node names may hold anything, '/' and ".." too.
+std::string fileNamePart(const std::string& name) {
+    std::string out = name;
+    for (char& c : out)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '#' && c != '_' && c != '-')
+            c = '_';
+    return out;
+}
+
 // GL's row 0 is the bottom; images keep the top row first.
 void flipRows(LinearImage& image) {
     const size_t row = static_cast<size_t>(image.width) * 4;
@@ -524,7 +534,7 @@ struct Renderer::Impl {
             pool.release(image);
         if (own && settings.keepViewImages) {
             viewImages.push_back({"view-" + std::to_string(index) + "-" + toString(view.kind) +
-                                      "-" + scene.portals[view.portal].name + "-d" +
+                                      "-" + fileNamePart(scene.portals[view.portal].name) + "-d" +
                                       std::to_string(view.depth),
                                   readTexture(own->colour, view.width)});
         }
