@@ -4,6 +4,7 @@
 #include "vitrum/renderer.h"
 
 #include "gl/shader.h"
+#include "math/portal_math.h"
 #include "plan/view_tree.h"
 #include "render/gpu_scene.h"
 
@@ -352,6 +353,7 @@ struct Renderer::Impl {
     std::vector<std::vector<size_t>> gridOffsets; // [view][portal draw] byte offset in `grid`
     size_t gridBytesPerDraw = 0;
     std::vector<ViewImage> viewImages;
+    std::vector<Bounds> instanceBounds; // world space, [Scene::instances index]
     int maxSamples = 0;
     int maxSize = 0;
     int maxTextureSize = 0;
@@ -412,7 +414,14 @@ struct Renderer::Impl {
         glUniform4fv(kClipPlane, 1, glm::value_ptr(view.clipPlane));
         glUniform3fv(kEyePosition, 1, glm::value_ptr(view.eye));
 
-        for (const Instance& instance : scene.instances) {
+        // Only what can reach the view's image: inside its (narrowed) frustum and on the kept
+        // side of its clip plane.
+        std::vector<glm::vec4> planes = frustumPlanes(viewProjection);
+        planes.push_back(view.clipPlane);
+        for (size_t i = 0; i < scene.instances.size(); ++i) {
+            if (outside(instanceBounds[i], planes))
+                continue;
+            const Instance& instance = scene.instances[i];
             const Mesh& mesh = scene.meshes[instance.mesh];
             setInstance(instance, view);
             for (size_t p = 0; p < mesh.primitives.size(); ++p) {
@@ -473,6 +482,19 @@ struct Renderer::Impl {
             ++stats.drawCalls;
         }
         glBindVertexArray(0);
+    }
+
+    // True when the box lies wholly on the negative side of one of the planes.
+    static bool outside(const Bounds& box, const std::vector<glm::vec4>& planes) {
+        for (const glm::vec4& plane : planes) {
+            const glm::vec3 n(plane);
+            const glm::vec3 farthest(n.x >= 0.0f ? box.max.x : box.min.x,
+                                     n.y >= 0.0f ? box.max.y : box.min.y,
+                                     n.z >= 0.0f ? box.max.z : box.min.z);
+            if (glm::dot(n, farthest) + plane.w < 0.0f)
+                return true;
+        }
+        return false;
     }
 
     void setInstance(const Instance& instance, const View& view) {
@@ -558,6 +580,13 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &impl->maxTextureSize);
+    for (const Instance& instance : scene.instances) {
+        Bounds box;
+        for (const Primitive& primitive : scene.meshes[instance.mesh].primitives)
+            for (const Vertex& v : primitive.vertices)
+                box.add(glm::vec3(instance.world * glm::vec4(v.position, 1.0f)));
+        impl->instanceBounds.push_back(box);
+    }
     impl->maxSize = std::min({renderbuffer, viewport[0], viewport[1]});
     return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }

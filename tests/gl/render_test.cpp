@@ -191,16 +191,22 @@ size_t visibleTriangles(const Scene& scene, const glm::vec3& eye) {
     return scene.triangleCount() - hidden;
 }
 
-TEST(Render, RootViewDrawsEveryTriangleButHiddenGlassOnce) {
+TEST(Render, RootViewDrawsEveryTriangleInViewButHiddenGlassOnce) {
     const Scene scene = makeDefaultScene();
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
     ASSERT_TRUE(renderer);
     RenderSettings settings = test::sized(160, 90, 4);
     settings.maxDepth = 0;
-    Result<FrameStats> stats = (*renderer)->renderFrame(scene.cameras[0], settings);
+    // The framing camera has the whole scene in view: nothing is culled.
+    const Camera outside = framingCamera(scene);
+    Result<FrameStats> stats = (*renderer)->renderFrame(outside, settings);
     ASSERT_TRUE(stats) << stats.error().message;
     EXPECT_EQ(stats->views, 1u);
-    EXPECT_EQ(stats->trianglesDrawn, visibleTriangles(scene, scene.cameras[0].position()));
+    EXPECT_EQ(stats->trianglesDrawn, visibleTriangles(scene, outside.position()));
+    // From inside the room, the walls behind the camera are culled.
+    stats = (*renderer)->renderFrame(*scene.findCamera("overview"), settings);
+    ASSERT_TRUE(stats);
+    EXPECT_LT(stats->trianglesDrawn, visibleTriangles(scene, scene.cameras[0].position()));
     EXPECT_NO_GL_ERROR();
 }
 
