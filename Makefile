@@ -1,6 +1,8 @@
 # The two commands of the README, and what they stand on. CMake does the building; this file
 # only names the steps. JOBS defaults to 2, the size of the machines this runs on.
 JOBS ?= 2
+# CMake's own makefiles run under this one; their directory chatter is noise here.
+MAKEFLAGS += --no-print-directory
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 VITRUM = $(BUILD)/apps/vitrum/vitrum
