@@ -20,18 +20,17 @@ using namespace vitrum;
 Scene mirrorWall(int count) {
     Scene scene;
     scene.source = "mirror wall";
-    Material mirror;
-    mirror.kind = MaterialKind::Mirror;
-    mirror.baseColorFactor = glm::vec4(0.9f);
-    mirror.metallic = 1.0f;
-    mirror.roughness = 0.0f;
-    scene.materials.push_back(mirror);
+    scene.materials.push_back(makeMirrorMaterial("mirror", glm::vec3(0.9f)));
     scene.meshes.push_back({"tile", {makeQuad(0.2f, 0.2f, 0)}});
     for (int i = 0; i < count; ++i) {
         const glm::vec3 at(0.25f * static_cast<float>(i % 40) - 5.0f,
                            0.25f * static_cast<float>(i / 40) - 3.0f, -6.0f);
-        scene.instances.push_back({std::string("tile").append(std::to_string(i)), -1, 0,
-                                   glm::translate(glm::mat4(1.0f), at), 0, {}});
+        scene.instances.push_back({std::string("tile").append(std::to_string(i)),
+                                   -1,
+                                   0,
+                                   glm::translate(glm::mat4(1.0f), at),
+                                   0,
+                                   {}});
     }
     (void)finalizeScene(scene);
     return scene;
@@ -71,8 +70,7 @@ BENCHMARK(planDefaultScene)->Unit(benchmark::kMicrosecond);
 
 void clipPolygonToFrustum(benchmark::State& state) {
     const std::vector<glm::vec3> square = {{-1, -1, -3}, {1, -1, -3}, {1, 1, -3}, {-1, 1, -3}};
-    const std::vector<glm::vec4> planes =
-        frustumPlanes(glm::perspective(1.0f, 1.5f, 0.1f, 10.0f));
+    const std::vector<glm::vec4> planes = frustumPlanes(glm::perspective(1.0f, 1.5f, 0.1f, 10.0f));
     for (auto _ : state) {
         std::vector<glm::vec3> polygon = square;
         for (const glm::vec4& plane : planes)
@@ -109,8 +107,8 @@ void loadLargeScene(benchmark::State& state) {
     for (int copy = 1; copy < state.range(0); ++copy)
         for (std::size_t i = 0; i < instances; ++i) {
             Instance instance = scene.instances[i];
-            instance.world = glm::translate(glm::mat4(1.0f), {10.0f * copy, 0.0f, 0.0f}) *
-                             instance.world;
+            instance.world =
+                glm::translate(glm::mat4(1.0f), {10.0f * copy, 0.0f, 0.0f}) * instance.world;
             instance.name += '_';
             instance.name += std::to_string(copy);
             scene.instances.push_back(instance);

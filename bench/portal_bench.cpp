@@ -75,13 +75,7 @@ Scene roomWithPanes(int panes) {
                                                     i.name == "wall_mirror";
                                          }),
                           scene.instances.end());
-    Material pane;
-    pane.name = "pane";
-    pane.kind = MaterialKind::Glass;
-    pane.baseColorFactor = glm::vec4(0.95f, 1.0f, 0.97f, 1.0f);
-    pane.transmission = 1.0f;
-    pane.ior = 1.5f;
-    scene.materials.push_back(pane);
+    scene.materials.push_back(makeGlassMaterial("pane", {0.95f, 1.0f, 0.97f}, 1.5f, 0.0f));
     const int material = static_cast<int>(scene.materials.size()) - 1;
     scene.meshes.push_back({"pane", {makeQuad(0.5f, 0.7f, material)}});
     const int mesh = static_cast<int>(scene.meshes.size()) - 1;
@@ -99,12 +93,7 @@ Scene roomWithPanes(int panes) {
 Scene facingMirrors() {
     Scene scene;
     scene.source = "facing mirrors";
-    Material mirror;
-    mirror.kind = MaterialKind::Mirror;
-    mirror.baseColorFactor = glm::vec4(0.95f);
-    mirror.metallic = 1.0f;
-    mirror.roughness = 0.0f;
-    scene.materials.push_back(mirror);
+    scene.materials.push_back(makeMirrorMaterial("mirror", glm::vec3(0.95f)));
     Material wall;
     wall.kind = MaterialKind::Lit;
     wall.baseColorFactor = glm::vec4(0.6f, 0.5f, 0.4f, 1.0f);

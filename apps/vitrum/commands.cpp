@@ -87,6 +87,19 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
     return {};
 }
 
+// The frame size and portal options as typed, as RenderSettings.
+Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalOptions& portals) {
+    Result<std::pair<int, int>> size = parseSize(sizeText);
+    if (!size)
+        return size.error();
+    RenderSettings settings;
+    settings.width = size->first;
+    settings.height = size->second;
+    if (Status applied = applyPortalOptions(portals, settings); !applied)
+        return applied.error();
+    return settings;
+}
+
 // The camera named on the command line, the scene's first, or a framing one.
 Result<Camera> chooseCamera(const Scene& scene, const std::string& name) {
     if (!name.empty()) {
@@ -115,25 +128,15 @@ std::string portalSummary(const Scene& scene) {
            " mirror, " + std::to_string(glass) + " glass)";
 }
 
-std::string vec3Text(const glm::vec3& v) {
-    char text[96];
-    std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", v.x, v.y, v.z);
-    return text;
-}
-
 } // namespace
 
 int runRender(const RenderOptions& options) {
-    Result<std::pair<int, int>> size = parseSize(options.size);
-    if (!size)
-        return fail(size.error().message);
-    RenderSettings settings;
-    settings.width = size->first;
-    settings.height = size->second;
+    Result<RenderSettings> parsed = renderSettings(options.size, options.portals);
+    if (!parsed)
+        return fail(parsed.error().message);
+    RenderSettings settings = parsed.value();
     settings.msaaSamples = options.msaa;
     settings.keepViewImages = !options.debugViews.empty();
-    if (Status applied = applyPortalOptions(options.portals, settings); !applied)
-        return fail(applied.error().message);
     Result<Scene> scene = openScene(options.scene);
     if (!scene)
         return fail(scene.error().message);
@@ -216,32 +219,27 @@ int runInfo(const InfoOptions& options) {
         return fail(scene.error().message);
     const Scene& s = scene.value();
     if (options.views) {
-        Result<std::pair<int, int>> size = parseSize(options.size);
-        if (!size)
-            return fail(size.error().message);
-        RenderSettings settings;
-        settings.width = size->first;
-        settings.height = size->second;
-        if (Status applied = applyPortalOptions(options.portals, settings); !applied)
-            return fail(applied.error().message);
+        Result<RenderSettings> settings = renderSettings(options.size, options.portals);
+        if (!settings)
+            return fail(settings.error().message);
         Result<Camera> camera = chooseCamera(s, options.camera);
         if (!camera)
             return fail(camera.error().message);
-        const ViewTree tree = planViews(s, *camera, settings);
+        const ViewTree tree = planViews(s, *camera, *settings);
         std::printf("view tree of %s from camera '%s' at %dx%d: %zu views\n%s", s.source.c_str(),
-                    camera->name.c_str(), settings.width, settings.height, tree.views.size(),
+                    camera->name.c_str(), settings->width, settings->height, tree.views.size(),
                     describe(tree, s).c_str());
         return 0;
     }
     std::printf("scene %s\n", s.source.c_str());
     const Bounds b = s.bounds();
     if (!b.empty())
-        std::printf("bounds %s to %s (extent %.3f m)\n", vec3Text(b.min).c_str(),
-                    vec3Text(b.max).c_str(), b.extent());
+        std::printf("bounds %s to %s (extent %.3f m)\n", formatVec3(b.min).c_str(),
+                    formatVec3(b.max).c_str(), b.extent());
     std::printf("cameras: %zu\n", s.cameras.size());
     for (const Camera& c : s.cameras)
         std::printf("  %-16s at %s looking %s, yfov %.1f deg\n", c.name.c_str(),
-                    vec3Text(c.position()).c_str(), vec3Text(c.forward()).c_str(),
+                    formatVec3(c.position()).c_str(), formatVec3(c.forward()).c_str(),
                     glm::degrees(c.yfov));
     std::printf("meshes: %zu, instances: %zu, triangles: %zu\n", s.meshes.size(),
                 s.instances.size(), s.triangleCount());
@@ -255,15 +253,15 @@ int runInfo(const InfoOptions& options) {
     std::printf("%s\n", portalSummary(s).c_str());
     for (const Portal& p : s.portals)
         std::printf("  %-20s %-6s plane n=%s d=%.4f, area %.4f m2, %zu corners%s\n", p.name.c_str(),
-                    toString(p.kind), vec3Text(p.plane.normal).c_str(), p.plane.d, p.area,
+                    toString(p.kind), formatVec3(p.plane.normal).c_str(), p.plane.d, p.area,
                     p.outline.size(),
                     p.volume ? (", volume n=" + std::to_string(p.ior).substr(0, 5)).c_str() : "");
     std::printf("cells: %zu%s\n", s.cells.size(),
                 s.cells.size() == 1 && s.cells[0].name.empty() ? " (the whole scene)" : "");
     for (const Cell& c : s.cells)
         if (!c.name.empty())
-            std::printf("  %-16s %s to %s\n", c.name.c_str(), vec3Text(c.bounds.min).c_str(),
-                        vec3Text(c.bounds.max).c_str());
+            std::printf("  %-16s %s to %s\n", c.name.c_str(), formatVec3(c.bounds.min).c_str(),
+                        formatVec3(c.bounds.max).c_str());
     for (const CellPortal& p : s.cellPortals)
         std::printf("  portal %-12s joins %s and %s\n", p.name.c_str(),
                     s.cells[p.cells[0]].name.c_str(), s.cells[p.cells[1]].name.c_str());

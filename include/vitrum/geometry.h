@@ -4,7 +4,9 @@
 
 #include <glm/glm.hpp>
 
+#include <cstdio>
 #include <limits>
+#include <string>
 
 namespace vitrum {
 
@@ -42,5 +44,12 @@ struct Bounds {
     // Length of the diagonal: the scene's extent that SCENES.md's tolerances are relative to.
     float extent() const { return empty() ? 0.0f : glm::length(max - min); }
 };
+
+// "(x, y, z)" with three decimals (millimetres for positions), for people to read.
+inline std::string formatVec3(const glm::vec3& v) {
+    char text[96];
+    std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", v.x, v.y, v.z);
+    return text;
+}
 
 } // namespace vitrum

@@ -267,7 +267,7 @@ private:
     // The world transform W of a refraction view (child view = parent view × W), by the
     // portal's mode; empty under total internal reflection at the mode's point.
     RefractionMotion refractionMotion(const View& view, const Portal& portal, const Plane& facing,
-                                        const PortalDraw& draw) const {
+                                      const PortalDraw& draw) const {
         const PortalSettings& own = scene_.instances[portal.instance].portalSettings;
         RefractionMode mode = own.refraction.value_or(settings_.refraction);
         if (!portal.volume)
@@ -388,12 +388,6 @@ private:
     StopReason stopOfLastAttempt_ = StopReason::None;
 };
 
-std::string vec3Text(const glm::vec3& v) {
-    char text[80];
-    std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", v.x, v.y, v.z);
-    return text;
-}
-
 } // namespace
 
 ViewTree planViews(const Scene& scene, const Camera& camera, const RenderSettings& settings) {
@@ -414,7 +408,7 @@ void describeView(const ViewTree& tree, const Scene& scene, size_t i, std::strin
             v.portal >= 0 ? (" of " + scene.portals[v.portal].name).c_str() : "",
             v.kind == ViewKind::Refraction ? (std::string(" (") + toString(v.mode) + ")").c_str()
                                            : "",
-            v.mirrored ? " mirrored" : "", vec3Text(v.eye).c_str(), vec3Text(forward).c_str(),
+            v.mirrored ? " mirrored" : "", formatVec3(v.eye).c_str(), formatVec3(forward).c_str(),
             v.volume >= 0 ? ("in " + scene.instances[v.volume].name +
                              " n=" + std::to_string(v.medium).substr(0, 5))
                                 .c_str()

@@ -353,7 +353,14 @@ struct Renderer::Impl {
     std::vector<std::vector<size_t>> gridOffsets; // [view][portal draw] byte offset in `grid`
     size_t gridBytesPerDraw = 0;
     std::vector<ViewImage> viewImages;
-    std::vector<Bounds> instanceBounds; // world space, [Scene::instances index]
+    // Per instance, made once: world bounds, the normal matrix, and whether its transform
+    // mirrors (turns counter-clockwise faces clockwise).
+    struct InstanceFrame {
+        Bounds bounds;
+        glm::mat3 normalMatrix;
+        bool mirrors = false;
+    };
+    std::vector<InstanceFrame> instanceFrames; // [Scene::instances index]
     int maxSamples = 0;
     int maxSize = 0;
     int maxTextureSize = 0;
@@ -419,11 +426,11 @@ struct Renderer::Impl {
         std::vector<glm::vec4> planes = frustumPlanes(viewProjection);
         planes.push_back(view.clipPlane);
         for (size_t i = 0; i < scene.instances.size(); ++i) {
-            if (outside(instanceBounds[i], planes))
+            if (outside(instanceFrames[i].bounds, planes))
                 continue;
             const Instance& instance = scene.instances[i];
             const Mesh& mesh = scene.meshes[instance.mesh];
-            setInstance(instance, view);
+            setInstance(static_cast<int>(i), view);
             for (size_t p = 0; p < mesh.primitives.size(); ++p) {
                 const Material& material = scene.materials[mesh.primitives[p].material];
                 // Mirrors and glass are drawn portal by portal below.
@@ -448,7 +455,7 @@ struct Renderer::Impl {
             const PortalDraw& draw = view.portals[d];
             const Portal& portal = scene.portals[draw.portal];
             const Material& material = scene.materials[portal.material];
-            setInstance(scene.instances[portal.instance], view);
+            setInstance(portal.instance, view);
             setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass);
             const float side = portal.plane.signedDistance(view.eye);
             const glm::vec3 facing = side >= 0.0f ? portal.plane.normal : -portal.plane.normal;
@@ -497,14 +504,13 @@ struct Renderer::Impl {
         return false;
     }
 
-    void setInstance(const Instance& instance, const View& view) {
-        const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(instance.world)));
-        glUniformMatrix4fv(kModel, 1, GL_FALSE, glm::value_ptr(instance.world));
-        glUniformMatrix3fv(kNormalMatrix, 1, GL_FALSE, glm::value_ptr(normalMatrix));
+    void setInstance(int index, const View& view) {
+        const InstanceFrame& frame = instanceFrames[index];
+        glUniformMatrix4fv(kModel, 1, GL_FALSE, glm::value_ptr(scene.instances[index].world));
+        glUniformMatrix3fv(kNormalMatrix, 1, GL_FALSE, glm::value_ptr(frame.normalMatrix));
         // A mirroring transform, of the instance or of the view, turns counter-clockwise faces
         // clockwise on screen.
-        const bool mirrored = (glm::determinant(glm::mat3(instance.world)) < 0.0f) != view.mirrored;
-        glFrontFace(mirrored ? GL_CW : GL_CCW);
+        glFrontFace(frame.mirrors != view.mirrored ? GL_CW : GL_CCW);
     }
 
     void setMaterial(const Material& material, Shading shading) {
@@ -581,11 +587,13 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &impl->maxTextureSize);
     for (const Instance& instance : scene.instances) {
-        Bounds box;
+        Impl::InstanceFrame frame;
         for (const Primitive& primitive : scene.meshes[instance.mesh].primitives)
             for (const Vertex& v : primitive.vertices)
-                box.add(glm::vec3(instance.world * glm::vec4(v.position, 1.0f)));
-        impl->instanceBounds.push_back(box);
+                frame.bounds.add(glm::vec3(instance.world * glm::vec4(v.position, 1.0f)));
+        frame.normalMatrix = glm::transpose(glm::inverse(glm::mat3(instance.world)));
+        frame.mirrors = glm::determinant(glm::mat3(instance.world)) < 0.0f;
+        impl->instanceFrames.push_back(frame);
     }
     impl->maxSize = std::min({renderbuffer, viewport[0], viewport[1]});
     return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));

@@ -143,24 +143,9 @@ Scene makeDefaultScene() {
     const int blue = b.material(litMaterial("blue", {0.1f, 0.2f, 0.65f}));
     const int orange = b.material(litMaterial("orange", {0.85f, 0.4f, 0.05f}));
 
-    Material mirror;
-    mirror.name = "mirror";
-    mirror.kind = MaterialKind::Mirror;
-    mirror.baseColorFactor = glm::vec4(0.92f, 0.92f, 0.92f, 1.0f);
-    mirror.metallic = 1.0f;
-    mirror.roughness = 0.0f;
-    const int mirrorMaterial = b.material(mirror);
-
-    Material glass;
-    glass.name = "glass";
-    glass.kind = MaterialKind::Glass;
-    glass.baseColorFactor = glm::vec4(0.9f, 1.0f, 0.95f, 1.0f);
-    glass.metallic = 0.0f;
-    glass.roughness = 0.0f;
-    glass.transmission = 1.0f;
-    glass.thickness = 0.6f;
-    glass.ior = 1.5f;
-    const int glassMaterial = b.material(glass);
+    const int mirrorMaterial = b.material(makeMirrorMaterial("mirror", glm::vec3(0.92f)));
+    const int glassMaterial =
+        b.material(makeGlassMaterial("glass", {0.9f, 1.0f, 0.95f}, 1.5f, 0.6f));
 
     // The room: each surface a quad facing inwards; texture repeats every metre (walls, floor)
     // or two metres (ceiling).

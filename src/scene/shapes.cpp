@@ -119,4 +119,27 @@ Primitive makeSphere(float radius, int slices, int stacks, int material) {
     return sphere;
 }
 
+Material makeMirrorMaterial(const std::string& name, glm::vec3 tint) {
+    Material m;
+    m.name = name;
+    m.kind = MaterialKind::Mirror;
+    m.baseColorFactor = glm::vec4(tint, 1.0f);
+    m.metallic = 1.0f;
+    m.roughness = 0.0f;
+    return m;
+}
+
+Material makeGlassMaterial(const std::string& name, glm::vec3 tint, float ior, float thickness) {
+    Material m;
+    m.name = name;
+    m.kind = MaterialKind::Glass;
+    m.baseColorFactor = glm::vec4(tint, 1.0f);
+    m.metallic = 0.0f;
+    m.roughness = 0.0f;
+    m.transmission = 1.0f;
+    m.thickness = thickness;
+    m.ior = ior;
+    return m;
+}
+
 } // namespace vitrum

@@ -20,4 +20,11 @@ Primitive makeCylinder(float radius, float height, int sides, int material);
 // A UV sphere with smooth normals.
 Primitive makeSphere(float radius, int slices, int stacks, int material);
 
+// A flat mirror (metallic 1, roughness 0) tinted `tint`.
+Material makeMirrorMaterial(const std::string& name, glm::vec3 tint);
+
+// Clear glass (transmission 1) tinted `tint`: a closed volume of index `ior` when
+// `thickness` > 0, a thin pane otherwise.
+Material makeGlassMaterial(const std::string& name, glm::vec3 tint, float ior, float thickness);
+
 } // namespace vitrum

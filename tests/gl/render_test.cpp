@@ -25,12 +25,7 @@ Camera straightCamera() {
     return camera;
 }
 
-Material unlit(glm::vec3 colour) {
-    Material m;
-    m.kind = MaterialKind::Unlit;
-    m.baseColorFactor = glm::vec4(colour, 1.0f);
-    return m;
-}
+using test::unlitMaterial;
 
 // One unit quad facing the camera at z = -1, centred on the axis.
 Scene quadScene(const Material& material) {
@@ -56,7 +51,7 @@ Image8 render(const Scene& scene, const Camera& camera, int width = kSize, int h
 
 TEST(Render, UnlitQuadCoversExactlyItsPixels) {
     const glm::vec3 colour(0.25f, 0.5f, 0.75f);
-    const Image8 image = render(quadScene(unlit(colour)), straightCamera());
+    const Image8 image = render(quadScene(unlitMaterial(colour)), straightCamera());
     // The quad spans x, y in [-0.5, 0.5]: pixel centres 16.5 to 47.5 fall inside.
     for (int y = 0; y < kSize; ++y)
         for (int x = 0; x < kSize; ++x) {
@@ -74,7 +69,7 @@ TEST(Render, UnlitQuadCoversExactlyItsPixels) {
 
 TEST(Render, RowZeroIsTheTopOfTheImage) {
     // Move the quad up: it must appear in the upper rows.
-    Scene scene = quadScene(unlit(glm::vec3(1.0f)));
+    Scene scene = quadScene(unlitMaterial(glm::vec3(1.0f)));
     scene.instances[0].world = glm::translate(glm::mat4(1.0f), {0.0f, 0.5f, -1.0f});
     const Image8 image = render(scene, straightCamera());
     EXPECT_EQ(image.pixel(32, 2)[0], 255); // y from 0 to 1 in world: rows 0 to 31
@@ -84,16 +79,16 @@ TEST(Render, RowZeroIsTheTopOfTheImage) {
 TEST(Render, LinearValuesComeOutAsTheirSrgbCodes) {
     for (int code : {1, 10, 50, 128, 188, 200, 254}) {
         const float linear = decodeSrgb8(static_cast<std::uint8_t>(code));
-        const Image8 image = render(quadScene(unlit(glm::vec3(linear))), straightCamera());
+        const Image8 image = render(quadScene(unlitMaterial(glm::vec3(linear))), straightCamera());
         EXPECT_EQ(image.pixel(32, 32)[0], code) << "linear " << linear;
     }
     // And one value worked out by hand: 0.5 linear is 187.52, rounded to 188.
-    const Image8 half = render(quadScene(unlit(glm::vec3(0.5f))), straightCamera());
+    const Image8 half = render(quadScene(unlitMaterial(glm::vec3(0.5f))), straightCamera());
     EXPECT_EQ(half.pixel(32, 32)[1], 188);
 }
 
 TEST(Render, BackgroundFillsWhatNoGeometryCovers) {
-    Scene scene = quadScene(unlit(glm::vec3(1.0f)));
+    Scene scene = quadScene(unlitMaterial(glm::vec3(1.0f)));
     scene.settings.background = glm::vec3(0.5f, 0.1f, 0.0f);
     const Image8 image = render(scene, straightCamera());
     EXPECT_EQ(image.pixel(0, 0)[0], 188);
@@ -154,7 +149,7 @@ TEST(Render, SingleSidedFaceSeenFromBehindIsCulledAndDoubleSidedIsLitFromItsSide
 }
 
 TEST(Render, TexturedQuadSamplesTheSrgbTextureDecodedToLinear) {
-    Material textured = unlit(glm::vec3(1.0f));
+    Material textured = unlitMaterial(glm::vec3(1.0f));
     textured.baseColorTexture = 0;
     Scene scene = quadScene(textured);
     // A 2 × 1 texture: left texel code 200, right texel code 60; nearest filtering.
@@ -169,7 +164,7 @@ TEST(Render, TexturedQuadSamplesTheSrgbTextureDecodedToLinear) {
 }
 
 TEST(Render, RefusesSizesBeyondTheGlLimitWithTheValueAndTheLimit) {
-    const Scene scene = quadScene(unlit(glm::vec3(1.0f)));
+    const Scene scene = quadScene(unlitMaterial(glm::vec3(1.0f)));
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
     ASSERT_TRUE(renderer);
     Result<FrameStats> stats =

@@ -1,4 +1,5 @@
 #include "scene/shapes.h"
+#include "support/test_scenes.h"
 #include "vitrum/log.h"
 #include "vitrum/scene_io.h"
 
@@ -11,24 +12,8 @@
 namespace vitrum {
 namespace {
 
-Material glassVolume() {
-    Material m;
-    m.name = "glass";
-    m.kind = MaterialKind::Glass;
-    m.transmission = 1.0f;
-    m.thickness = 1.0f;
-    m.ior = 1.5f;
-    return m;
-}
-
-Material mirrorMaterial() {
-    Material m;
-    m.name = "mirror";
-    m.kind = MaterialKind::Mirror;
-    m.metallic = 1.0f;
-    m.roughness = 0.0f;
-    return m;
-}
+using test::glassVolume;
+using test::mirrorMaterial;
 
 Scene sceneWith(Primitive primitive, Material material, const glm::mat4& world = glm::mat4(1)) {
     Scene scene;

@@ -21,25 +21,11 @@ inline Material unlitMaterial(glm::vec3 colour) {
 }
 
 inline Material mirrorMaterial(float tint = 1.0f) {
-    Material m;
-    m.name = "mirror";
-    m.kind = MaterialKind::Mirror;
-    m.baseColorFactor = glm::vec4(glm::vec3(tint), 1.0f);
-    m.metallic = 1.0f;
-    m.roughness = 0.0f;
-    return m;
+    return makeMirrorMaterial("mirror", glm::vec3(tint));
 }
 
 inline Material glassVolume(float ior = 1.5f) {
-    Material m;
-    m.name = "glass";
-    m.kind = MaterialKind::Glass;
-    m.transmission = 1.0f;
-    m.thickness = 1.0f;
-    m.ior = ior;
-    m.metallic = 0.0f;
-    m.roughness = 0.0f;
-    return m;
+    return makeGlassMaterial("glass", glm::vec3(1.0f), ior, 1.0f);
 }
 
 // Adds `material` and an instance of `primitive` with it at `world`; returns the instance.
