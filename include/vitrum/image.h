@@ -36,6 +36,20 @@ struct Image8 {
     }
 };
 
+// World-space points (metres), one a pixel, row-major from the top row: for each pixel, the
+// surface point its primary path ends on (through mirrors and glass, as SCENES.md's rays go),
+// NaN in all three where the path shows no surface (background, or the recursion limit).
+struct PointImage {
+    int width = 0;
+    int height = 0;
+    std::vector<float> xyz; // 3 floats a pixel
+
+    float* pixel(int x, int y) { return &xyz[(static_cast<size_t>(y) * width + x) * 3]; }
+    const float* pixel(int x, int y) const {
+        return &xyz[(static_cast<size_t>(y) * width + x) * 3];
+    }
+};
+
 // The sRGB transfer functions of IEC 61966-2-1; encoding rounds to the nearest 8-bit code.
 float srgbToLinear(float encoded);
 float linearToSrgb(float linear);
