@@ -15,7 +15,6 @@
 #include <vector>
 
 namespace vitrum::app {
-namespace {
 
 int fail(const std::string& message) {
     std::fprintf(stderr, "vitrum: error: %s\n", message.c_str());
@@ -45,6 +44,8 @@ Result<std::pair<int, int>> parseSize(const std::string& text) {
                      std::to_string(kMax)};
     return std::pair{width, height};
 }
+
+namespace {
 
 // The portal options as RenderSettings; the message names the option and the value.
 Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings) {
@@ -87,6 +88,8 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
     return {};
 }
 
+} // namespace
+
 // The frame size and portal options as typed, as RenderSettings.
 Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalOptions& portals) {
     Result<std::pair<int, int>> size = parseSize(sizeText);
@@ -127,8 +130,6 @@ std::string portalSummary(const Scene& scene) {
     return std::to_string(scene.portals.size()) + " portals found (" + std::to_string(mirrors) +
            " mirror, " + std::to_string(glass) + " glass)";
 }
-
-} // namespace
 
 int runRender(const RenderOptions& options) {
     Result<RenderSettings> parsed = renderSettings(options.size, options.portals);

@@ -2,8 +2,14 @@
 // messages; library errors become one line on stderr.
 #pragma once
 
+#include "vitrum/error.h"
+#include "vitrum/scene.h"
+#include "vitrum/settings.h"
+
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vitrum::app {
 
@@ -36,6 +42,15 @@ struct InfoOptions {
     std::string size = "1280x720";
     PortalOptions portals;
 };
+
+// Shared by the commands. Errors name the option and the value as typed.
+int fail(const std::string& message);             // prints "vitrum: error: ..." and returns 1
+Result<Scene> openScene(const std::string& path); // empty: the built-in default scene
+Result<std::pair<int, int>> parseSize(const std::string& text);
+Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalOptions& portals);
+Result<Camera> chooseCamera(const Scene& scene, const std::string& name);
+double median(std::vector<double> values);
+std::string portalSummary(const Scene& scene);
 
 int runRender(const RenderOptions& options);
 int runInfo(const InfoOptions& options);

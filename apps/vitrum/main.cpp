@@ -1,3 +1,4 @@
+#include "bench.h"
 #include "commands.h"
 
 #include <CLI/CLI.hpp>
@@ -71,7 +72,52 @@ int main(int argc, char** argv) {
         "export-default", "Write the built-in default scene as a binary glTF file");
     exportCommand->add_option("file", exportPath, "The .glb file to write")->required();
 
+    // Each benchmark keeps its own options, so that each shows its own defaults.
+    BenchOptions table1, sceneBench, scaling;
+    scaling.frames = 9;
+    CLI::App* benchCommand = app.add_subcommand(
+        "bench", "Time frames: the paper's Table 1, any scene, or the scaling series");
+    benchCommand->require_subcommand(1);
+    auto addTiming = [](CLI::App* command, BenchOptions& options) {
+        command->add_option("--size", options.size, "Frame size WIDTHxHEIGHT")
+            ->capture_default_str();
+        command->add_option("--frames", options.frames, "Timed frames a configuration")
+            ->capture_default_str();
+        command->add_option("--warmup", options.warmup, "Untimed frames before them")
+            ->capture_default_str();
+        command->add_option("--json", options.json, "Also write every figure to this JSON file");
+    };
+    CLI::App* table1Command = benchCommand->add_subcommand(
+        "table1", "The paper's Table 1: fps against 0 to 12 refraction portals, 256² and 128²");
+    addTiming(table1Command, table1);
+    table1Command->add_option("--trace-json", table1.traceJson,
+                              "Write 3 profiled frames of the 12-portal, 256² configuration in "
+                              "the Chrome trace format (Perfetto)");
+    CLI::App* sceneBenchCommand =
+        benchCommand->add_subcommand("scene", "Time any glTF scene from one of its cameras");
+    sceneBenchCommand->add_option("scene", sceneBench.scene, "A .gltf or .glb file")->required();
+    sceneBenchCommand->add_option("--camera", sceneBench.camera,
+                                  "The camera's node name (default: the first camera)");
+    addTiming(sceneBenchCommand, sceneBench);
+    addPortalOptions(sceneBenchCommand, sceneBench.portals);
+    sceneBenchCommand->add_option("--trace-json", sceneBench.traceJson,
+                                  "Write 3 profiled frames in the Chrome trace format");
+    CLI::App* scalingCommand = benchCommand->add_subcommand(
+        "scaling", "Cost against triangles, portals, depth, portal resolution and frame size");
+    addTiming(scalingCommand, scaling);
+    scalingCommand
+        ->add_option("--axis", scaling.axis, "all, triangles, portals, depth, resolution or size")
+        ->capture_default_str();
+    scalingCommand->add_option("--out-dir", scaling.outDir, "Where each series' .dat file goes")
+        ->capture_default_str();
+
     CLI11_PARSE(app, argc, argv);
+    if (table1Command->parsed())
+        return runBenchTable1(table1);
+    if (sceneBenchCommand->parsed())
+        return runBenchScene(sceneBench);
+    if (scalingCommand->parsed())
+        return runBenchScaling(scaling);
     if (renderCommand->parsed())
         return runRender(render);
     if (infoCommand->parsed())

@@ -25,6 +25,32 @@ struct ViewImage {
     LinearImage image;
 };
 
+// Where the time of one view went, in milliseconds from the start of renderFrame (CPU clock;
+// GPU timestamps are moved onto it by one reading of both clocks at the frame's start).
+struct ViewProfile {
+    int view = 0; // index in the frame's view tree; 0 is the root
+    int parent = -1;
+    std::string label; // "root", or the view's kind, portal and depth
+    int width = 0, height = 0;
+    double cpuBegin = 0.0, cpuEnd = 0.0; // submitting the view's commands
+    // On the GPU: clearing the view's target, drawing its portals with their children's
+    // images (the composition), then the rest of its geometry.
+    double gpuBegin = 0.0, gpuCleared = 0.0, gpuPortalsEnd = 0.0, gpuEnd = 0.0;
+};
+
+struct FrameProfile {
+    double planMilliseconds = 0.0;
+    double submitEnd = 0.0;         // when renderFrame returned (CPU)
+    std::vector<ViewProfile> views; // in drawing order: children before their parents
+};
+
+// With RenderSettings::writePoints: each pixel's world point (NaN where it shows no surface)
+// and the mask of pixels whose colour came through a mirror or glass (255, else 0).
+struct FramePoints {
+    PointImage points;
+    Image8 mask;
+};
+
 class Renderer {
 public:
     // Uploads the scene's meshes, textures and lights; the scene must outlive the renderer.
@@ -43,6 +69,17 @@ public:
 
     // Waits until the GPU has finished every frame submitted so far (for timing).
     void finish();
+
+    // The timings of the last frame rendered with RenderSettings::profile; waits for the GPU.
+    FrameProfile lastProfile();
+
+    // For the benchmarks' cost model: draws only view `index` of the tree the frame would
+    // plan, at its resolution, as if it were the whole frame: its geometry and its portals,
+    // with none of its children's images. Returns without waiting for the GPU.
+    Status drawViewAlone(const Camera& camera, const RenderSettings& settings, int index);
+
+    // The last frame's points and portal mask, when it was rendered with writePoints.
+    Result<FramePoints> readPoints();
 
     // Waits for the last frame and reads it back, linear RGB with alpha 1, row 0 at the top.
     LinearImage readFrame();

@@ -28,6 +28,11 @@ struct RenderSettings {
     int maxViews = 128;                 // portal views in one frame, at most (breadth first)
     std::optional<FresnelMode> fresnel; // overrides the scene's extras.vitrum.fresnel
     bool keepViewImages = false;        // read back every portal view (slow; for debugging)
+    // Also draw, for each pixel, the world point its primary path ends on and whether it came
+    // through a portal (Renderer::readPoints; for the geometric error metric). Needs MSAA off.
+    bool writePoints = false;
+    // Time every view with GPU timestamps and CPU timers (Renderer::lastProfile).
+    bool profile = false;
 };
 
 // Where a value is refused, the message names it ("--portal-res 0: ...").

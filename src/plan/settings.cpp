@@ -12,6 +12,9 @@ Status validate(const RenderSettings& s) {
                      ": width and height must be 1 to " + std::to_string(kMaxImage)};
     if (s.msaaSamples < 0)
         return Error{"MSAA " + std::to_string(s.msaaSamples) + ": must be 0 or more"};
+    if (s.writePoints && s.msaaSamples > 0)
+        return Error{"MSAA " + std::to_string(s.msaaSamples) +
+                     ": world points and the portal mask are drawn one sample a pixel; use 0"};
     if (s.portalResolution < 1 || s.portalResolution > kMaxImage)
         return Error{"portal resolution " + std::to_string(s.portalResolution) + ": must be 1 to " +
                      std::to_string(kMaxImage)};

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
 namespace vitrum {
@@ -84,14 +85,20 @@ layout(location = 16) uniform float transmission;
 layout(location = 17) uniform int fresnelMode;        // 0 Schlick, 1 exact, 2 none
 layout(location = 18) uniform vec3 eyePosition;       // the view's (virtual) eye, world space
 layout(location = 20) uniform int gridSize;           // 0: projective mapping
+layout(location = 21) uniform bool writePoints;
 layout(binding = 0) uniform sampler2D baseColorTexture;
 layout(binding = 1) uniform sampler2D reflectionImage;
 layout(binding = 2) uniform sampler2D refractionImage;
+layout(binding = 3) uniform sampler2D reflectionPoints;
+layout(binding = 4) uniform sampler2D refractionPoints;
 in vec3 worldPosition;
 in vec3 worldNormal;
 in vec2 texCoord;
 in vec4 vertexColor;
 layout(location = 0) out vec4 fragColor;
+// With RenderSettings::writePoints: xyz the world point the pixel's primary path ends on; w
+// the flags kHasPoint (1) and kThroughPortal (2). Ignored where no target is attached.
+layout(location = 1) out vec4 fragPoint;
 
 vec3 irradiance(vec3 n) {
     vec3 sum = vec3(0.0);
@@ -154,6 +161,18 @@ vec3 reflection() {
                          : vec3(0.0);
 }
 
+// The point a child view shows where this fragment samples it (the texel, unfiltered: a blend
+// of points across a silhouette would be a point on no surface), marked as seen through a
+// portal.
+vec4 childPoint(sampler2D points, bool present, mat4 toClip, int gridSet) {
+    if (!present)
+        return vec4(0.0, 0.0, 0.0, 2.0);
+    ivec2 size = textureSize(points, 0);
+    ivec2 texel = clamp(ivec2(portalCoord(toClip, gridSet) * vec2(size)), ivec2(0), size - 1);
+    vec4 p = texelFetch(points, texel, 0);
+    return vec4(p.xyz, mod(p.w, 2.0) + 2.0);
+}
+
 float fresnel(float cos1) {
     float eta = nNear / nFar;
     float k = 1.0 - eta * eta * (1.0 - cos1 * cos1);
@@ -186,7 +205,9 @@ void main() {
     } else if (shading == 2) {
         color = baseColorFactor.rgb * reflection();
     } else if (shading == 3) {
-        vec3 lit = base.rgb * (ambient + irradiance(facingNormal));
+        // Clear glass (t = 1) has no lit term: its lights are not worth evaluating.
+        vec3 lit = transmission < 1.0 ? base.rgb * (ambient + irradiance(facingNormal))
+                                      : vec3(0.0);
         float cos1 = abs(dot(normalize(eyePosition - worldPosition), facingNormal));
         float f = fresnel(cos1);
         vec3 reflected = reflection();
@@ -196,6 +217,16 @@ void main() {
                 transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
     }
     fragColor = vec4(color, 1.0);
+    if (writePoints) {
+        if (shading == 2)
+            fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
+        else if (shading == 3 && hasRefraction)
+            fragPoint = childPoint(refractionPoints, true, refractionMatrix, 1);
+        else if (shading == 3)  // total internal reflection, or no refraction view
+            fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
+        else
+            fragPoint = vec4(worldPosition, 1.0);
+    }
 }
 )";
 
@@ -221,26 +252,34 @@ enum Location {
     kEyePosition = 18,
     kClipPlane = 19,
     kGridSize = 20,
+    kWritePoints = 21,
 };
 
 enum Shading { kBaseColour = 0, kLit = 1, kMirror = 2, kGlass = 3 };
 
+// Both colour attachments of a target with world points: colour, then points.
+constexpr GLenum kColourAndPoints[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+
 // Where a frame is drawn: float colour so that sRGB encoding happens once, exactly, on
-// read-back; with MSAA, a multisampled target resolved into a single-sampled one.
+// read-back; with MSAA, a multisampled target resolved into a single-sampled one. With
+// points, a second attachment takes each pixel's world point and flags (fragPoint).
 struct FrameTarget {
     int width = 0, height = 0, samples = 0;
+    bool withPoints = false;
     gl::Framebuffer framebuffer{gl::NoCreate};
     gl::Renderbuffer colour{gl::NoCreate};
     gl::Renderbuffer depth{gl::NoCreate};
+    gl::Renderbuffer points{gl::NoCreate};
     gl::Framebuffer resolved{gl::NoCreate};
     gl::Renderbuffer resolvedColour{gl::NoCreate};
 
-    Status resize(int w, int h, int s) {
-        if (w == width && h == height && s == samples)
+    Status resize(int w, int h, int s, bool p) {
+        if (w == width && h == height && s == samples && p == withPoints)
             return {};
         width = w;
         height = h;
         samples = s;
+        withPoints = p;
         framebuffer = gl::Framebuffer();
         colour = gl::Renderbuffer();
         depth = gl::Renderbuffer();
@@ -250,6 +289,14 @@ struct FrameTarget {
                                        colour.id());
         glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                        depth.id());
+        points = gl::Renderbuffer(gl::NoCreate);
+        if (p) {
+            points = gl::Renderbuffer();
+            glNamedRenderbufferStorage(points.id(), GL_RGBA32F, w, h);
+            glNamedFramebufferRenderbuffer(framebuffer.id(), GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER,
+                                           points.id());
+            glNamedFramebufferDrawBuffers(framebuffer.id(), 2, kColourAndPoints);
+        }
         if (Status complete = gl::checkFramebuffer(framebuffer, "frame target"); !complete)
             return complete;
         if (s > 0) {
@@ -266,14 +313,16 @@ struct FrameTarget {
     GLuint readFramebuffer() const { return samples > 0 ? resolved.id() : framebuffer.id(); }
 };
 
-// A portal view's image: half-float colour (sampled, linear filtering, clamped) and depth.
+// A portal view's image: half-float colour (sampled, linear filtering, clamped) and depth;
+// with points, a float texture of world points and flags (sampled texel by texel).
 struct PortalTarget {
     int size = 0;
     gl::Texture colour{GL_TEXTURE_2D};
     gl::Renderbuffer depth;
     gl::Framebuffer framebuffer;
+    gl::Texture points{gl::NoCreate};
 
-    explicit PortalTarget(int n) : size(n) {
+    PortalTarget(int n, bool withPoints) : size(n) {
         glTextureStorage2D(colour.id(), 1, GL_RGBA16F, n, n);
         glTextureParameteri(colour.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
         glTextureParameteri(colour.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -283,6 +332,12 @@ struct PortalTarget {
         glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, colour.id(), 0);
         glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                        depth.id());
+        if (withPoints) {
+            points = gl::Texture(GL_TEXTURE_2D);
+            glTextureStorage2D(points.id(), 1, GL_RGBA32F, n, n);
+            glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT1, points.id(), 0);
+            glNamedFramebufferDrawBuffers(framebuffer.id(), 2, kColourAndPoints);
+        }
     }
 };
 
@@ -290,10 +345,10 @@ struct PortalTarget {
 // its parent has sampled it.
 class TargetPool {
 public:
-    Result<PortalTarget*> acquire(int size) {
-        std::vector<std::unique_ptr<PortalTarget>>& free = free_[size];
+    Result<PortalTarget*> acquire(int size, bool withPoints) {
+        std::vector<std::unique_ptr<PortalTarget>>& free = free_[{size, withPoints}];
         if (free.empty()) {
-            auto target = std::make_unique<PortalTarget>(size);
+            auto target = std::make_unique<PortalTarget>(size, withPoints);
             if (Status complete = gl::checkFramebuffer(target->framebuffer, "portal target");
                 !complete)
                 return complete.error();
@@ -307,12 +362,12 @@ public:
     void release(PortalTarget* target) {
         auto it = std::find_if(inUse_.begin(), inUse_.end(),
                                [&](const auto& t) { return t.get() == target; });
-        free_[target->size].push_back(std::move(*it));
+        free_[{target->size, target->points.id() != 0}].push_back(std::move(*it));
         inUse_.erase(it);
     }
 
 private:
-    std::map<int, std::vector<std::unique_ptr<PortalTarget>>> free_;
+    std::map<std::pair<int, bool>, std::vector<std::unique_ptr<PortalTarget>>> free_;
     std::vector<std::unique_ptr<PortalTarget>> inUse_;
 };
 
@@ -412,22 +467,35 @@ struct Renderer::Impl {
             glNamedBufferStorage(grid.id(), static_cast<GLsizeiptr>(data.size()), data.data(), 0);
     }
 
-    void drawView(const ViewTree& tree, int index, const RenderSettings& settings,
-                  const std::map<int, PortalTarget*>& images, FrameStats& stats) {
-        const View& view = tree.views[index];
+    void setView(const View& view) {
         glViewport(0, 0, view.width, view.height);
         const glm::mat4 viewProjection = view.projection * view.view;
         glUniformMatrix4fv(kViewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
         glUniform4fv(kClipPlane, 1, glm::value_ptr(view.clipPlane));
         glUniform3fv(kEyePosition, 1, glm::value_ptr(view.eye));
+    }
 
+    // The view's own geometry: everything but mirrors and glass, nearest first so that the
+    // depth test rejects hidden fragments before they are shaded.
+    void drawGeometry(const ViewTree& tree, int index, FrameStats& stats) {
+        const View& view = tree.views[index];
         // Only what can reach the view's image: inside its (narrowed) frustum and on the kept
         // side of its clip plane.
-        std::vector<glm::vec4> planes = frustumPlanes(viewProjection);
+        std::vector<glm::vec4> planes = frustumPlanes(view.projection * view.view);
         planes.push_back(view.clipPlane);
+        std::vector<std::pair<float, size_t>> visible; // (distance from the eye, instance)
         for (size_t i = 0; i < scene.instances.size(); ++i) {
-            if (outside(instanceFrames[i].bounds, planes))
+            const Bounds& box = instanceFrames[i].bounds;
+            if (outside(box, planes))
                 continue;
+            // An instance around the eye (a room) is the backdrop: drawn last.
+            const glm::vec3 nearest = glm::clamp(view.eye, box.min, box.max);
+            const float distance = nearest == view.eye ? std::numeric_limits<float>::max()
+                                                       : glm::distance(nearest, view.eye);
+            visible.emplace_back(distance, i);
+        }
+        std::sort(visible.begin(), visible.end());
+        for (const auto& [distance, i] : visible) {
             const Instance& instance = scene.instances[i];
             const Mesh& mesh = scene.meshes[instance.mesh];
             setInstance(static_cast<int>(i), view);
@@ -444,7 +512,13 @@ struct Renderer::Impl {
                 ++stats.drawCalls;
             }
         }
+    }
 
+    // The view's mirrors and glass, sampling the images of the children in `images` (a child
+    // missing there is drawn as a path that sees black).
+    void drawPortals(const ViewTree& tree, int index, const RenderSettings& settings,
+                     const std::map<int, PortalTarget*>& images, FrameStats& stats) {
+        const View& view = tree.views[index];
         const FresnelMode fresnel = settings.fresnel.value_or(scene.settings.fresnel);
         glUniform1i(kFresnelMode, fresnel == FresnelMode::Schlick ? 0
                                   : fresnel == FresnelMode::Exact ? 1
@@ -468,13 +542,16 @@ struct Renderer::Impl {
             glm::mat4 matrices[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};
             const int children[2] = {draw.reflection, draw.refraction};
             for (int layer = 0; layer < 2; ++layer) {
-                const bool present = children[layer] >= 0;
+                const auto image = images.find(children[layer]);
+                const bool present = children[layer] >= 0 && image != images.end();
                 glUniform1i(layer == 0 ? kHasReflection : kHasRefraction, present ? 1 : 0);
                 if (!present)
                     continue;
                 const View& child = tree.views[children[layer]];
                 matrices[layer] = child.projection * child.view;
-                glBindTextureUnit(1 + layer, images.at(children[layer])->colour.id());
+                glBindTextureUnit(1 + layer, image->second->colour.id());
+                if (settings.writePoints)
+                    glBindTextureUnit(3 + layer, image->second->points.id());
             }
             glUniformMatrix4fv(kReflectionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[0]));
             glUniformMatrix4fv(kRefractionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[1]));
@@ -531,6 +608,55 @@ struct Renderer::Impl {
         }
     }
 
+    // One view into `framebuffer`: cleared, its geometry, then its portals with the images in
+    // `images`; timed when profiling.
+    void drawOneView(const ViewTree& tree, int index, GLuint framebuffer,
+                     const RenderSettings& settings, const std::map<int, PortalTarget*>& images,
+                     FrameStats& stats) {
+        const View& view = tree.views[index];
+        ViewTimestamps* timing = nullptr;
+        if (settings.profile) {
+            ViewProfile profile;
+            profile.view = index;
+            profile.parent = view.parent;
+            profile.label = index == 0 ? std::string("root") : viewName(tree, index);
+            profile.width = view.width;
+            profile.height = view.height;
+            profile.cpuBegin = millisecondsSinceFrameStart();
+            pendingProfiles.push_back({profile, {timestamp(), 0, 0, 0}});
+            timing = &pendingProfiles.back();
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+        const glm::vec4 background(scene.settings.background, 1.0f);
+        glClearNamedFramebufferfv(framebuffer, GL_COLOR, 0, glm::value_ptr(background));
+        if (settings.writePoints) {
+            const glm::vec4 nothing(0.0f); // no point, not through a portal
+            glClearNamedFramebufferfv(framebuffer, GL_COLOR, 1, glm::value_ptr(nothing));
+        }
+        const float farDepth = 1.0f;
+        glClearNamedFramebufferfv(framebuffer, GL_DEPTH, 0, &farDepth);
+        setView(view);
+        if (timing)
+            timing->queries[1] = timestamp();
+        // Portals first: a portal's pixels show only its images, so whatever lies behind it
+        // is then rejected by the depth test instead of being shaded and covered.
+        drawPortals(tree, index, settings, images, stats);
+        if (timing)
+            timing->queries[2] = timestamp();
+        drawGeometry(tree, index, stats);
+        if (timing) {
+            timing->queries[3] = timestamp();
+            timing->profile.cpuEnd = millisecondsSinceFrameStart();
+        }
+    }
+
+    // "view-3-refraction-glass_cube#2-d1": usable as a file name.
+    std::string viewName(const ViewTree& tree, int index) const {
+        const View& view = tree.views[index];
+        return "view-" + std::to_string(index) + "-" + toString(view.kind) + "-" +
+               fileNamePart(scene.portals[view.portal].name) + "-d" + std::to_string(view.depth);
+    }
+
     // Draws the subtree under `index` children first; returns the view's own target (none for
     // the root, which draws into the frame target).
     Result<PortalTarget*> drawSubtree(const ViewTree& tree, int index,
@@ -546,27 +672,103 @@ struct Renderer::Impl {
         PortalTarget* own = nullptr;
         GLuint framebuffer = target.framebuffer.id();
         if (index != 0) {
-            Result<PortalTarget*> acquired = pool.acquire(view.width);
+            Result<PortalTarget*> acquired = pool.acquire(view.width, settings.writePoints);
             if (!acquired)
                 return acquired.error();
             own = *acquired;
             framebuffer = own->framebuffer.id();
         }
-        glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-        const glm::vec4 background(scene.settings.background, 1.0f);
-        glClearNamedFramebufferfv(framebuffer, GL_COLOR, 0, glm::value_ptr(background));
-        const float farDepth = 1.0f;
-        glClearNamedFramebufferfv(framebuffer, GL_DEPTH, 0, &farDepth);
-        drawView(tree, index, settings, images, stats);
+        drawOneView(tree, index, framebuffer, settings, images, stats);
         for (const auto& [child, image] : images)
             pool.release(image);
-        if (own && settings.keepViewImages) {
-            viewImages.push_back({"view-" + std::to_string(index) + "-" + toString(view.kind) +
-                                      "-" + fileNamePart(scene.portals[view.portal].name) + "-d" +
-                                      std::to_string(view.depth),
-                                  readTexture(own->colour, view.width)});
-        }
+        if (own && settings.keepViewImages)
+            viewImages.push_back({viewName(tree, index), readTexture(own->colour, view.width)});
         return own;
+    }
+
+    // Checks the settings against this GL, sizes the frame target, plans the frame and sets
+    // the state every view draws with.
+    Result<ViewTree> beginFrame(const Camera& camera, const RenderSettings& settings,
+                                FrameStats& stats) {
+        frameStart = std::chrono::steady_clock::now();
+        if (Status valid = validate(settings); !valid)
+            return valid.error();
+        if (settings.width > maxSize || settings.height > maxSize)
+            return Error{"size " + std::to_string(settings.width) + "x" +
+                         std::to_string(settings.height) + ": width and height must be 1 to " +
+                         std::to_string(maxSize) + " on this GL"};
+        if (settings.msaaSamples > maxSamples)
+            return Error{"MSAA " + std::to_string(settings.msaaSamples) +
+                         ": this GL supports 0 to " + std::to_string(maxSamples) + " samples"};
+        const int portalLimit = std::min(maxTextureSize, maxSize);
+        if (settings.portalResolution > portalLimit)
+            return Error{"portal resolution " + std::to_string(settings.portalResolution) +
+                         ": this GL allows 1 to " + std::to_string(portalLimit)};
+        for (const Instance& instance : scene.instances)
+            if (instance.portalSettings.resolution &&
+                *instance.portalSettings.resolution > portalLimit)
+                return Error{scene.source + ": " + instance.name + ": portal resolution " +
+                             std::to_string(*instance.portalSettings.resolution) +
+                             ": this GL allows 1 to " + std::to_string(portalLimit)};
+        if (Status resized = target.resize(settings.width, settings.height, settings.msaaSamples,
+                                           settings.writePoints);
+            !resized)
+            return resized.error();
+
+        pendingProfiles.clear();
+        timestampsUsed = 0;
+        if (settings.profile) // both clocks read together: GPU timestamps onto the CPU's
+            glGetInteger64v(GL_TIMESTAMP, &gpuFrameStart);
+        const auto planStart = std::chrono::steady_clock::now();
+        ViewTree tree = planViews(scene, camera, settings);
+        stats.planMilliseconds =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - planStart)
+                .count();
+        stats.views = tree.views.size();
+        planMilliseconds = stats.planMilliseconds;
+
+        viewImages.clear();
+        if (settings.msaaSamples > 0)
+            glEnable(GL_MULTISAMPLE);
+        else
+            glDisable(GL_MULTISAMPLE);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glEnable(GL_CLIP_DISTANCE0);
+        glUseProgram(forward.id());
+        glUniform3fv(kAmbient, 1, glm::value_ptr(scene.settings.ambient));
+        glUniform1i(kLightCount, gpu.lightCount);
+        glUniform1i(kWritePoints, settings.writePoints ? 1 : 0);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu.lights.id());
+        if (settings.mapping.kind == Mapping::Kind::Grid)
+            uploadGrids(tree, settings.mapping.gridSize);
+        return tree;
+    }
+
+    // Profiling: GPU timestamps from queries reused frame after frame.
+    struct ViewTimestamps {
+        ViewProfile profile;
+        size_t queries[4]; // indices in timestampQueries: begin, cleared, portals drawn, end
+    };
+    std::vector<gl::Query> timestampQueries;
+    size_t timestampsUsed = 0;
+    std::vector<ViewTimestamps> pendingProfiles;
+    std::chrono::steady_clock::time_point frameStart;
+    GLint64 gpuFrameStart = 0; // GPU clock at frameStart, nanoseconds
+    double planMilliseconds = 0.0;
+    double submitEnd = 0.0;
+
+    size_t timestamp() {
+        if (timestampsUsed == timestampQueries.size())
+            timestampQueries.emplace_back(GL_TIMESTAMP);
+        glQueryCounter(timestampQueries[timestampsUsed].id(), GL_TIMESTAMP);
+        return timestampsUsed++;
+    }
+
+    double millisecondsSinceFrameStart() const {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                         frameStart)
+            .count();
     }
 };
 
@@ -601,60 +803,90 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
 
 Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSettings& settings) {
     Impl& r = *impl_;
-    if (Status valid = validate(settings); !valid)
-        return valid.error();
-    if (settings.width > r.maxSize || settings.height > r.maxSize)
-        return Error{"size " + std::to_string(settings.width) + "x" +
-                     std::to_string(settings.height) + ": width and height must be 1 to " +
-                     std::to_string(r.maxSize) + " on this GL"};
-    if (settings.msaaSamples > r.maxSamples)
-        return Error{"MSAA " + std::to_string(settings.msaaSamples) + ": this GL supports 0 to " +
-                     std::to_string(r.maxSamples) + " samples"};
-    const int portalLimit = std::min(r.maxTextureSize, r.maxSize);
-    if (settings.portalResolution > portalLimit)
-        return Error{"portal resolution " + std::to_string(settings.portalResolution) +
-                     ": this GL allows 1 to " + std::to_string(portalLimit)};
-    for (const Instance& instance : r.scene.instances)
-        if (instance.portalSettings.resolution && *instance.portalSettings.resolution > portalLimit)
-            return Error{r.scene.source + ": " + instance.name + ": portal resolution " +
-                         std::to_string(*instance.portalSettings.resolution) +
-                         ": this GL allows 1 to " + std::to_string(portalLimit)};
-    if (Status resized = r.target.resize(settings.width, settings.height, settings.msaaSamples);
-        !resized)
-        return resized.error();
-
     FrameStats stats;
-    const auto planStart = std::chrono::steady_clock::now();
-    const ViewTree tree = planViews(r.scene, camera, settings);
-    stats.planMilliseconds =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - planStart)
-            .count();
-    stats.views = tree.views.size();
-
-    r.viewImages.clear();
-    if (settings.msaaSamples > 0)
-        glEnable(GL_MULTISAMPLE);
-    else
-        glDisable(GL_MULTISAMPLE);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glEnable(GL_CLIP_DISTANCE0);
-    glUseProgram(r.forward.id());
-    glUniform3fv(kAmbient, 1, glm::value_ptr(r.scene.settings.ambient));
-    glUniform1i(kLightCount, r.gpu.lightCount);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, r.gpu.lights.id());
-    if (settings.mapping.kind == Mapping::Kind::Grid)
-        r.uploadGrids(tree, settings.mapping.gridSize);
-    if (Result<PortalTarget*> drawn = r.drawSubtree(tree, 0, settings, stats); !drawn)
+    Result<ViewTree> tree = r.beginFrame(camera, settings, stats);
+    if (!tree)
+        return tree.error();
+    if (Result<PortalTarget*> drawn = r.drawSubtree(*tree, 0, settings, stats); !drawn)
         return drawn.error();
 
     if (settings.msaaSamples > 0)
         glBlitNamedFramebuffer(r.target.framebuffer.id(), r.target.resolved.id(), 0, 0,
                                settings.width, settings.height, 0, 0, settings.width,
                                settings.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    r.submitEnd = r.millisecondsSinceFrameStart();
     if (std::string error = gl::takeGlErrors(); !error.empty())
         return Error{"rendering failed (" + error + ")"};
     return stats;
+}
+
+Status Renderer::drawViewAlone(const Camera& camera, const RenderSettings& settings, int index) {
+    Impl& r = *impl_;
+    FrameStats stats;
+    Result<ViewTree> tree = r.beginFrame(camera, settings, stats);
+    if (!tree)
+        return tree.error();
+    if (index < 0 || static_cast<size_t>(index) >= tree->views.size())
+        return Error{"view " + std::to_string(index) + ": the frame has views 0 to " +
+                     std::to_string(tree->views.size() - 1)};
+    if (index == 0) {
+        r.drawOneView(*tree, 0, r.target.framebuffer.id(), settings, {}, stats);
+    } else {
+        Result<PortalTarget*> own = r.pool.acquire(tree->views[index].width, settings.writePoints);
+        if (!own)
+            return own.error();
+        r.drawOneView(*tree, index, (*own)->framebuffer.id(), settings, {}, stats);
+        r.pool.release(*own);
+    }
+    if (std::string error = gl::takeGlErrors(); !error.empty())
+        return Error{"rendering failed (" + error + ")"};
+    return {};
+}
+
+FrameProfile Renderer::lastProfile() {
+    Impl& r = *impl_;
+    FrameProfile profile;
+    profile.planMilliseconds = r.planMilliseconds;
+    profile.submitEnd = r.submitEnd;
+    auto gpuMilliseconds = [&](size_t query) {
+        GLuint64 nanoseconds = 0;
+        glGetQueryObjectui64v(r.timestampQueries[query].id(), GL_QUERY_RESULT, &nanoseconds);
+        return (static_cast<double>(nanoseconds) - static_cast<double>(r.gpuFrameStart)) * 1e-6;
+    };
+    for (Impl::ViewTimestamps& pending : r.pendingProfiles) {
+        ViewProfile view = pending.profile;
+        view.gpuBegin = gpuMilliseconds(pending.queries[0]);
+        view.gpuCleared = gpuMilliseconds(pending.queries[1]);
+        view.gpuPortalsEnd = gpuMilliseconds(pending.queries[2]);
+        view.gpuEnd = gpuMilliseconds(pending.queries[3]);
+        profile.views.push_back(std::move(view));
+    }
+    return profile;
+}
+
+Result<FramePoints> Renderer::readPoints() {
+    const FrameTarget& target = impl_->target;
+    if (!target.withPoints)
+        return Error{"the last frame was rendered without world points (writePoints)"};
+    const size_t pixels = static_cast<size_t>(target.width) * target.height;
+    LinearImage drawn{target.width, target.height, std::vector<float>(pixels * 4)};
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, target.framebuffer.id());
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, target.width, target.height, GL_RGBA, GL_FLOAT, drawn.rgba.data());
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    flipRows(drawn);
+    FramePoints out{{target.width, target.height, std::vector<float>(pixels * 3)},
+                    {target.width, target.height, std::vector<std::uint8_t>(pixels * 4, 255)}};
+    for (size_t i = 0; i < pixels; ++i) {
+        const int flags = static_cast<int>(drawn.rgba[i * 4 + 3] + 0.5f);
+        for (int c = 0; c < 3; ++c)
+            out.points.xyz[i * 3 + c] =
+                flags & 1 ? drawn.rgba[i * 4 + c] : std::numeric_limits<float>::quiet_NaN();
+        const std::uint8_t mask = flags & 2 ? 255 : 0;
+        std::fill_n(&out.mask.rgba[i * 4], 3, mask);
+    }
+    return out;
 }
 
 const std::vector<ViewImage>& Renderer::viewImages() const { return impl_->viewImages; }

@@ -1,0 +1,676 @@
+#include "bench.h"
+
+#include "gl/context.h"
+#include "scene/benchmark_scenes.h"
+#include "vitrum/renderer.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <thread>
+
+#include <unistd.h>
+
+namespace vitrum::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+double millisecondsSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Median and spread of frame times, milliseconds.
+struct Spread {
+    double median = 0.0, p10 = 0.0, p90 = 0.0, min = 0.0, max = 0.0;
+};
+
+Spread spreadOf(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    auto quantile = [&](double q) {
+        return values[static_cast<size_t>(std::lround(q * static_cast<double>(values.size() - 1)))];
+    };
+    return {median(values), quantile(0.1), quantile(0.9), values.front(), values.back()};
+}
+
+json toJson(const Spread& s) {
+    return {{"median", s.median}, {"p10", s.p10}, {"p90", s.p90}, {"min", s.min}, {"max", s.max}};
+}
+
+// Where one profiled frame's time went, milliseconds. CPU: planning, submitting the views'
+// commands, waiting in glFinish, reading the frame back. GPU (timestamps): the views' geometry
+// (the root's apart) and the composition (every view's portals drawn with their images).
+struct Breakdown {
+    double plan = 0.0, submit = 0.0, finishWait = 0.0, readBack = 0.0;
+    double clear = 0.0, composition = 0.0, rootGeometry = 0.0, viewGeometry = 0.0;
+    double gpuFrame = 0.0;
+};
+
+json toJson(const Breakdown& b) {
+    return {{"plan_ms", b.plan},
+            {"submit_ms", b.submit},
+            {"finish_wait_ms", b.finishWait},
+            {"read_back_ms", b.readBack},
+            {"gpu_clear_ms", b.clear},
+            {"gpu_root_geometry_ms", b.rootGeometry},
+            {"gpu_view_geometry_ms", b.viewGeometry},
+            {"gpu_composition_ms", b.composition},
+            {"gpu_frame_ms", b.gpuFrame}};
+}
+
+// Chrome trace events ("ph": "X" complete events, microseconds), one track for the CPU and one
+// for the GPU; Perfetto and chrome://tracing read the file.
+class Trace {
+public:
+    void add(const std::string& name, int track, double beginMs, double endMs) {
+        events_.push_back({{"name", name},
+                           {"ph", "X"},
+                           {"pid", 1},
+                           {"tid", track},
+                           {"ts", beginMs * 1000.0},
+                           {"dur", std::max(0.0, endMs - beginMs) * 1000.0}});
+    }
+    Status write(const std::string& path) const {
+        json events = json::array();
+        for (const auto& [track, name] : {std::pair{kCpu, "CPU"}, std::pair{kGpu, "GPU"}})
+            events.push_back({{"name", "thread_name"},
+                              {"ph", "M"},
+                              {"pid", 1},
+                              {"tid", track},
+                              {"args", {{"name", name}}}});
+        for (const json& e : events_)
+            events.push_back(e);
+        const std::string text = json{{"traceEvents", events}, {"displayTimeUnit", "ms"}}.dump(1);
+        return writeFileAtomically(
+            path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+    }
+    static constexpr int kCpu = 1, kGpu = 2;
+
+private:
+    std::vector<json> events_;
+};
+
+struct Machine {
+    std::string cpu, glRenderer, glVersion;
+    unsigned cores = 0;
+};
+
+Machine describeMachine(const gl::Context& context) {
+    Machine machine;
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    for (std::string line; std::getline(cpuinfo, line);)
+        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
+            machine.cpu = line.substr(line.find(':') + 2);
+            break;
+        }
+    machine.cores = std::thread::hardware_concurrency();
+    machine.glRenderer = context.info().renderer;
+    machine.glVersion = context.info().version;
+    return machine;
+}
+
+json toJson(const Machine& m) {
+    return {{"cpu", m.cpu},
+            {"cores", m.cores},
+            {"gl_renderer", m.glRenderer},
+            {"gl_version", m.glVersion}};
+}
+
+void printMachine(const Machine& m) {
+    std::printf("machine: %s, %u cores; GL: %s, %s\n", m.cpu.c_str(), m.cores, m.glRenderer.c_str(),
+                m.glVersion.c_str());
+}
+
+// Times one configuration: frames after a warm-up, each finished before it is timed; then the
+// cost model's parts (each view drawn alone) and one profiled frame.
+class Bench {
+public:
+    Bench(const Scene& scene, const Camera& camera, const RenderSettings& settings)
+        : scene_(scene), camera_(camera), settings_(settings) {}
+
+    Status create() {
+        Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene_);
+        if (!renderer)
+            return renderer.error();
+        renderer_ = std::move(renderer).value();
+        return {};
+    }
+
+    Result<Spread> timeFrames(int warmup, int frames) {
+        std::vector<double> ms;
+        for (int i = 0; i < warmup + frames; ++i) {
+            const auto start = Clock::now();
+            Result<FrameStats> stats = renderer_->renderFrame(camera_, settings_);
+            if (!stats)
+                return stats.error();
+            renderer_->finish();
+            if (i >= warmup)
+                ms.push_back(millisecondsSince(start));
+            stats_ = *stats;
+        }
+        return spreadOf(ms);
+    }
+
+    // The median time of each view drawn alone (the root first), over `repeats` draws.
+    Result<std::vector<double>> timeViewsAlone(int repeats) {
+        std::vector<double> medians;
+        for (size_t view = 0; view < stats_.views; ++view) {
+            std::vector<double> ms;
+            for (int i = 0; i < repeats + 1; ++i) { // the first draw warms the view's target
+                const auto start = Clock::now();
+                if (Status drawn =
+                        renderer_->drawViewAlone(camera_, settings_, static_cast<int>(view));
+                    !drawn)
+                    return drawn.error();
+                renderer_->finish();
+                if (i > 0)
+                    ms.push_back(millisecondsSince(start));
+            }
+            medians.push_back(median(ms));
+        }
+        return medians;
+    }
+
+    // One frame with GPU timestamps and CPU timers; its events go to `trace` (if any), shifted
+    // by `traceOffsetMs`.
+    Result<Breakdown> profileFrame(Trace* trace, double traceOffsetMs) {
+        RenderSettings profiled = settings_;
+        profiled.profile = true;
+        const auto start = Clock::now();
+        Result<FrameStats> stats = renderer_->renderFrame(camera_, profiled);
+        if (!stats)
+            return stats.error();
+        const double submitted = millisecondsSince(start);
+        renderer_->finish();
+        const double finished = millisecondsSince(start);
+        (void)renderer_->readFrame();
+        const double readBack = millisecondsSince(start);
+        const FrameProfile profile = renderer_->lastProfile();
+
+        Breakdown b;
+        b.plan = profile.planMilliseconds;
+        b.submit = submitted - profile.planMilliseconds;
+        b.finishWait = finished - submitted;
+        b.readBack = readBack - finished;
+        double gpuBegin = 1e300, gpuEnd = -1e300;
+        for (const ViewProfile& v : profile.views) {
+            b.clear += v.gpuCleared - v.gpuBegin;
+            b.composition += v.gpuPortalsEnd - v.gpuCleared;
+            (v.view == 0 ? b.rootGeometry : b.viewGeometry) += v.gpuEnd - v.gpuPortalsEnd;
+            gpuBegin = std::min(gpuBegin, v.gpuBegin);
+            gpuEnd = std::max(gpuEnd, v.gpuEnd);
+        }
+        b.gpuFrame = profile.views.empty() ? 0.0 : gpuEnd - gpuBegin;
+        if (trace) {
+            const double t = traceOffsetMs;
+            trace->add("plan", Trace::kCpu, t, t + profile.planMilliseconds);
+            for (const ViewProfile& v : profile.views) {
+                trace->add("submit " + v.label, Trace::kCpu, t + v.cpuBegin, t + v.cpuEnd);
+                trace->add(v.label + " clear", Trace::kGpu, t + v.gpuBegin, t + v.gpuCleared);
+                trace->add(v.label + " composition", Trace::kGpu, t + v.gpuCleared,
+                           t + v.gpuPortalsEnd);
+                trace->add(v.label + " geometry", Trace::kGpu, t + v.gpuPortalsEnd, t + v.gpuEnd);
+            }
+            trace->add("glFinish", Trace::kCpu, t + submitted, t + finished);
+            trace->add("read back", Trace::kCpu, t + finished, t + readBack);
+        }
+        return b;
+    }
+
+    const FrameStats& stats() const { return stats_; }
+
+private:
+    const Scene& scene_;
+    Camera camera_;
+    RenderSettings settings_;
+    std::unique_ptr<Renderer> renderer_;
+    FrameStats stats_;
+};
+
+// A few profiled frames of `bench` into a trace file.
+Status writeTrace(Bench& bench, const std::string& path, int frames) {
+    Trace trace;
+    const auto start = Clock::now();
+    for (int i = 0; i < frames; ++i)
+        if (Result<Breakdown> b = bench.profileFrame(&trace, millisecondsSince(start)); !b)
+            return b.error();
+    return trace.write(path);
+}
+
+void printBreakdown(const char* what, const Breakdown& b) {
+    std::printf("\nWhere the time of one frame goes (%s), ms:\n\n"
+                "| CPU: plan | CPU: submit | CPU: wait in glFinish | CPU: read back | "
+                "GPU: clears | GPU: composition | GPU: root geometry | GPU: portal views' "
+                "geometry | GPU: frame |\n|---|---|---|---|---|---|---|---|---|\n"
+                "| %.3f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
+                what, b.plan, b.submit, b.finishWait, b.readBack, b.clear, b.composition,
+                b.rootGeometry, b.viewGeometry, b.gpuFrame);
+}
+
+// One line of progress on a terminal, rewritten in place; nothing when stderr is a file. An
+// empty `what` clears the line.
+void showProgress(const std::string& what) {
+    if (!isatty(STDERR_FILENO))
+        return;
+    std::fprintf(stderr, "\r\033[Kbench %s", what.c_str());
+    if (what.empty())
+        std::fprintf(stderr, "\r");
+    std::fflush(stderr);
+}
+
+Status writeJson(const std::string& path, const json& document) {
+    const std::string text = document.dump(2) + "\n";
+    return writeFileAtomically(
+        path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+}
+
+Status checkCounts(const BenchOptions& options) {
+    if (options.frames < 1 || options.frames > 100000)
+        return Error{"--frames " + std::to_string(options.frames) + ": must be 1 to 100000"};
+    if (options.warmup < 0 || options.warmup > 10000)
+        return Error{"--warmup " + std::to_string(options.warmup) + ": must be 0 to 10000"};
+    return {};
+}
+
+// The settings of the paper's experiment: one refraction image a pane (depth 1, no Fresnel
+// reflection view), at `resolution`².
+RenderSettings table1Settings(int width, int height, int resolution) {
+    RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    settings.portalResolution = resolution;
+    settings.maxDepth = 1;
+    settings.fresnel = FresnelMode::None;
+    return settings;
+}
+
+struct Table1Row {
+    int portals = 0;
+    int resolution = 0;
+    Spread ms;
+    size_t views = 0;
+    double idealMs = 0.0;
+};
+
+// The paper's Table 1 (METHOD.md, Section 6): fps against refraction portals.
+constexpr int kTable1Portals[] = {0, 1, 3, 6, 9, 12};
+constexpr int kPaperFps256[] = {50, 49, 20, 16, 12, 3};
+constexpr int kPaperFps128[] = {50, 49, 30, 24, 18, 4};
+
+} // namespace
+
+int runBenchTable1(const BenchOptions& options) {
+    if (Status counts = checkCounts(options); !counts)
+        return fail(counts.error().message);
+    Result<std::pair<int, int>> size = parseSize(options.size);
+    if (!size)
+        return fail(size.error().message);
+    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    if (!context)
+        return fail(context.error().message);
+    const Machine machine = describeMachine(**context);
+    std::printf("Table 1: the default room at %dx%d with N glass panes in view (one refraction "
+                "portal each, depth 1, no Fresnel reflection view), median of %d frames after %d "
+                "warm-up frames, each finished (glFinish) before it is timed\n",
+                size->first, size->second, options.frames, options.warmup);
+    printMachine(machine);
+
+    std::vector<Table1Row> rows;
+    json configurations = json::array();
+    Breakdown breakdown12;
+    for (int resolution : {256, 128}) {
+        double noPortalsMs = 0.0;
+        for (int portals : kTable1Portals) {
+            showProgress("table1: " + std::to_string(portals) + " panes at " +
+                         std::to_string(resolution) + "²");
+            const Scene scene = makePaneRoom(portals);
+            Bench bench(scene, *scene.findCamera("overview"),
+                        table1Settings(size->first, size->second, resolution));
+            if (Status created = bench.create(); !created)
+                return fail(created.error().message);
+            Result<Spread> ms = bench.timeFrames(options.warmup, options.frames);
+            if (!ms)
+                return fail(ms.error().message);
+            Result<std::vector<double>> alone =
+                bench.timeViewsAlone(std::max(3, options.frames / 4));
+            if (!alone)
+                return fail(alone.error().message);
+            if (portals == 0)
+                noPortalsMs = ms->median;
+            // The ideal: the frame without portals plus every portal's view drawn alone.
+            double ideal = noPortalsMs;
+            for (size_t v = 1; v < alone->size(); ++v)
+                ideal += (*alone)[v];
+            Result<Breakdown> breakdown = bench.profileFrame(nullptr, 0.0);
+            if (!breakdown)
+                return fail(breakdown.error().message);
+            if (portals == 12 && resolution == 256) {
+                breakdown12 = *breakdown;
+                if (!options.traceJson.empty())
+                    if (Status written = writeTrace(bench, options.traceJson, 3); !written)
+                        return fail(written.error().message);
+            }
+            rows.push_back({portals, resolution, *ms, bench.stats().views, ideal});
+            configurations.push_back({{"portals", portals},
+                                      {"portal_resolution", resolution},
+                                      {"views", bench.stats().views},
+                                      {"fps_median", 1000.0 / ms->median},
+                                      {"ms", toJson(*ms)},
+                                      {"ideal_ms", ideal},
+                                      {"measured_over_ideal", ms->median / ideal},
+                                      {"view_alone_ms", *alone},
+                                      {"breakdown", toJson(*breakdown)}});
+        }
+    }
+    showProgress("");
+
+    std::printf("\n| refraction portals | 256²: fps | 256²: ms (p10-p90) | 256²: measured ÷ "
+                "ideal | 128²: fps | 128²: ms (p10-p90) | 128²: measured ÷ ideal | paper, 256²: "
+                "fps | paper, 128²: fps |\n|---|---|---|---|---|---|---|---|---|\n");
+    const size_t n = std::size(kTable1Portals);
+    for (size_t i = 0; i < n; ++i) {
+        const Table1Row& a = rows[i];
+        const Table1Row& b = rows[n + i];
+        std::printf("| %d | %.1f | %.1f (%.1f-%.1f) | %.2f | %.1f | %.1f (%.1f-%.1f) | %.2f | %d | "
+                    "%d |\n",
+                    a.portals, 1000.0 / a.ms.median, a.ms.median, a.ms.p10, a.ms.p90,
+                    a.ms.median / a.idealMs, 1000.0 / b.ms.median, b.ms.median, b.ms.p10, b.ms.p90,
+                    b.ms.median / b.idealMs, kPaperFps256[i], kPaperFps128[i]);
+    }
+    const double ratio256 = rows[0].ms.median / rows[n - 1].ms.median;
+    const double ratio128 = rows[n].ms.median / rows[2 * n - 1].ms.median;
+    double worst = 0.0;
+    for (const Table1Row& row : rows)
+        worst = std::max(worst, row.ms.median / row.idealMs);
+    std::printf("\nfps with 12 portals ÷ fps with none: %.2f at 256², %.2f at 128² (aim >= 0.6; "
+                "the paper: %.2f and %.2f)\n",
+                ratio256, ratio128, 3.0 / 50.0, 4.0 / 50.0);
+    std::printf("measured ÷ ideal, worst configuration: %.2f (aim <= 1.1); ideal = the frame "
+                "without portals + each portal's view drawn alone at its resolution\n",
+                worst);
+    printBreakdown("12 portals at 256²", breakdown12);
+
+    if (!options.json.empty()) {
+        const json document = {{"benchmark", "table1"},
+                               {"machine", toJson(machine)},
+                               {"size", {size->first, size->second}},
+                               {"frames", options.frames},
+                               {"warmup", options.warmup},
+                               {"configurations", configurations},
+                               {"paper_fps_256", kPaperFps256},
+                               {"paper_fps_128", kPaperFps128},
+                               {"fps_ratio_12_over_0", {{"256", ratio256}, {"128", ratio128}}},
+                               {"worst_measured_over_ideal", worst}};
+        if (Status written = writeJson(options.json, document); !written)
+            return fail(written.error().message);
+    }
+    return 0;
+}
+
+int runBenchScene(const BenchOptions& options) {
+    if (Status counts = checkCounts(options); !counts)
+        return fail(counts.error().message);
+    Result<RenderSettings> settings = renderSettings(options.size, options.portals);
+    if (!settings)
+        return fail(settings.error().message);
+    Result<Scene> scene = openScene(options.scene);
+    if (!scene)
+        return fail(scene.error().message);
+    Result<Camera> camera = chooseCamera(*scene, options.camera);
+    if (!camera)
+        return fail(camera.error().message);
+    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    if (!context)
+        return fail(context.error().message);
+    const Machine machine = describeMachine(**context);
+
+    Bench bench(*scene, *camera, *settings);
+    if (Status created = bench.create(); !created)
+        return fail(created.error().message);
+    Result<Spread> ms = bench.timeFrames(options.warmup, options.frames);
+    if (!ms)
+        return fail(ms.error().message);
+    Result<std::vector<double>> alone = bench.timeViewsAlone(std::max(3, options.frames / 4));
+    if (!alone)
+        return fail(alone.error().message);
+    double ideal = 0.0;
+    for (double v : *alone)
+        ideal += v;
+    Result<Breakdown> breakdown = bench.profileFrame(nullptr, 0.0);
+    if (!breakdown)
+        return fail(breakdown.error().message);
+    if (!options.traceJson.empty())
+        if (Status written = writeTrace(bench, options.traceJson, 3); !written)
+            return fail(written.error().message);
+
+    std::printf("bench %s, camera '%s', %dx%d, portal images %d², median of %d frames after %d "
+                "warm-up frames\n",
+                scene->source.c_str(), camera->name.c_str(), settings->width, settings->height,
+                settings->portalResolution, options.frames, options.warmup);
+    printMachine(machine);
+    std::printf("\n| views | triangles drawn | fps | ms per frame (p10-p90, min-max) | ideal ms "
+                "| measured ÷ ideal |\n|---|---|---|---|---|---|\n"
+                "| %zu | %zu | %.1f | %.2f (%.2f-%.2f, %.2f-%.2f) | %.2f | %.2f |\n",
+                bench.stats().views, bench.stats().trianglesDrawn, 1000.0 / ms->median, ms->median,
+                ms->p10, ms->p90, ms->min, ms->max, ideal, ms->median / ideal);
+    std::printf("ideal = every view drawn alone at its resolution (the root with its portals "
+                "but no portal images)\n");
+    printBreakdown("this scene", *breakdown);
+
+    if (!options.json.empty()) {
+        const json document = {{"benchmark", "scene"},
+                               {"scene", scene->source},
+                               {"camera", camera->name},
+                               {"machine", toJson(machine)},
+                               {"size", {settings->width, settings->height}},
+                               {"portal_resolution", settings->portalResolution},
+                               {"frames", options.frames},
+                               {"warmup", options.warmup},
+                               {"views", bench.stats().views},
+                               {"triangles_drawn", bench.stats().trianglesDrawn},
+                               {"fps_median", 1000.0 / ms->median},
+                               {"ms", toJson(*ms)},
+                               {"ideal_ms", ideal},
+                               {"measured_over_ideal", ms->median / ideal},
+                               {"view_alone_ms", *alone},
+                               {"breakdown", toJson(*breakdown)}};
+        if (Status written = writeJson(options.json, document); !written)
+            return fail(written.error().message);
+    }
+    return 0;
+}
+
+namespace {
+
+// One scaling series: a table on stdout and `NAME.dat` (whitespace columns, for gnuplot).
+struct Series {
+    std::string name, title, columns; // columns: header of the .dat and Markdown table
+    std::vector<std::vector<double>> rows;
+};
+
+Status writeSeries(const Series& series, const std::filesystem::path& dir) {
+    std::string dat = "# " + series.title + "\n# " + series.columns + "\n";
+    std::printf("\n%s\n\n| %s |\n|", series.title.c_str(), series.columns.c_str());
+    for (char c : series.columns)
+        if (c == ' ')
+            std::printf("---|");
+    std::printf("---|\n");
+    for (const std::vector<double>& row : series.rows) {
+        std::printf("|");
+        for (double v : row) {
+            char cell[32];
+            std::snprintf(cell, sizeof cell, v == std::floor(v) && v < 1e7 ? "%.0f" : "%.2f", v);
+            std::printf(" %s |", cell);
+            dat += std::string(cell) + " ";
+        }
+        std::printf("\n");
+        dat += "\n";
+    }
+    return writeFileAtomically(
+        dir / (series.name + ".dat"),
+        std::span(reinterpret_cast<const std::uint8_t*>(dat.data()), dat.size()));
+}
+
+} // namespace
+
+int runBenchScaling(const BenchOptions& options) {
+    if (Status counts = checkCounts(options); !counts)
+        return fail(counts.error().message);
+    const std::vector<std::string> axes = {"triangles", "portals", "depth", "resolution", "size"};
+    if (options.axis != "all" && std::find(axes.begin(), axes.end(), options.axis) == axes.end())
+        return fail("--axis '" + options.axis +
+                    "': expected all, triangles, portals, depth, resolution or size");
+    Result<std::pair<int, int>> size = parseSize(options.size);
+    if (!size)
+        return fail(size.error().message);
+    std::error_code error;
+    std::filesystem::create_directories(options.outDir, error);
+    if (error)
+        return fail(options.outDir + ": cannot create the folder (" + error.message() + ")");
+    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    if (!context)
+        return fail(context.error().message);
+    const Machine machine = describeMachine(**context);
+    std::printf("Scaling: median ms per frame of %d frames after %d warm-up frames; panes as in "
+                "`bench table1` (depth 1, no Fresnel reflection view)\n",
+                options.frames, options.warmup);
+    printMachine(machine);
+
+    // The median frame time of one configuration; the cost model's ratio when asked.
+    struct Point {
+        double ms = 0.0, overIdeal = 0.0;
+        size_t views = 0, triangles = 0;
+    };
+    auto measure = [&](const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                       bool costModel) -> Result<Point> {
+        Bench bench(scene, camera, settings);
+        if (Status created = bench.create(); !created)
+            return created.error();
+        Result<Spread> ms = bench.timeFrames(options.warmup, options.frames);
+        if (!ms)
+            return ms.error();
+        Point point{ms->median, 0.0, bench.stats().views, scene.triangleCount()};
+        if (costModel) {
+            Result<std::vector<double>> alone = bench.timeViewsAlone(3);
+            if (!alone)
+                return alone.error();
+            double ideal = 0.0;
+            for (double v : *alone)
+                ideal += v;
+            point.overIdeal = ms->median / ideal;
+        }
+        return point;
+    };
+    auto wanted = [&](const char* axis) { return options.axis == "all" || options.axis == axis; };
+    json document = {{"benchmark", "scaling"}, {"machine", toJson(machine)}};
+    std::vector<Series> done;
+    const RenderSettings base = table1Settings(size->first, size->second, 256);
+
+    if (wanted("triangles")) {
+        Series s{"triangles",
+                 "Cost against scene triangles (a sphere behind the panes)",
+                 "triangles 0-panes-ms 6-panes-ms",
+                 {}};
+        for (int extra : {0, 10000, 100000, 1000000}) {
+            showProgress("scaling: triangles " + std::to_string(extra));
+            const Scene none = makePaneRoom(0, extra), six = makePaneRoom(6, extra);
+            Result<Point> a = measure(none, *none.findCamera("overview"), base, false);
+            Result<Point> b = a ? measure(six, *six.findCamera("overview"), base, false) : a;
+            if (!b)
+                return fail(b.error().message);
+            s.rows.push_back({static_cast<double>(six.triangleCount()), a->ms, b->ms});
+        }
+        done.push_back(s);
+    }
+    if (wanted("portals")) {
+        Series s{"portals",
+                 "Cost against portal count (panes at 256²)",
+                 "portals views ms measured/ideal",
+                 {}};
+        for (int panes : {0, 1, 2, 4, 8, 16, 32, 64}) {
+            showProgress("scaling: portals " + std::to_string(panes));
+            const Scene scene = makePaneRoom(panes);
+            Result<Point> p = measure(scene, *scene.findCamera("overview"), base, true);
+            if (!p)
+                return fail(p.error().message);
+            s.rows.push_back(
+                {static_cast<double>(panes), static_cast<double>(p->views), p->ms, p->overIdeal});
+        }
+        done.push_back(s);
+    }
+    if (wanted("depth")) {
+        Series s{"depth",
+                 "Cost against recursion depth (two facing mirrors, 256² views)",
+                 "depth views ms",
+                 {}};
+        const Scene scene = makeFacingMirrorsRoom();
+        RenderSettings settings = base;
+        settings.fresnel.reset();
+        for (int depth = 0; depth <= 8; ++depth) {
+            showProgress("scaling: depth " + std::to_string(depth));
+            settings.maxDepth = depth;
+            Result<Point> p = measure(scene, facingMirrorsCamera(), settings, false);
+            if (!p)
+                return fail(p.error().message);
+            s.rows.push_back({static_cast<double>(depth), static_cast<double>(p->views), p->ms});
+        }
+        done.push_back(s);
+    }
+    if (wanted("resolution")) {
+        Series s{"resolution",
+                 "Cost against portal resolution (12 panes)",
+                 "resolution ms measured/ideal",
+                 {}};
+        const Scene scene = makePaneRoom(12);
+        for (int resolution : {32, 64, 128, 256, 512, 1024}) {
+            showProgress("scaling: resolution " + std::to_string(resolution));
+            RenderSettings settings = base;
+            settings.portalResolution = resolution;
+            Result<Point> p = measure(scene, *scene.findCamera("overview"), settings, true);
+            if (!p)
+                return fail(p.error().message);
+            s.rows.push_back({static_cast<double>(resolution), p->ms, p->overIdeal});
+        }
+        done.push_back(s);
+    }
+    if (wanted("size")) {
+        Series s{"size",
+                 "Cost against frame size (0 and 12 panes at 256²)",
+                 "height 0-panes-ms 12-panes-ms",
+                 {}};
+        const Scene none = makePaneRoom(0), twelve = makePaneRoom(12);
+        for (int height : {180, 360, 720, 1080, 1440}) {
+            showProgress("scaling: size " + std::to_string(height));
+            RenderSettings settings = base;
+            settings.width = height * 16 / 9;
+            settings.height = height;
+            Result<Point> a = measure(none, *none.findCamera("overview"), settings, false);
+            Result<Point> b =
+                a ? measure(twelve, *twelve.findCamera("overview"), settings, false) : a;
+            if (!b)
+                return fail(b.error().message);
+            s.rows.push_back({static_cast<double>(height), a->ms, b->ms});
+        }
+        done.push_back(s);
+    }
+    showProgress("");
+    for (const Series& s : done) {
+        if (Status written = writeSeries(s, options.outDir); !written)
+            return fail(written.error().message);
+        document[s.name] = {{"title", s.title}, {"columns", s.columns}, {"rows", s.rows}};
+    }
+    if (!options.json.empty())
+        if (Status written = writeJson(options.json, document); !written)
+            return fail(written.error().message);
+    return 0;
+}
+
+} // namespace vitrum::app
