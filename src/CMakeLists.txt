@@ -1,7 +1,7 @@
 vitrum_room(math SOURCES math/camera_math.cpp math/log.cpp math/portal_math.cpp)
 
-vitrum_room(image SOURCES image/image.cpp
-    PRIVATE_DEPS ${STB_LIBRARY})
+vitrum_room(image SOURCES image/image.cpp image/metrics.cpp image/pfm.cpp
+    PRIVATE_DEPS ${STB_LIBRARY} Threads::Threads)
 target_include_directories(vitrum_image PRIVATE ${STB_INCLUDE_DIR})
 
 vitrum_room(scene
