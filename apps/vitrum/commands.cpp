@@ -2,11 +2,16 @@
 
 #include "gl/context.h"
 #include "plan/view_tree.h"
+#include "vitrum/metrics.h"
+#include "vitrum/pfm.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene_io.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -126,6 +131,38 @@ std::string portalSummary(const Scene& scene) {
         (portal.kind == PortalKind::Mirror ? mirrors : glass)++;
     return std::to_string(scene.portals.size()) + " portals found (" + std::to_string(mirrors) +
            " mirror, " + std::to_string(glass) + " glass)";
+}
+
+// A metric as printed: "inf" for an infinite PSNR, "n/a" where nothing was measured.
+std::string formatMetric(double value, int decimals) {
+    if (std::isnan(value))
+        return "n/a";
+    if (std::isinf(value))
+        return value > 0 ? "inf" : "-inf";
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*f", decimals, value);
+    return text;
+}
+
+// JSON has no infinity or NaN: both become null (an mse of 0 tells an infinite PSNR apart).
+nlohmann::json jsonNumber(double value) {
+    return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json toJson(const ImageMetrics& m) {
+    return {{"pixels", m.pixels},
+            {"mse", jsonNumber(m.mse)},
+            {"psnr", jsonNumber(m.psnr)},
+            {"ssim", jsonNumber(m.ssim)},
+            {"ssimPixels", m.ssimPixels},
+            {"meanAbsError", jsonNumber(m.meanAbsError)},
+            {"maxAbsError", jsonNumber(m.maxAbsError)}};
+}
+
+void printMetricsRow(const char* region, const ImageMetrics& m) {
+    std::printf("  %-6s %8zu %8s %7s %8zu %7s %5s\n", region, m.pixels,
+                formatMetric(m.psnr, 2).c_str(), formatMetric(m.ssim, 4).c_str(), m.ssimPixels,
+                formatMetric(m.meanAbsError, 3).c_str(), formatMetric(m.maxAbsError, 0).c_str());
 }
 
 } // namespace
@@ -274,6 +311,107 @@ int runExportDefault(const std::string& path) {
         return fail(written.error().message);
     std::printf("wrote the default scene to %s (%zu triangles, %s)\n", path.c_str(),
                 scene.triangleCount(), portalSummary(scene).c_str());
+    return 0;
+}
+
+int runCompare(const CompareOptions& options) {
+    if (options.search < 1 || options.search > kMaxSearchRadius)
+        return fail(std::string("--search ") + std::to_string(options.search) + ": must be 1 to " +
+                    std::to_string(kMaxSearchRadius));
+    if (!options.points.empty() && options.points.size() != 2)
+        return fail("--points: expected two files, DRAWN.pfm TRUTH.pfm");
+
+    // Everything is read and measured before the heat map is written, so that bad input leaves
+    // no output behind.
+    Result<Image8> a = readPng(options.a);
+    if (!a)
+        return fail(a.error().message);
+    Result<Image8> b = readPng(options.b);
+    if (!b)
+        return fail(b.error().message);
+    std::optional<Image8> mask;
+    if (!options.mask.empty()) {
+        Result<Image8> read = readPng(options.mask);
+        if (!read)
+            return fail(read.error().message);
+        mask = std::move(read).value();
+    }
+    const Image8* maskImage = mask ? &*mask : nullptr;
+    const ImageNames names{options.a, options.b, options.mask};
+
+    Result<ImageMetrics> whole = compareImages(*a, *b, nullptr, names);
+    if (!whole)
+        return fail(whole.error().message);
+    std::optional<ImageMetrics> masked;
+    if (maskImage) {
+        Result<ImageMetrics> measured = compareImages(*a, *b, maskImage, names);
+        if (!measured)
+            return fail(measured.error().message);
+        masked = *measured;
+    }
+    std::optional<GeometricError> geometric;
+    if (!options.points.empty()) {
+        Result<PointImage> drawn = readPfm(options.points[0]);
+        if (!drawn)
+            return fail(drawn.error().message);
+        Result<PointImage> truth = readPfm(options.points[1]);
+        if (!truth)
+            return fail(truth.error().message);
+        Result<GeometricError> measured =
+            geometricError(*drawn, *truth, maskImage, options.search,
+                           {options.points[0], options.points[1], options.mask});
+        if (!measured)
+            return fail(measured.error().message);
+        geometric = *measured;
+    }
+    if (!options.diff.empty()) {
+        Result<Image8> heat = diffHeatMap(*a, *b, maskImage, names);
+        if (!heat)
+            return fail(heat.error().message);
+        if (Status written = writePng(options.diff, *heat); !written)
+            return fail(written.error().message);
+    }
+
+    if (options.json) {
+        nlohmann::json out = {{"a", options.a},
+                              {"b", options.b},
+                              {"width", a->width},
+                              {"height", a->height},
+                              {"whole", toJson(*whole)}};
+        if (masked) {
+            out["mask"] = options.mask;
+            out["masked"] = toJson(*masked);
+        }
+        if (!options.diff.empty())
+            out["diff"] = options.diff;
+        if (geometric)
+            out["points"] = {
+                {"drawn", options.points[0]},        {"truth", options.points[1]},
+                {"searchRadius", options.search},    {"measured", geometric->measured},
+                {"unmatched", geometric->unmatched}, {"mean", jsonNumber(geometric->mean)},
+                {"p95", jsonNumber(geometric->p95)}, {"max", jsonNumber(geometric->max)}};
+        std::printf("%s\n", out.dump(2).c_str());
+        return 0;
+    }
+    std::printf("compare %s against %s, %dx%d\n", options.b.c_str(), options.a.c_str(), a->width,
+                a->height);
+    std::printf("  %-6s %8s %8s %7s %8s %7s %5s\n", "", "pixels", "PSNR dB", "SSIM", "SSIM px",
+                "MAE", "max");
+    printMetricsRow("whole", *whole);
+    if (masked)
+        printMetricsRow("mask", *masked);
+    std::printf("  (PSNR over RGB, SSIM on Rec. 709 luma, MAE and max in 8-bit codes%s)\n",
+                masked ? "; SSIM in the mask eroded by its 11x11 window" : "");
+    if (geometric)
+        std::printf(
+            "geometric error of %s against %s (search %d px): %zu measured, %zu "
+            "unmatched\n  mean %s px, p95 %s px, max %s px\n",
+            options.points[0].c_str(), options.points[1].c_str(), options.search,
+            geometric->measured, geometric->unmatched, formatMetric(geometric->mean, 3).c_str(),
+            formatMetric(geometric->p95, 3).c_str(), formatMetric(geometric->max, 3).c_str());
+    if (!options.diff.empty())
+        std::printf("wrote the difference heat map to %s (black 0 to pale yellow %d codes)\n",
+                    options.diff.c_str(), kHeatMapFullScale);
     return 0;
 }
 

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace vitrum::app {
 
@@ -37,8 +38,20 @@ struct InfoOptions {
     PortalOptions portals;
 };
 
+// Image B against image A, as `vitrum compare` prints them (README.md lists the JSON keys).
+struct CompareOptions {
+    std::string a;
+    std::string b;
+    std::string mask; // a PNG, red >= 128 in the mask; empty: none
+    std::string diff; // the heat map PNG to write; empty: none
+    bool json = false;
+    std::vector<std::string> points; // empty, or the drawn and the true point PFMs
+    int search = 16;                 // the geometric error's search radius, pixels
+};
+
 int runRender(const RenderOptions& options);
 int runInfo(const InfoOptions& options);
 int runExportDefault(const std::string& path);
+int runCompare(const CompareOptions& options);
 
 } // namespace vitrum::app

@@ -71,7 +71,33 @@ int main(int argc, char** argv) {
         "export-default", "Write the built-in default scene as a binary glTF file");
     exportCommand->add_option("file", exportPath, "The .glb file to write")->required();
 
+    CompareOptions compare;
+    CLI::App* compareCommand = app.add_subcommand(
+        "compare", "Compare image B against image A: PSNR, SSIM, absolute errors, heat map");
+    compareCommand->add_option("A", compare.a, "The reference PNG")->required();
+    compareCommand->add_option("B", compare.b, "The PNG measured against it")->required();
+    compareCommand->add_option("--mask", compare.mask,
+                               "A PNG of the same size: also measure where its red is >= 128");
+    compareCommand->add_option("--diff", compare.diff,
+                               "Write a heat map PNG of max |A - B| (black 0 to yellow 64 codes)");
+    compareCommand->add_flag("--json", compare.json, "Print one JSON object instead of a table");
+    compareCommand
+        ->add_option("--points", compare.points,
+                     "DRAWN TRUTH: also the geometric error (px) of drawn points against true ones")
+        ->expected(2)
+        ->type_name("PFM");
+    compareCommand
+        ->add_option("--search", compare.search, "Search radius of --points in pixels, 1 to 64")
+        ->capture_default_str();
+    compareCommand->footer(
+        "JSON keys: a, b, width, height; whole and (with --mask) masked: pixels, mse, psnr,\n"
+        "ssim, ssimPixels, meanAbsError, maxAbsError (8-bit codes); mask, diff (file names);\n"
+        "points (with --points): drawn, truth, searchRadius, measured, unmatched, mean, p95,\n"
+        "max (pixels). Undefined values (an infinite PSNR, nothing to measure) are null.\n");
+
     CLI11_PARSE(app, argc, argv);
+    if (compareCommand->parsed())
+        return runCompare(compare);
     if (renderCommand->parsed())
         return runRender(render);
     if (infoCommand->parsed())

@@ -200,21 +200,23 @@ PixelOutcome measurePixel(const PointImage& drawn, const PointImage& truth, int 
     if (!pointAt(drawn, px, py, target))
         return {};
 
-    // The truth pixel whose point is nearest the drawn one, by brute force.
+    // The truth pixel whose point is nearest the drawn one, by brute force. Pixels without a
+    // point give a NaN or infinite distance, which never compares below `best`.
     int qx = -1, qy = -1;
     double best = std::numeric_limits<double>::infinity();
-    for (int y = std::max(0, py - radius); y <= std::min(truth.height - 1, py + radius); ++y)
-        for (int x = std::max(0, px - radius); x <= std::min(truth.width - 1, px + radius); ++x) {
-            Point candidate;
-            if (!pointAt(truth, x, y, candidate))
-                continue;
-            const Point d = candidate - target;
-            if (const double distance = d.dot(d); distance < best) {
+    const int x0 = std::max(0, px - radius), x1 = std::min(truth.width - 1, px + radius);
+    for (int y = std::max(0, py - radius); y <= std::min(truth.height - 1, py + radius); ++y) {
+        const float* candidate = truth.pixel(x0, y);
+        for (int x = x0; x <= x1; ++x, candidate += 3) {
+            const double dx = candidate[0] - target.x, dy = candidate[1] - target.y,
+                         dz = candidate[2] - target.z;
+            if (const double distance = dx * dx + dy * dy + dz * dz; distance < best) {
                 best = distance;
                 qx = x;
                 qy = y;
             }
         }
+    }
     if (qx < 0)
         return {State::Unmatched};
 

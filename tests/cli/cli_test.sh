@@ -33,6 +33,34 @@ JSON
 printf 'not a glTF at all' >"$work/text.gltf"
 printf 'glTF\x02\x00\x00\x00\xff\x00\x00\x00' >"$work/truncated.glb"
 
+# Images for compare: b is a plus 5 codes in every channel (PSNR 20 log10(255/5) = 34.15 dB),
+# c differs from a only right of x = 16, which the mask leaves out; points on a plane at 1 cm
+# a pixel, drawn shifted by (3, -2) px (geometric error 3.606 px).
+python3 - "$work" <<'PY'
+import struct, sys, zlib
+work = sys.argv[1]
+def png(name, w, h, colour):
+    rows = b''.join(b'\0' + b''.join(bytes(colour(x, y)) for x in range(w)) for y in range(h))
+    chunk = lambda kind, data: (struct.pack('>I', len(data)) + kind + data +
+                                struct.pack('>I', zlib.crc32(kind + data)))
+    header = struct.pack('>IIBBBBB', w, h, 8, 6, 0, 0, 0)
+    open(f'{work}/{name}', 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', header) +
+                                      chunk(b'IDAT', zlib.compress(rows)) + chunk(b'IEND', b''))
+def pfm(name, w, h, du, dv):
+    rows = [struct.pack(f'<{3 * w}f', *[c for u in range(w)
+                                       for c in ((u - du) * 0.01, (v - dv) * 0.01, 0.0)])
+            for v in range(h)]
+    open(f'{work}/{name}', 'wb').write(b'PF\n%d %d\n-1.0\n' % (w, h) + b''.join(reversed(rows)))
+png('a.png', 32, 24, lambda x, y: (100 + x, 80 + y, 60, 255))
+png('b.png', 32, 24, lambda x, y: (105 + x, 85 + y, 65, 255))
+png('c.png', 32, 24, lambda x, y: (100 + x, 80 + y, 60 if x < 16 else 200, 255))
+png('mask.png', 32, 24, lambda x, y: (255 if x < 16 else 0, 0, 0, 255))
+png('small.png', 16, 16, lambda x, y: (0, 0, 0, 255))
+pfm('truth.pfm', 32, 24, 0, 0)
+pfm('drawn.pfm', 32, 24, 3, -2)
+open(f'{work}/short.pfm', 'wb').write(b'PF\n32 24\n-1.0\n' + bytes(12))
+PY
+
 # expect_refusal NAME PATTERN ARGS...: exit non-zero, exactly one line on stderr matching
 # PATTERN, and no out.png.
 expect_refusal() {
@@ -82,6 +110,27 @@ expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': e
 expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" render --max-depth -1 "${out[@]}"
 expect_refusal "bad mapping" "^vitrum: error: --mapping 'grid:0': expected projective or grid:N with N from 1 to 64" render --mapping grid:0 "${out[@]}"
 expect_refusal "bad fresnel" "^vitrum: error: --fresnel 'maybe': expected schlick, exact or none" render --fresnel maybe "${out[@]}"
+
+diff=(--diff "$work/out.png")
+expect_refusal "compare different sizes" "^vitrum: error: $work/small.png is 16x16 but $work/a.png is 32x24: the images must be the same size" compare "$work/a.png" "$work/small.png" "${diff[@]}"
+expect_refusal "compare a missing file" "^vitrum: error: $work/nope.png: cannot open \(No such file or directory\)" compare "$work/a.png" "$work/nope.png" "${diff[@]}"
+expect_refusal "compare a wrong-size mask" "^vitrum: error: $work/small.png: the mask is 16x16 but the images are 32x24" compare "$work/a.png" "$work/b.png" --mask "$work/small.png" "${diff[@]}"
+expect_refusal "compare a truncated PFM" "^vitrum: error: $work/short.pfm: truncated: 32x24 pixels need 9216 bytes" compare "$work/a.png" "$work/b.png" --points "$work/drawn.pfm" "$work/short.pfm" "${diff[@]}"
+expect_refusal "compare search 0" "^vitrum: error: --search 0: must be 1 to 64" compare "$work/a.png" "$work/b.png" --search 0 "${diff[@]}"
+
+expect_output "compare prints the PSNR" "^  whole +768 +34\.15 +0\.9[0-9]+ +308 +5\.000 +5$" compare "$work/a.png" "$work/b.png"
+expect_output "compare in a mask ignores the rest" "^  mask +384 +inf +1\.0000 +84 +0\.000 +0$" compare "$work/a.png" "$work/c.png" --mask "$work/mask.png"
+expect_output "compare --points prints the geometric error" "^  mean 3\.606 px, p95 3\.606 px, max 3\.606 px" compare "$work/a.png" "$work/b.png" --points "$work/drawn.pfm" "$work/truth.pfm" --search 8
+expect_output "compare --diff writes the heat map" "wrote the difference heat map to $work/heat.png" compare "$work/a.png" "$work/b.png" --diff "$work/heat.png"
+[[ -s "$work/heat.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL no heat.png"; }
+if "$vitrum" compare "$work/a.png" "$work/c.png" --mask "$work/mask.png" --json --points "$work/drawn.pfm" "$work/truth.pfm" |
+    python3 -c 'import json, sys; d = json.load(sys.stdin)
+assert abs(d["whole"]["psnr"] - 12.99) < 0.01 and d["masked"]["psnr"] is None and d["masked"]["mse"] == 0, d
+assert d["masked"]["pixels"] == 384 and d["points"]["unmatched"] > 0, d'; then
+    passed=$((passed + 1))
+else
+    failed=$((failed + 1)); echo "FAIL compare --json"
+fi
 
 expect_output "render the default scene" "rendered <default>, camera 'overview', 64x48 -> $work/out.png" render --size 64x48 --frames 1 "${out[@]}"
 [[ -s "$work/out.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL no out.png"; }
