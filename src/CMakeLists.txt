@@ -7,7 +7,7 @@ target_include_directories(vitrum_image PRIVATE ${STB_INCLUDE_DIR})
 vitrum_room(scene
     SOURCES scene/scene.cpp scene/tinygltf_impl.cpp scene/gltf_loader.cpp scene/portals.cpp
             scene/gltf_container.cpp scene/gltf_validate.cpp
-            scene/default_scene.cpp scene/gltf_writer.cpp scene/shapes.cpp
+            scene/default_scene.cpp scene/gltf_writer.cpp scene/shapes.cpp scene/media.cpp
     DEPS vitrum::math vitrum::image
     PRIVATE_DEPS ${STB_LIBRARY})
 target_include_directories(vitrum_scene PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}
@@ -24,3 +24,9 @@ vitrum_room(window SOURCES gl/glfw_context.cpp DEPS vitrum::gl glfw)
 vitrum_room(render SOURCES render/renderer.cpp render/gpu_scene.cpp
     DEPS vitrum::plan vitrum::scene vitrum::gl vitrum::image)
 
+
+# The reference ray tracer (Embree), beside the renderer: the same scene by the same rules.
+find_package(embree 3 REQUIRED)
+vitrum_room(trace SOURCES trace/tracer.cpp
+    DEPS vitrum::scene vitrum::math vitrum::image
+    PRIVATE_DEPS embree Threads::Threads)

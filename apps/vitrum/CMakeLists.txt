@@ -1,4 +1,4 @@
 add_executable(vitrum main.cpp commands.cpp)
 target_include_directories(vitrum PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(vitrum PRIVATE vitrum::render vitrum::scene vitrum::gl vitrum::image
+target_link_libraries(vitrum PRIVATE vitrum::render vitrum::trace vitrum::scene vitrum::gl vitrum::image
     vitrum::warnings)

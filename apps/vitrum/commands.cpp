@@ -4,12 +4,14 @@
 #include "plan/view_tree.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene_io.h"
+#include "vitrum/tracer.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string_view>
 #include <system_error>
 #include <vector>
@@ -46,6 +48,19 @@ Result<std::pair<int, int>> parseSize(const std::string& text) {
     return std::pair{width, height};
 }
 
+// "--fresnel": schlick, exact or none; empty leaves `mode` alone (the scene's).
+Status parseFresnel(const std::string& text, std::optional<FresnelMode>& mode) {
+    if (text == "schlick")
+        mode = FresnelMode::Schlick;
+    else if (text == "exact")
+        mode = FresnelMode::Exact;
+    else if (text == "none")
+        mode = FresnelMode::None;
+    else if (!text.empty())
+        return Error{"--fresnel '" + text + "': expected schlick, exact or none"};
+    return {};
+}
+
 // The portal options as RenderSettings; the message names the option and the value.
 Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings) {
     if (!parseRefractionMode(options.refraction, settings.refraction))
@@ -76,15 +91,7 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
     if (options.maxViews < 0 || options.maxViews > 100000)
         return Error{"--max-views " + std::to_string(options.maxViews) + ": must be 0 to 100000"};
     settings.maxViews = options.maxViews;
-    if (options.fresnel == "schlick")
-        settings.fresnel = FresnelMode::Schlick;
-    else if (options.fresnel == "exact")
-        settings.fresnel = FresnelMode::Exact;
-    else if (options.fresnel == "none")
-        settings.fresnel = FresnelMode::None;
-    else if (!options.fresnel.empty())
-        return Error{"--fresnel '" + options.fresnel + "': expected schlick, exact or none"};
-    return {};
+    return parseFresnel(options.fresnel, settings.fresnel);
 }
 
 // The frame size and portal options as typed, as RenderSettings.
@@ -198,6 +205,83 @@ int runRender(const RenderOptions& options) {
     if (!options.debugViews.empty())
         std::printf("  wrote %zu view images to %s\n", (*renderer)->viewImages().size(),
                     options.debugViews.c_str());
+    return 0;
+}
+
+int runTrace(const TraceOptions& options) {
+    // Every value is checked before the scene is read or anything is written.
+    TraceSettings settings;
+    Result<std::pair<int, int>> size = parseSize(options.size);
+    if (!size)
+        return fail(size.error().message);
+    settings.width = size->first;
+    settings.height = size->second;
+    if (options.spp < 1 || options.spp > 65536)
+        return fail("--spp " + std::to_string(options.spp) + ": must be 1 to 65536");
+    settings.samplesPerPixel = options.spp;
+    if (options.maxDepth < 0 || options.maxDepth > 64)
+        return fail("--max-depth " + std::to_string(options.maxDepth) + ": must be 0 to 64");
+    settings.maxDepth = options.maxDepth;
+    if (options.threads < 0 || options.threads > 1024)
+        return fail("--threads " + std::to_string(options.threads) +
+                    ": must be 0 (all cores) to 1024");
+    settings.threads = options.threads;
+    if (Status parsed = parseFresnel(options.fresnel, settings.fresnel); !parsed)
+        return fail(parsed.error().message);
+    Result<Scene> scene = openScene(options.scene);
+    if (!scene)
+        return fail(scene.error().message);
+    Result<Camera> camera = chooseCamera(*scene, options.camera);
+    if (!camera)
+        return fail(camera.error().message);
+
+    // A progress bar once the frame has taken a second.
+    const auto start = std::chrono::steady_clock::now();
+    bool drawing = false;
+    int lastPercent = -1;
+    auto progress = [&](int rowsDone, int rows) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const int percent = 100 * rowsDone / rows;
+        if ((elapsed < 1.0 && !drawing) || percent == lastPercent)
+            return;
+        drawing = true;
+        lastPercent = percent;
+        const int filled = percent * 40 / 100;
+        std::fprintf(stderr, "\rtracing [%s%s] %3d%% %.0f s", std::string(filled, '#').c_str(),
+                     std::string(40 - filled, '.').c_str(), percent, elapsed);
+        std::fflush(stderr);
+    };
+    Result<TraceResult> traced = traceFrame(*scene, *camera, settings, progress);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (drawing)
+        std::fprintf(stderr, "\n");
+    if (!traced)
+        return fail(traced.error().message);
+
+    for (const std::string& path : {options.out, options.maskOut}) {
+        const std::filesystem::path file(path);
+        if (!path.empty() && file.has_parent_path()) {
+            std::error_code ignored;
+            std::filesystem::create_directories(file.parent_path(), ignored);
+        }
+    }
+    if (Status written = writePng(options.out, toSrgb8(traced->colour)); !written)
+        return fail(written.error().message);
+    if (!options.maskOut.empty())
+        if (Status written = writePng(options.maskOut, traced->mask); !written)
+            return fail(written.error().message);
+
+    std::printf("traced %s, camera '%s', %dx%d -> %s\n", scene->source.c_str(),
+                camera->name.c_str(), settings.width, settings.height, options.out.c_str());
+    std::printf("  %.3f s, %llu rays (%.2f Mrays/s), %d spp, depth <= %d, %s threads\n", seconds,
+                static_cast<unsigned long long>(traced->rays),
+                static_cast<double>(traced->rays) / std::max(seconds, 1e-9) * 1e-6,
+                settings.samplesPerPixel, settings.maxDepth,
+                settings.threads > 0 ? std::to_string(settings.threads).c_str() : "all");
+    if (!options.maskOut.empty())
+        std::printf("  mirror and glass mask -> %s\n", options.maskOut.c_str());
     return 0;
 }
 

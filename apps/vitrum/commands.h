@@ -37,7 +37,20 @@ struct InfoOptions {
     PortalOptions portals;
 };
 
+struct TraceOptions {
+    std::string scene;
+    std::string camera;
+    std::string size = "1280x720";
+    int spp = 1;
+    int maxDepth = 16;
+    std::string fresnel; // empty: the scene's
+    int threads = 0;     // 0: all cores
+    std::string out = "out/trace.png";
+    std::string maskOut; // empty: none
+};
+
 int runRender(const RenderOptions& options);
+int runTrace(const TraceOptions& options);
 int runInfo(const InfoOptions& options);
 int runExportDefault(const std::string& path);
 

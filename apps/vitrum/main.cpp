@@ -54,6 +54,26 @@ int main(int argc, char** argv) {
     renderCommand->add_option("--debug-views", render.debugViews,
                               "Also write every portal view's image into this folder");
 
+    TraceOptions trace;
+    CLI::App* traceCommand = app.add_subcommand(
+        "trace", "Ray-trace a scene (default: the built-in scene) to PNG: the reference image");
+    traceCommand->add_option("scene", trace.scene, "A .gltf or .glb file (omit for the default)");
+    traceCommand->add_option("--camera", trace.camera,
+                             "The name of the camera's node (default: the first camera)");
+    traceCommand->add_option("--size", trace.size, "Image size WIDTHxHEIGHT in pixels")
+        ->capture_default_str();
+    traceCommand->add_option("--spp", trace.spp, "Rays a pixel (stratified; 1: its centre)")
+        ->capture_default_str();
+    traceCommand->add_option("--max-depth", trace.maxDepth, "Mirror and glass bounces, at most")
+        ->capture_default_str();
+    traceCommand->add_option("--fresnel", trace.fresnel,
+                             "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");
+    traceCommand->add_option("--threads", trace.threads, "Worker threads, 0 for all cores")
+        ->capture_default_str();
+    traceCommand->add_option("--out", trace.out, "The PNG to write")->capture_default_str();
+    traceCommand->add_option("--mask-out", trace.maskOut,
+                             "Also write where mirrors and glass are seen (white) as a PNG");
+
     InfoOptions info;
     CLI::App* infoCommand =
         app.add_subcommand("info", "Describe a scene: cameras, meshes, materials, portals, cells");
@@ -74,6 +94,8 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     if (renderCommand->parsed())
         return runRender(render);
+    if (traceCommand->parsed())
+        return runTrace(trace);
     if (infoCommand->parsed())
         return runInfo(info);
     return runExportDefault(exportPath);

@@ -2,6 +2,7 @@
 
 #include "math/camera_math.h"
 #include "math/portal_math.h"
+#include "scene/media.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -68,7 +69,9 @@ public:
         root.width = settings_.width;
         root.height = settings_.height;
         root.eye = camera.position();
-        enclosingVolume(root.eye, root.volume, root.medium);
+        const Medium medium = enclosingMedium(scene_, root.eye);
+        root.volume = medium.volume;
+        root.medium = medium.ior;
         tree_.views.push_back(root);
         // Breadth first, so that the view budget cuts the deepest (least visible) views.
         for (size_t i = 0; i < tree_.views.size(); ++i)
@@ -77,26 +80,6 @@ public:
     }
 
 private:
-    // The glass volume whose faces all have the eye behind them (volumes are taken as convex
-    // for this test), or air.
-    void enclosingVolume(const glm::vec3& eye, int& volume, float& medium) const {
-        for (size_t i = 0; i < scene_.instances.size(); ++i) {
-            bool any = false, inside = true;
-            float ior = 1.0f;
-            for (const Portal& p : scene_.portals)
-                if (p.volume && p.instance == static_cast<int>(i)) {
-                    any = true;
-                    ior = p.ior;
-                    inside &= p.plane.signedDistance(eye) < 0.0f;
-                }
-            if (any && inside) {
-                volume = static_cast<int>(i);
-                medium = ior;
-                return;
-            }
-        }
-    }
-
     FresnelMode fresnelMode() const { return settings_.fresnel.value_or(scene_.settings.fresnel); }
 
     float fresnel(float cosIncident, float nNear, float nFar) const {

@@ -83,9 +83,19 @@ expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64
 expect_refusal "bad mapping" "^vitrum: error: --mapping 'grid:0': expected projective or grid:N with N from 1 to 64" render --mapping grid:0 "${out[@]}"
 expect_refusal "bad fresnel" "^vitrum: error: --fresnel 'maybe': expected schlick, exact or none" render --fresnel maybe "${out[@]}"
 
+expect_refusal "trace --spp 0" "^vitrum: error: --spp 0: must be 1 to 65536" trace --spp 0 --size 8x8 "${out[@]}"
+expect_refusal "trace negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" trace --max-depth -1 --size 8x8 "${out[@]}"
+expect_refusal "trace size 0x4" "^vitrum: error: --size '0x4': width and height must be 1 to 16384" trace --size 0x4 "${out[@]}"
+expect_refusal "trace unknown camera" "^vitrum: error: <default>: --camera 'nowhere': no such camera" trace --camera nowhere --size 8x8 "${out[@]}"
+expect_refusal "trace bad fresnel" "^vitrum: error: --fresnel 'maybe': expected schlick, exact or none" trace --fresnel maybe --size 8x8 "${out[@]}"
+
 expect_output "render the default scene" "rendered <default>, camera 'overview', 64x48 -> $work/out.png" render --size 64x48 --frames 1 "${out[@]}"
 [[ -s "$work/out.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL no out.png"; }
 expect_output "render a file with its camera" "rendered $work/good.gltf, camera 'cam', 32x32" render "$work/good.gltf" --size 32x32 --frames 1 "${out[@]}"
+rm -f "$work/out.png" "$work/mask.png"
+expect_output "trace the default scene" "traced <default>, camera 'overview', 32x18 -> $work/out.png" trace --size 32x18 --spp 4 --mask-out "$work/mask.png" "${out[@]}"
+[[ -s "$work/out.png" && -s "$work/mask.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL trace wrote no out.png or mask.png"; }
+expect_output "trace a file with its camera" "traced $work/good.gltf, camera 'cam', 16x16" trace "$work/good.gltf" --size 16x16 --threads 1 "${out[@]}"
 expect_output "info on the default scene" "7 portals found \(1 mirror, 6 glass\)" info
 expect_output "info --views prints the tree" "^  view [0-9]+: reflection of wall_mirror#0 mirrored eye" info --views --camera mirror --max-depth 1
 expect_output "render writes the debug views" "wrote [0-9]+ view images to $work/views" render --size 64x48 --frames 1 --max-depth 1 --debug-views "$work/views" "${out[@]}"
