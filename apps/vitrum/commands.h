@@ -63,7 +63,20 @@ struct CompareOptions {
     int search = 16;                 // the geometric error's search radius, pixels
 };
 
+struct TraceOptions {
+    std::string scene;
+    std::string camera;
+    std::string size = "1280x720";
+    int spp = 1;
+    int maxDepth = 16;
+    std::string fresnel; // empty: the scene's
+    int threads = 0;     // 0: all cores
+    std::string out = "out/trace.png";
+    std::string maskOut; // empty: none
+};
+
 int runRender(const RenderOptions& options);
+int runTrace(const TraceOptions& options);
 int runInfo(const InfoOptions& options);
 int runExportDefault(const std::string& path);
 int runCompare(const CompareOptions& options);
