@@ -9,7 +9,7 @@ packages=(
     g++ cmake make pkg-config
     libtinygltf-dev nlohmann-json3-dev libstb-dev libglm-dev libcli11-dev
     libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev
-    libgtest-dev libbenchmark-dev libembree-dev gnuplot-nox
+    libgtest-dev libbenchmark-dev libembree-dev gnuplot-nox python3
 )
 # Node.js runs the glTF validator in the tests; any installed node and npm will do.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)

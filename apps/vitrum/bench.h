@@ -10,8 +10,8 @@
 namespace vitrum::app {
 
 struct BenchOptions {
-    std::string scene;  // `bench scene`: the glTF file
-    std::string camera; // empty: the scene's first camera
+    std::string scene; // `bench scene`: the glTF file
+    CameraOptions camera;
     std::string size = "1280x720";
     PortalOptions portals;
     int frames = 30;          // timed frames a configuration

@@ -8,6 +8,7 @@
 #include "vitrum/scene_io.h"
 #include "vitrum/tracer.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -115,18 +116,62 @@ Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalO
     return settings;
 }
 
-// The camera named on the command line, the scene's first, or a framing one.
-Result<Camera> chooseCamera(const Scene& scene, const std::string& name) {
-    if (!name.empty()) {
-        if (const Camera* camera = scene.findCamera(name))
-            return *camera;
-        std::string known;
-        for (const Camera& c : scene.cameras)
-            known += (known.empty() ? "" : ", ") + c.name;
-        return Error{scene.source + ": --camera '" + name + "': no such camera" +
-                     (known.empty() ? " (the scene has none)" : " (cameras: " + known + ")")};
+namespace {
+
+// "X,Y,Z": three finite numbers.
+Result<glm::vec3> parsePoint(const std::string& option, const std::string& text) {
+    glm::vec3 p(0.0f);
+    char end = 0;
+    if (std::sscanf(text.c_str(), "%f,%f,%f%c", &p.x, &p.y, &p.z, &end) != 3 ||
+        !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        return Error{option + " '" + text + "': expected X,Y,Z in metres, for example 0,1.5,3"};
+    return p;
+}
+
+} // namespace
+
+// The camera named on the command line, the scene's first, or a framing one; then moved to
+// --eye looking at --target, with --fov.
+Result<Camera> chooseCamera(const Scene& scene, const CameraOptions& options) {
+    Camera camera;
+    if (!options.name.empty()) {
+        const Camera* named = scene.findCamera(options.name);
+        if (!named) {
+            std::string known;
+            for (const Camera& c : scene.cameras)
+                known += (known.empty() ? "" : ", ") + c.name;
+            return Error{scene.source + ": --camera '" + options.name + "': no such camera" +
+                         (known.empty() ? " (the scene has none)" : " (cameras: " + known + ")")};
+        }
+        camera = *named;
+    } else {
+        camera = scene.cameras.empty() ? framingCamera(scene) : scene.cameras.front();
     }
-    return scene.cameras.empty() ? framingCamera(scene) : scene.cameras.front();
+    if (options.eye.empty() != options.target.empty())
+        return Error{"--eye and --target: give both, or neither"};
+    if (!options.eye.empty()) {
+        Result<glm::vec3> eye = parsePoint("--eye", options.eye);
+        if (!eye)
+            return eye.error();
+        Result<glm::vec3> target = parsePoint("--target", options.target);
+        if (!target)
+            return target.error();
+        const glm::vec3 forward = *target - *eye;
+        const float length = glm::length(forward);
+        if (length < 1e-6f || glm::length(glm::cross(forward / length, glm::vec3(0, 1, 0))) < 1e-4f)
+            return Error{"--eye '" + options.eye + "' --target '" + options.target +
+                         "': the target must differ from the eye and not lie straight above or "
+                         "below it (+Y stays up)"};
+        camera.name = "eye " + options.eye;
+        camera.world = glm::inverse(glm::lookAt(*eye, *target, glm::vec3(0.0f, 1.0f, 0.0f)));
+    }
+    if (options.fovDegrees != 0.0) {
+        if (!(options.fovDegrees > 0.0 && options.fovDegrees < 180.0))
+            return Error{"--fov " + std::to_string(options.fovDegrees) +
+                         ": must be between 0 and 180 degrees"};
+        camera.yfov = glm::radians(static_cast<float>(options.fovDegrees));
+    }
+    return camera;
 }
 
 double median(std::vector<double> values) {
@@ -179,6 +224,44 @@ void printMetricsRow(const char* region, const ImageMetrics& m) {
 
 } // namespace
 
+namespace {
+
+// Where a rendered or traced frame goes: the image, and optionally the portal mask (PNG) and
+// the world points (PFM).
+struct FrameFiles {
+    std::string image, mask, points;
+};
+
+// Writes each file that has a path, each whole or not at all, making missing folders.
+Status writeFrameFiles(const FrameFiles& files, const Image8& image, const Image8* mask,
+                       const PointImage* points) {
+    for (const std::string& path : {files.image, files.mask, files.points}) {
+        const std::filesystem::path file(path);
+        if (!path.empty() && file.has_parent_path()) {
+            std::error_code ignored;
+            std::filesystem::create_directories(file.parent_path(), ignored);
+        }
+    }
+    if (Status written = writePng(files.image, image); !written)
+        return written;
+    if (!files.mask.empty() && mask)
+        if (Status written = writePng(files.mask, *mask); !written)
+            return written;
+    if (!files.points.empty() && points)
+        if (Status written = writePfm(files.points, *points); !written)
+            return written;
+    return {};
+}
+
+void printFrameFiles(const FrameFiles& files) {
+    if (!files.mask.empty())
+        std::printf("  mirror and glass mask -> %s\n", files.mask.c_str());
+    if (!files.points.empty())
+        std::printf("  world points -> %s\n", files.points.c_str());
+}
+
+} // namespace
+
 int runRender(const RenderOptions& options) {
     Result<RenderSettings> parsed = renderSettings(options.size, options.portals);
     if (!parsed)
@@ -186,6 +269,7 @@ int runRender(const RenderOptions& options) {
     RenderSettings settings = parsed.value();
     settings.msaaSamples = options.msaa;
     settings.keepViewImages = !options.debugViews.empty();
+    settings.writePoints = !options.maskOut.empty() || !options.pointsOut.empty();
     Result<Scene> scene = openScene(options.scene);
     if (!scene)
         return fail(scene.error().message);
@@ -215,13 +299,17 @@ int runRender(const RenderOptions& options) {
         planMilliseconds.push_back(stats.planMilliseconds);
     }
     const Image8 image = toSrgb8((*renderer)->readFrame());
-
-    const std::filesystem::path out(options.out);
-    if (out.has_parent_path()) {
-        std::error_code ignored;
-        std::filesystem::create_directories(out.parent_path(), ignored);
+    std::optional<FramePoints> points;
+    if (settings.writePoints) {
+        Result<FramePoints> read = (*renderer)->readPoints();
+        if (!read)
+            return fail(read.error().message);
+        points = std::move(read).value();
     }
-    if (Status written = writePng(out, image); !written)
+    if (Status written =
+            writeFrameFiles({options.out, options.maskOut, options.pointsOut}, image,
+                            points ? &points->mask : nullptr, points ? &points->points : nullptr);
+        !written)
         return fail(written.error().message);
     if (!options.debugViews.empty()) {
         std::error_code ignored;
@@ -244,6 +332,7 @@ int runRender(const RenderOptions& options) {
                 settings.portalResolution, settings.maxDepth);
     std::printf("  %zu triangles drawn in %zu draw calls; %s\n", stats.trianglesDrawn,
                 stats.drawCalls, portalSummary(*scene).c_str());
+    printFrameFiles({options.out, options.maskOut, options.pointsOut});
     if (!options.debugViews.empty())
         std::printf("  wrote %zu view images to %s\n", (*renderer)->viewImages().size(),
                     options.debugViews.c_str());
@@ -302,18 +391,10 @@ int runTrace(const TraceOptions& options) {
     if (!traced)
         return fail(traced.error().message);
 
-    for (const std::string& path : {options.out, options.maskOut}) {
-        const std::filesystem::path file(path);
-        if (!path.empty() && file.has_parent_path()) {
-            std::error_code ignored;
-            std::filesystem::create_directories(file.parent_path(), ignored);
-        }
-    }
-    if (Status written = writePng(options.out, toSrgb8(traced->colour)); !written)
+    if (Status written = writeFrameFiles({options.out, options.maskOut, options.pointsOut},
+                                         toSrgb8(traced->colour), &traced->mask, &traced->points);
+        !written)
         return fail(written.error().message);
-    if (!options.maskOut.empty())
-        if (Status written = writePng(options.maskOut, traced->mask); !written)
-            return fail(written.error().message);
 
     std::printf("traced %s, camera '%s', %dx%d -> %s\n", scene->source.c_str(),
                 camera->name.c_str(), settings.width, settings.height, options.out.c_str());
@@ -322,8 +403,7 @@ int runTrace(const TraceOptions& options) {
                 static_cast<double>(traced->rays) / std::max(seconds, 1e-9) * 1e-6,
                 settings.samplesPerPixel, settings.maxDepth,
                 settings.threads > 0 ? std::to_string(settings.threads).c_str() : "all");
-    if (!options.maskOut.empty())
-        std::printf("  mirror and glass mask -> %s\n", options.maskOut.c_str());
+    printFrameFiles({options.out, options.maskOut, options.pointsOut});
     return 0;
 }
 

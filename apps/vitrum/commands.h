@@ -23,22 +23,32 @@ struct PortalOptions {
     std::string fresnel; // empty: the scene's
 };
 
+// The camera as typed: a scene camera by name, optionally moved to --eye looking at --target.
+struct CameraOptions {
+    std::string name;        // empty: the scene's first camera (a framing one when it has none)
+    std::string eye;         // "X,Y,Z" in metres, with target; empty: where the camera is
+    std::string target;      // "X,Y,Z", the point looked at (+Y stays up)
+    double fovDegrees = 0.0; // vertical field of view; 0: the camera's own
+};
+
 struct RenderOptions {
-    std::string scene;  // empty: the built-in default scene
-    std::string camera; // empty: the scene's first camera
+    std::string scene; // empty: the built-in default scene
+    CameraOptions camera;
     std::string size = "1280x720";
     std::string out = "out/render.png";
     int msaa = 0;
     int frames = 5;
     PortalOptions portals;
     std::string debugViews; // a folder for every view's image, or empty
+    std::string maskOut;    // the PNG of pixels seen through mirrors and glass, or empty
+    std::string pointsOut;  // the PFM of each pixel's world point, or empty
 };
 
 struct InfoOptions {
     std::string scene;
     bool gl = false;
     bool views = false;
-    std::string camera;
+    CameraOptions camera;
     std::string size = "1280x720";
     PortalOptions portals;
 };
@@ -48,7 +58,7 @@ int fail(const std::string& message);             // prints "vitrum: error: ..."
 Result<Scene> openScene(const std::string& path); // empty: the built-in default scene
 Result<std::pair<int, int>> parseSize(const std::string& text);
 Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalOptions& portals);
-Result<Camera> chooseCamera(const Scene& scene, const std::string& name);
+Result<Camera> chooseCamera(const Scene& scene, const CameraOptions& options);
 double median(std::vector<double> values);
 std::string portalSummary(const Scene& scene);
 
@@ -65,14 +75,15 @@ struct CompareOptions {
 
 struct TraceOptions {
     std::string scene;
-    std::string camera;
+    CameraOptions camera;
     std::string size = "1280x720";
     int spp = 1;
     int maxDepth = 16;
     std::string fresnel; // empty: the scene's
     int threads = 0;     // 0: all cores
     std::string out = "out/trace.png";
-    std::string maskOut; // empty: none
+    std::string maskOut;   // empty: none
+    std::string pointsOut; // empty: none
 };
 
 int runRender(const RenderOptions& options);

@@ -28,6 +28,16 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
                         "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");
 }
 
+void addCameraOptions(CLI::App* command, vitrum::app::CameraOptions& options) {
+    command->add_option("--camera", options.name,
+                        "The name of the camera's node (default: the first camera)");
+    command->add_option("--eye", options.eye,
+                        "Move the camera to X,Y,Z (metres), looking at --target");
+    command->add_option("--target", options.target, "The point X,Y,Z the moved camera looks at");
+    command->add_option("--fov", options.fovDegrees,
+                        "Vertical field of view in degrees (default: the camera's)");
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -40,8 +50,7 @@ int main(int argc, char** argv) {
     CLI::App* renderCommand =
         app.add_subcommand("render", "Render a glTF scene (default: the built-in scene) to PNG");
     renderCommand->add_option("scene", render.scene, "A .gltf or .glb file (omit for the default)");
-    renderCommand->add_option("--camera", render.camera,
-                              "The name of the camera's node (default: the first camera)");
+    addCameraOptions(renderCommand, render.camera);
     renderCommand->add_option("--size", render.size, "Image size WIDTHxHEIGHT in pixels")
         ->capture_default_str();
     renderCommand->add_option("--out", render.out, "The PNG to write")->capture_default_str();
@@ -54,13 +63,16 @@ int main(int argc, char** argv) {
     addPortalOptions(renderCommand, render.portals);
     renderCommand->add_option("--debug-views", render.debugViews,
                               "Also write every portal view's image into this folder");
+    renderCommand->add_option("--mask-out", render.maskOut,
+                              "Also write the pixels seen through mirrors and glass (PNG)");
+    renderCommand->add_option("--points-out", render.pointsOut,
+                              "Also write the world point each pixel shows (PFM, for compare)");
 
     TraceOptions trace;
     CLI::App* traceCommand = app.add_subcommand(
         "trace", "Ray-trace a scene (default: the built-in scene) to PNG: the reference image");
     traceCommand->add_option("scene", trace.scene, "A .gltf or .glb file (omit for the default)");
-    traceCommand->add_option("--camera", trace.camera,
-                             "The name of the camera's node (default: the first camera)");
+    addCameraOptions(traceCommand, trace.camera);
     traceCommand->add_option("--size", trace.size, "Image size WIDTHxHEIGHT in pixels")
         ->capture_default_str();
     traceCommand->add_option("--spp", trace.spp, "Rays a pixel (stratified; 1: its centre)")
@@ -74,6 +86,8 @@ int main(int argc, char** argv) {
     traceCommand->add_option("--out", trace.out, "The PNG to write")->capture_default_str();
     traceCommand->add_option("--mask-out", trace.maskOut,
                              "Also write where mirrors and glass are seen (white) as a PNG");
+    traceCommand->add_option("--points-out", trace.pointsOut,
+                             "Also write the world point each pixel's centre ray ends on (PFM)");
 
     InfoOptions info;
     CLI::App* infoCommand =
@@ -82,7 +96,7 @@ int main(int argc, char** argv) {
     infoCommand->add_flag("--gl", info.gl, "Print the OpenGL renderer and version instead");
     infoCommand->add_flag("--views", info.views,
                           "Print the view tree one frame would render (with --camera, --size)");
-    infoCommand->add_option("--camera", info.camera, "The camera for --views");
+    addCameraOptions(infoCommand, info.camera);
     infoCommand->add_option("--size", info.size, "The frame size for --views")
         ->capture_default_str();
     addPortalOptions(infoCommand, info.portals);
@@ -116,8 +130,7 @@ int main(int argc, char** argv) {
     CLI::App* sceneBenchCommand =
         benchCommand->add_subcommand("scene", "Time any glTF scene from one of its cameras");
     sceneBenchCommand->add_option("scene", sceneBench.scene, "A .gltf or .glb file")->required();
-    sceneBenchCommand->add_option("--camera", sceneBench.camera,
-                                  "The camera's node name (default: the first camera)");
+    addCameraOptions(sceneBenchCommand, sceneBench.camera);
     addTiming(sceneBenchCommand, sceneBench);
     addPortalOptions(sceneBenchCommand, sceneBench.portals);
     sceneBenchCommand->add_option("--trace-json", sceneBench.traceJson,
