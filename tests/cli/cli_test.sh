@@ -153,5 +153,38 @@ expect_output "info on the exported scene" "7 portals found \(1 mirror, 6 glass\
 expect_output "--help lists the commands" "^  export-default +Write" --help
 if "$vitrum" bogus >/dev/null 2>&1; then failed=$((failed + 1)); echo "FAIL unknown subcommand exits 0"; else passed=$((passed + 1)); fi
 
+# The portal mask and world points of render, read back by compare.
+expect_output "render writes the mask and the points" "world points -> $work/points.pfm" render --camera mirror --size 48x32 --frames 1 --max-depth 1 --mask-out "$work/mask.png" --points-out "$work/points.pfm" "${out[@]}"
+expect_output "the rendered points compare with themselves" "^  mean 0\.000 px, p95 0\.000 px, max 0\.000 px" compare "$work/out.png" "$work/out.png" --mask "$work/mask.png" --points "$work/points.pfm" "$work/points.pfm"
+expect_refusal "points with MSAA" "^vitrum: error: MSAA 4: world points and the portal mask are drawn one sample a pixel; use 0" render --msaa 4 --size 8x8 --points-out "$work/p.pfm" "${out[@]}"
+expect_output "--eye and --target move the camera" "camera 'eye 0,1.5,3', 16x16" render --eye 0,1.5,3 --target 0,1,0 --fov 70 --size 16x16 --frames 1 "${out[@]}"
+expect_refusal "--eye without --target" "^vitrum: error: --eye and --target: give both, or neither" render --eye 0,1,2 "${out[@]}"
+expect_refusal "--eye not a point" "^vitrum: error: --eye '1,2': expected X,Y,Z in metres" render --eye 1,2 --target 0,0,0 "${out[@]}"
+expect_refusal "--fov 200" "^vitrum: error: --fov 200.000000: must be between 0 and 180 degrees" render --fov 200 "${out[@]}"
+
+# Benchmarks, once each at a tiny size: they run and say what they measured.
+expect_output "bench table1 prints the table" "^\| 12 \| [0-9.]+ \| " bench table1 --size 64x36 --frames 1 --warmup 0 --json "$work/table1.json"
+if python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))
+assert d["benchmark"] == "table1" and len(d["configurations"]) == 12, d
+assert all(c["measured_over_ideal"] > 0 for c in d["configurations"]), d' "$work/table1.json"; then
+    passed=$((passed + 1))
+else
+    failed=$((failed + 1)); echo "FAIL bench table1 --json"
+fi
+expect_output "bench scene times a file" "measured ÷ ideal" bench scene "$work/good.gltf" --size 32x32 --frames 2 --warmup 0 --trace-json "$work/trace.json"
+if python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))
+names = [e["name"] for e in d["traceEvents"]]
+assert "plan" in names and "root geometry" in names and "glFinish" in names, names' "$work/trace.json"; then
+    passed=$((passed + 1))
+else
+    failed=$((failed + 1)); echo "FAIL bench scene --trace-json"
+fi
+expect_output "bench scaling writes a series" "Cost against recursion depth" bench scaling --axis depth --size 32x18 --frames 1 --warmup 0 --out-dir "$work/scaling"
+[[ -s "$work/scaling/depth.dat" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL no depth.dat"; }
+expect_refusal "bench --frames 0" "^vitrum: error: --frames 0: must be 1 to 100000" bench table1 --frames 0
+expect_refusal "bench scaling --axis bogus" "^vitrum: error: --axis 'bogus': expected all, triangles, portals, depth, resolution or size" bench scaling --axis bogus
+expect_refusal "bench a missing scene" "^vitrum: error: $work/nope.gltf: " bench scene "$work/nope.gltf"
+if "$vitrum" bench nonsense >/dev/null 2>&1; then failed=$((failed + 1)); echo "FAIL unknown benchmark exits 0"; else passed=$((passed + 1)); fi
+
 echo "cli: $passed passed, $failed failed"
 [[ $failed -eq 0 ]]

@@ -1,0 +1,153 @@
+// What a frame gives besides its colour: the world points and portal mask (for the geometric
+// error metric), the per-view profile (for `vitrum bench`) and single views drawn alone (the
+// cost model). Checked against facts known in advance.
+#include "gl/gl_environment.h"
+#include "support/test_scenes.h"
+#include "vitrum/renderer.h"
+
+#include <cmath>
+
+namespace vitrum {
+namespace {
+
+using test::lookingAt;
+using test::place;
+using test::translation;
+
+constexpr int kSize = 64;
+
+// A 4 m mirror on z = -2 covering the middle of the view, an unlit wall at z = -3 beside it
+// (seen directly), and a red backdrop behind the camera at z = +1 (seen only in the mirror).
+Scene mirrorAndWall() {
+    Scene scene;
+    scene.source = "mirror and wall";
+    place(scene, "mirror", makeQuad(1.0f, 1.0f, 0), test::mirrorMaterial(),
+          translation({0, 0, -2}));
+    place(scene, "wall", makeQuad(20.0f, 20.0f, 0), test::unlitMaterial({0, 0, 1}),
+          translation({0, 0, -3}));
+    place(scene, "backdrop", makeQuad(20.0f, 20.0f, 0), test::unlitMaterial({1, 0, 0}),
+          glm::rotate(translation({0, 0, 1}), glm::radians(180.0f), glm::vec3(0, 1, 0)));
+    (void)finalizeScene(scene);
+    return scene;
+}
+
+std::unique_ptr<Renderer> makeRenderer(const Scene& scene) {
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    EXPECT_TRUE(renderer) << renderer.error().message;
+    return renderer ? std::move(renderer).value() : nullptr;
+}
+
+TEST(FrameOutputs, PointsAndMaskShowWhatEachPixelsPathEndsOn) {
+    const Scene scene = mirrorAndWall();
+    std::unique_ptr<Renderer> renderer = makeRenderer(scene);
+    ASSERT_TRUE(renderer);
+    RenderSettings settings = test::sized(kSize, kSize);
+    settings.writePoints = true;
+    const Camera camera = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
+    ASSERT_TRUE(renderer->renderFrame(camera, settings));
+    Result<FramePoints> frame = renderer->readPoints();
+    ASSERT_TRUE(frame) << frame.error().message;
+    EXPECT_NO_GL_ERROR();
+
+    // The mirror spans x, y in [-0.5, 0.5] at z = -2: with a 90° view, pixels 24 to 39.
+    const float* centre = frame->points.pixel(kSize / 2, kSize / 2);
+    EXPECT_EQ(frame->mask.pixel(kSize / 2, kSize / 2)[0], 255);
+    // Through the mirror the centre ray comes back to the backdrop at z = +1, near x = y = 0.
+    EXPECT_NEAR(centre[2], 1.0f, 1e-3f);
+    EXPECT_NEAR(centre[0], 0.0f, 0.1f);
+    EXPECT_NEAR(centre[1], 0.0f, 0.1f);
+    // Beside the mirror the wall is seen directly, at z = -3, and is not in the mask.
+    const float* side = frame->points.pixel(4, kSize / 2);
+    EXPECT_EQ(frame->mask.pixel(4, kSize / 2)[0], 0);
+    EXPECT_NEAR(side[2], -3.0f, 1e-3f);
+    // Pixel 4's centre is at x = (4.5 / 32 - 1) on the image plane z = -1, so x = 3 × that.
+    EXPECT_NEAR(side[0], 3.0f * (4.5f / 32.0f - 1.0f), 1e-3f);
+    int masked = 0;
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x)
+            masked += frame->mask.pixel(x, y)[0] == 255;
+    EXPECT_EQ(masked, 16 * 16);
+}
+
+TEST(FrameOutputs, PointsOfNothingAreNotANumber) {
+    Scene scene;
+    scene.source = "empty";
+    (void)finalizeScene(scene);
+    std::unique_ptr<Renderer> renderer = makeRenderer(scene);
+    ASSERT_TRUE(renderer);
+    RenderSettings settings = test::sized(8, 8);
+    settings.writePoints = true;
+    ASSERT_TRUE(renderer->renderFrame(lookingAt({0, 0, 0}, {0, 0, -1}), settings));
+    Result<FramePoints> frame = renderer->readPoints();
+    ASSERT_TRUE(frame);
+    EXPECT_TRUE(std::isnan(frame->points.pixel(3, 3)[0]));
+    EXPECT_EQ(frame->mask.pixel(3, 3)[0], 0);
+}
+
+TEST(FrameOutputs, PointsNeedAFrameDrawnWithThemAndNoMsaa) {
+    const Scene scene = mirrorAndWall();
+    std::unique_ptr<Renderer> renderer = makeRenderer(scene);
+    ASSERT_TRUE(renderer);
+    const Camera camera = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
+    ASSERT_TRUE(renderer->renderFrame(camera, test::sized(8, 8)));
+    Result<FramePoints> none = renderer->readPoints();
+    ASSERT_FALSE(none);
+    EXPECT_NE(none.error().message.find("without world points"), std::string::npos);
+    RenderSettings settings = test::sized(8, 8, 4);
+    settings.writePoints = true;
+    Result<FrameStats> refused = renderer->renderFrame(camera, settings);
+    ASSERT_FALSE(refused);
+    EXPECT_NE(refused.error().message.find("MSAA 4"), std::string::npos);
+}
+
+TEST(FrameOutputs, ProfileTimesEveryViewInDrawingOrder) {
+    const Scene scene = mirrorAndWall();
+    std::unique_ptr<Renderer> renderer = makeRenderer(scene);
+    ASSERT_TRUE(renderer);
+    RenderSettings settings = test::sized(kSize, kSize);
+    settings.profile = true;
+    Result<FrameStats> stats =
+        renderer->renderFrame(lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f), settings);
+    ASSERT_TRUE(stats);
+    renderer->finish();
+    const FrameProfile profile = renderer->lastProfile();
+    EXPECT_NO_GL_ERROR();
+    ASSERT_EQ(profile.views.size(), stats->views);
+    ASSERT_EQ(profile.views.size(), 2u); // the root and the mirror's view
+    // Children are drawn before their parents: the root comes last.
+    EXPECT_EQ(profile.views.back().view, 0);
+    EXPECT_EQ(profile.views.back().label, "root");
+    EXPECT_EQ(profile.views.front().parent, 0);
+    double previousEnd = -1e9;
+    for (const ViewProfile& v : profile.views) {
+        EXPECT_LE(v.cpuBegin, v.cpuEnd);
+        EXPECT_LE(v.gpuBegin, v.gpuCleared);
+        EXPECT_LE(v.gpuCleared, v.gpuPortalsEnd);
+        EXPECT_LE(v.gpuPortalsEnd, v.gpuEnd);
+        EXPECT_LE(previousEnd, v.gpuBegin); // one view after another on the GPU
+        previousEnd = v.gpuEnd;
+    }
+    EXPECT_LE(profile.views.back().cpuEnd, profile.submitEnd);
+}
+
+TEST(FrameOutputs, AViewDrawnAloneShowsItsGeometryAndRefusesViewsTheFrameHasNot) {
+    const Scene scene = mirrorAndWall();
+    std::unique_ptr<Renderer> renderer = makeRenderer(scene);
+    ASSERT_TRUE(renderer);
+    const Camera camera = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
+    const RenderSettings settings = test::sized(kSize, kSize);
+    // The root alone: the mirror has no image, so it is black; the wall is blue.
+    ASSERT_TRUE(renderer->drawViewAlone(camera, settings, 0));
+    const Image8 root = toSrgb8(renderer->readFrame());
+    EXPECT_EQ(root.pixel(kSize / 2, kSize / 2)[0], 0);
+    EXPECT_EQ(root.pixel(kSize / 2, kSize / 2)[2], 0);
+    EXPECT_EQ(root.pixel(4, kSize / 2)[2], 255);
+    EXPECT_TRUE(renderer->drawViewAlone(camera, settings, 1));
+    EXPECT_NO_GL_ERROR();
+    Status refused = renderer->drawViewAlone(camera, settings, 2);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().message, "view 2: the frame has views 0 to 1");
+}
+
+} // namespace
+} // namespace vitrum
