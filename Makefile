@@ -7,7 +7,7 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 VITRUM = $(BUILD)/apps/vitrum/vitrum
 
-.PHONY: all demo test setup build test-release test-sanitizers clean
+.PHONY: all demo test bench setup build test-release test-sanitizers clean
 
 all: build
 
@@ -34,6 +34,10 @@ test-sanitizers: setup
 		-DVITRUM_WERROR=ON >/dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# Regenerates BENCHMARKS.md, its charts (docs/bench) and bench/results: about 10 minutes.
+bench: build
+	@bench/run.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) out

@@ -51,6 +51,7 @@ json toJson(const Spread& s) {
 struct Breakdown {
     double plan = 0.0, submit = 0.0, finishWait = 0.0, readBack = 0.0;
     double clear = 0.0, composition = 0.0, rootGeometry = 0.0, viewGeometry = 0.0;
+    double portalViews = 0.0, root = 0.0; // whole views, GPU
     double gpuFrame = 0.0;
 };
 
@@ -59,6 +60,8 @@ json toJson(const Breakdown& b) {
             {"submit_ms", b.submit},
             {"finish_wait_ms", b.finishWait},
             {"read_back_ms", b.readBack},
+            {"gpu_portal_views_ms", b.portalViews},
+            {"gpu_root_view_ms", b.root},
             {"gpu_clear_ms", b.clear},
             {"gpu_root_geometry_ms", b.rootGeometry},
             {"gpu_view_geometry_ms", b.viewGeometry},
@@ -159,20 +162,23 @@ public:
         return spreadOf(ms);
     }
 
-    // The median time of each view drawn alone (the root first), over `repeats` draws.
+    // The time of each view drawn alone (the root first): the median over `repeats` batches
+    // of kBatch draws finished together, so that one glFinish's fixed cost is shared.
     Result<std::vector<double>> timeViewsAlone(int repeats) {
+        constexpr int kBatch = 4;
         std::vector<double> medians;
         for (size_t view = 0; view < stats_.views; ++view) {
             std::vector<double> ms;
-            for (int i = 0; i < repeats + 1; ++i) { // the first draw warms the view's target
+            for (int i = 0; i < repeats + 1; ++i) { // the first batch warms the view's target
                 const auto start = Clock::now();
-                if (Status drawn =
-                        renderer_->drawViewAlone(camera_, settings_, static_cast<int>(view));
-                    !drawn)
-                    return drawn.error();
+                for (int j = 0; j < kBatch; ++j)
+                    if (Status drawn =
+                            renderer_->drawViewAlone(camera_, settings_, static_cast<int>(view));
+                        !drawn)
+                        return drawn.error();
                 renderer_->finish();
                 if (i > 0)
-                    ms.push_back(millisecondsSince(start));
+                    ms.push_back(millisecondsSince(start) / kBatch);
             }
             medians.push_back(median(ms));
         }
@@ -205,6 +211,7 @@ public:
             b.clear += v.gpuCleared - v.gpuBegin;
             b.composition += v.gpuPortalsEnd - v.gpuCleared;
             (v.view == 0 ? b.rootGeometry : b.viewGeometry) += v.gpuEnd - v.gpuPortalsEnd;
+            (v.view == 0 ? b.root : b.portalViews) += v.gpuEnd - v.gpuBegin;
             gpuBegin = std::min(gpuBegin, v.gpuBegin);
             gpuEnd = std::max(gpuEnd, v.gpuEnd);
         }
@@ -248,11 +255,14 @@ Status writeTrace(Bench& bench, const std::string& path, int frames) {
 void printBreakdown(const char* what, const Breakdown& b) {
     std::printf("\nWhere the time of one frame goes (%s), ms:\n\n"
                 "| CPU: plan | CPU: submit | CPU: wait in glFinish | CPU: read back | "
-                "GPU: clears | GPU: composition | GPU: root geometry | GPU: portal views' "
-                "geometry | GPU: frame |\n|---|---|---|---|---|---|---|---|---|\n"
-                "| %.3f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
-                what, b.plan, b.submit, b.finishWait, b.readBack, b.clear, b.composition,
-                b.rootGeometry, b.viewGeometry, b.gpuFrame);
+                "GPU: portal views | GPU: root view | GPU: frame |\n"
+                "|---|---|---|---|---|---|---|\n"
+                "| %.3f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n",
+                what, b.plan, b.submit, b.finishWait, b.readBack, b.portalViews, b.root,
+                b.gpuFrame);
+    std::printf("GPU times are timestamps between views; within a view, the JSON and the trace "
+                "split clears, composition and geometry (on llvmpipe, which runs a view's "
+                "commands in bins, only the view's total is meaningful).\n");
 }
 
 // One line of progress on a terminal, rewritten in place; nothing when stderr is a file. An
@@ -498,11 +508,12 @@ struct Series {
 
 Status writeSeries(const Series& series, const std::filesystem::path& dir) {
     std::string dat = "# " + series.title + "\n# " + series.columns + "\n";
-    std::printf("\n%s\n\n| %s |\n|", series.title.c_str(), series.columns.c_str());
-    for (char c : series.columns)
-        if (c == ' ')
-            std::printf("---|");
-    std::printf("---|\n");
+    std::string header = series.columns, rule = "|---|";
+    for (size_t at = header.find(' '); at != std::string::npos; at = header.find(' ', at + 3)) {
+        header.replace(at, 1, " | ");
+        rule += "---|";
+    }
+    std::printf("\n%s\n\n| %s |\n%s\n", series.title.c_str(), header.c_str(), rule.c_str());
     for (const std::vector<double>& row : series.rows) {
         std::printf("|");
         for (double v : row) {

@@ -129,7 +129,8 @@ int main(int argc, char** argv) {
                               "the Chrome trace format (Perfetto)");
     CLI::App* sceneBenchCommand =
         benchCommand->add_subcommand("scene", "Time any glTF scene from one of its cameras");
-    sceneBenchCommand->add_option("scene", sceneBench.scene, "A .gltf or .glb file")->required();
+    sceneBenchCommand->add_option("scene", sceneBench.scene,
+                                  "A .gltf or .glb file (omit for the default)");
     addCameraOptions(sceneBenchCommand, sceneBench.camera);
     addTiming(sceneBenchCommand, sceneBench);
     addPortalOptions(sceneBenchCommand, sceneBench.portals);
