@@ -17,8 +17,8 @@ gtest_discover_tests(vitrum_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "u
 file(GLOB VITRUM_GL_TEST_SOURCES CONFIGURE_DEPENDS gl/*_test.cpp)
 add_executable(vitrum_gl_tests ${VITRUM_GL_TEST_SOURCES} gl/gl_environment.cpp
     support/test_files.cpp)
-target_link_libraries(vitrum_gl_tests PRIVATE vitrum::render vitrum::gl vitrum::scene
-    vitrum::warnings GTest::gtest_main)
+target_link_libraries(vitrum_gl_tests PRIVATE vitrum::render vitrum::trace vitrum::gl
+    vitrum::scene vitrum::image vitrum::warnings GTest::gtest_main)
 target_include_directories(vitrum_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(vitrum_gl_tests PRIVATE VITRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set(VITRUM_GL_TEST_ENVIRONMENT "")

@@ -1,0 +1,127 @@
+// The rasterizer against the reference tracer on the same scenes: where no approximation is
+// involved (no portals, or mirrors, which are exact) the two must agree, so that what the
+// accuracy report measures on glass is the refraction method and nothing else.
+#include "gl/gl_environment.h"
+#include "support/test_scenes.h"
+#include "vitrum/metrics.h"
+#include "vitrum/renderer.h"
+#include "vitrum/tracer.h"
+
+namespace vitrum {
+namespace {
+
+using test::lookingAt;
+using test::place;
+using test::translation;
+
+struct Pair {
+    Image8 raster, reference, mask;
+};
+
+Pair renderBoth(const Scene& scene, const Camera& camera, RenderSettings settings) {
+    Pair out;
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    EXPECT_TRUE(renderer) << renderer.error().message;
+    if (!renderer)
+        return out;
+    EXPECT_TRUE((*renderer)->renderFrame(camera, settings));
+    EXPECT_NO_GL_ERROR();
+    out.raster = toSrgb8((*renderer)->readFrame());
+    TraceSettings trace;
+    trace.width = settings.width;
+    trace.height = settings.height;
+    trace.maxDepth = settings.maxDepth; // paths end where the rasterizer's do
+    Result<TraceResult> traced = traceFrame(scene, camera, trace);
+    EXPECT_TRUE(traced) << traced.error().message;
+    if (traced) {
+        out.reference = toSrgb8(traced->colour);
+        out.mask = traced->mask;
+    }
+    return out;
+}
+
+TEST(Reference, UnlitPanelsAreIdenticalInBoth) {
+    Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/unlit_panels.gltf");
+    ASSERT_TRUE(scene) << scene.error().message;
+    const Pair pair = renderBoth(*scene, scene->cameras.front(), test::sized(96, 64));
+    Result<ImageMetrics> m = compareImages(pair.reference, pair.raster);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m->maxAbsError, 0.0);
+}
+
+// A magnified texture (each texel about 6 pixels) on an unlit quad, and a lit sphere: the
+// texture filtering, sRGB decoding, normals and lights of both renderers agree.
+TEST(Reference, TexturedAndLitSurfacesWithoutPortalsAgreeAbove40dB) {
+    Scene scene;
+    scene.source = "textured and lit";
+    TextureImage texels{"texels", 16, 16, std::vector<std::uint8_t>(16 * 16 * 4, 255)};
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            std::uint8_t* p = &texels.rgba[(y * 16 + x) * 4];
+            p[0] = static_cast<std::uint8_t>(x * 16);
+            p[1] = static_cast<std::uint8_t>(y * 16);
+            p[2] = static_cast<std::uint8_t>((x + y) % 2 ? 200 : 40);
+        }
+    scene.images.push_back(std::move(texels));
+    scene.textures.push_back({0, {}});
+    Material textured = test::unlitMaterial(glm::vec3(1.0f));
+    textured.baseColorTexture = 0;
+    place(scene, "quad", makeQuad(3.0f, 3.0f, 0), textured, translation({-0.4f, 0.0f, -3.0f}));
+    Material lit;
+    lit.name = "lit";
+    lit.kind = MaterialKind::Lit;
+    lit.baseColorFactor = glm::vec4(0.8f, 0.6f, 0.3f, 1.0f);
+    place(scene, "ball", makeSphere(0.6f, 48, 24, 0), lit, translation({1.0f, 0.0f, -2.5f}));
+    Light light;
+    light.type = LightType::Point;
+    light.position = glm::vec3(2.0f, 2.0f, 0.0f);
+    light.intensity = 8.0f;
+    scene.lights.push_back(light);
+    (void)finalizeScene(scene);
+    const Pair pair =
+        renderBoth(scene, lookingAt({0, 0, 0}, {0, 0, -1}, 60.0f), test::sized(128, 96));
+    Result<ImageMetrics> m = compareImages(pair.reference, pair.raster);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_GE(m->psnr, 40.0);
+}
+
+// A mirror at 30° filling most of the view, reflecting a lit room (its walls, the light's
+// highlight on the ceiling, a box seen only in the mirror): inside the mirror the raster's
+// portal image, resampled, matches the tracer's exact reflected rays.
+TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
+    Scene scene;
+    scene.source = "mirror in a room";
+    Material wall;
+    wall.name = "wall";
+    wall.kind = MaterialKind::Lit;
+    wall.baseColorFactor = glm::vec4(0.7f, 0.65f, 0.6f, 1.0f);
+    place(scene, "room", makeBox({6.0f, 4.0f, 6.0f}, 0, true), wall, glm::mat4(1.0f));
+    place(scene, "mirror", makeQuad(2.4f, 1.8f, 0), test::mirrorMaterial(0.9f),
+          glm::rotate(translation({0.0f, 0.0f, -2.9f}), glm::radians(30.0f), glm::vec3(0, 1, 0)));
+    // Seen only in the mirror, which turns the view towards +X and +Z.
+    place(scene, "box", makeBox(glm::vec3(0.8f), 0), test::unlitMaterial({0.2f, 0.5f, 0.9f}),
+          translation({2.0f, -0.6f, -1.2f}));
+    Light light;
+    light.type = LightType::Point;
+    light.position = glm::vec3(0.5f, 1.5f, 0.5f);
+    light.intensity = 6.0f;
+    scene.lights.push_back(light);
+    (void)finalizeScene(scene);
+    RenderSettings settings = test::sized(128, 96);
+    settings.portalResolution = 1024; // finer than the mirror on screen: resampling barely blurs
+    const Pair pair =
+        renderBoth(scene, lookingAt({0.2f, 0.1f, -1.4f}, {0, 0, -2.9f}, 60.0f), settings);
+    Result<ImageMetrics> m = compareImages(pair.reference, pair.raster, &pair.mask);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_GT(m->pixels, 4000u); // the mirror fills a good part of the view
+    EXPECT_GE(m->psnr, 40.0);
+    // The box is in the reflection (and, by the PSNR, where the tracer puts it).
+    int blue = 0;
+    for (size_t i = 0; i < pair.raster.rgba.size(); i += 4)
+        blue +=
+            pair.mask.rgba[i] == 255 && pair.raster.rgba[i + 2] > 200 && pair.raster.rgba[i] < 150;
+    EXPECT_GT(blue, 100);
+}
+
+} // namespace
+} // namespace vitrum
