@@ -9,8 +9,13 @@ trap 'rm -rf "$work"' EXIT
 passed=0
 failed=0
 
+# Python helps the checks; under the sanitizer build the environment preloads ASan, whose leak
+# checker would fail python3 itself, so it runs without the preload. (A command, not a shell
+# function: a function in a pipeline runs in a forked, preloaded bash that LSan would fail.)
+py=(env -u LD_PRELOAD python3)
+
 # A triangle buffer: 3 float VEC3 positions (36 bytes), base64.
-positions=$(python3 -c "import struct,base64;print(base64.b64encode(struct.pack('<9f',0,0,0,1,0,0,0,1,0)).decode())")
+positions=$("${py[@]}" -c "import struct,base64;print(base64.b64encode(struct.pack('<9f',0,0,0,1,0,0,0,1,0)).decode())")
 mesh_json='"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,'$positions'"}],
 "bufferViews":[{"buffer":0,"byteLength":36}],
 "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
@@ -36,7 +41,7 @@ printf 'glTF\x02\x00\x00\x00\xff\x00\x00\x00' >"$work/truncated.glb"
 # Images for compare: b is a plus 5 codes in every channel (PSNR 20 log10(255/5) = 34.15 dB),
 # c differs from a only right of x = 16, which the mask leaves out; points on a plane at 1 cm
 # a pixel, drawn shifted by (3, -2) px (geometric error 3.606 px).
-python3 - "$work" <<'PY'
+"${py[@]}" - "$work" <<'PY'
 import struct, sys, zlib
 work = sys.argv[1]
 def png(name, w, h, colour):
@@ -124,7 +129,7 @@ expect_output "compare --points prints the geometric error" "^  mean 3\.606 px, 
 expect_output "compare --diff writes the heat map" "wrote the difference heat map to $work/heat.png" compare "$work/a.png" "$work/b.png" --diff "$work/heat.png"
 [[ -s "$work/heat.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL no heat.png"; }
 if "$vitrum" compare "$work/a.png" "$work/c.png" --mask "$work/mask.png" --json --points "$work/drawn.pfm" "$work/truth.pfm" |
-    python3 -c 'import json, sys; d = json.load(sys.stdin)
+    "${py[@]}" -c 'import json, sys; d = json.load(sys.stdin)
 assert abs(d["whole"]["psnr"] - 12.99) < 0.01 and d["masked"]["psnr"] is None and d["masked"]["mse"] == 0, d
 assert d["masked"]["pixels"] == 384 and d["points"]["unmatched"] > 0, d'; then
     passed=$((passed + 1))
@@ -154,8 +159,8 @@ expect_output "--help lists the commands" "^  export-default +Write" --help
 if "$vitrum" bogus >/dev/null 2>&1; then failed=$((failed + 1)); echo "FAIL unknown subcommand exits 0"; else passed=$((passed + 1)); fi
 
 # The portal mask and world points of render, read back by compare.
-expect_output "render writes the mask and the points" "world points -> $work/points.pfm" render --camera mirror --size 48x32 --frames 1 --max-depth 1 --mask-out "$work/mask.png" --points-out "$work/points.pfm" "${out[@]}"
-expect_output "the rendered points compare with themselves" "^  mean 0\.000 px, p95 0\.000 px, max 0\.000 px" compare "$work/out.png" "$work/out.png" --mask "$work/mask.png" --points "$work/points.pfm" "$work/points.pfm"
+expect_output "render writes the mask and the points" "world points -> $work/points.pfm" render --camera mirror --size 48x32 --frames 1 --max-depth 1 --mask-out "$work/render-mask.png" --points-out "$work/points.pfm" "${out[@]}"
+expect_output "the rendered points compare with themselves" "^  mean 0\.000 px, p95 0\.000 px, max 0\.000 px" compare "$work/out.png" "$work/out.png" --mask "$work/render-mask.png" --points "$work/points.pfm" "$work/points.pfm"
 expect_refusal "points with MSAA" "^vitrum: error: MSAA 4: world points and the portal mask are drawn one sample a pixel; use 0" render --msaa 4 --size 8x8 --points-out "$work/p.pfm" "${out[@]}"
 expect_output "--eye and --target move the camera" "camera 'eye 0,1.5,3', 16x16" render --eye 0,1.5,3 --target 0,1,0 --fov 70 --size 16x16 --frames 1 "${out[@]}"
 expect_refusal "--eye without --target" "^vitrum: error: --eye and --target: give both, or neither" render --eye 0,1,2 "${out[@]}"
@@ -164,7 +169,7 @@ expect_refusal "--fov 200" "^vitrum: error: --fov 200.000000: must be between 0 
 
 # Benchmarks, once each at a tiny size: they run and say what they measured.
 expect_output "bench table1 prints the table" "^\| 12 \| [0-9.]+ \| " bench table1 --size 64x36 --frames 1 --warmup 0 --json "$work/table1.json"
-if python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))
+if "${py[@]}" -c 'import json, sys; d = json.load(open(sys.argv[1]))
 assert d["benchmark"] == "table1" and len(d["configurations"]) == 12, d
 assert all(c["measured_over_ideal"] > 0 for c in d["configurations"]), d' "$work/table1.json"; then
     passed=$((passed + 1))
@@ -172,7 +177,7 @@ else
     failed=$((failed + 1)); echo "FAIL bench table1 --json"
 fi
 expect_output "bench scene times a file" "measured ÷ ideal" bench scene "$work/good.gltf" --size 32x32 --frames 2 --warmup 0 --trace-json "$work/trace.json"
-if python3 -c 'import json, sys; d = json.load(open(sys.argv[1]))
+if "${py[@]}" -c 'import json, sys; d = json.load(open(sys.argv[1]))
 names = [e["name"] for e in d["traceEvents"]]
 assert "plan" in names and "root geometry" in names and "glFinish" in names, names' "$work/trace.json"; then
     passed=$((passed + 1))
