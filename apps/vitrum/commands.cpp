@@ -50,7 +50,7 @@ Result<std::pair<int, int>> parseSize(const std::string& text) {
 Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings) {
     if (!parseRefractionMode(options.refraction, settings.refraction))
         return Error{"--refraction '" + options.refraction +
-                     "': expected paper, paper-center, axis, apparent-depth or none"};
+                     "': expected paper, paper-center, axis, apparent-depth, vertex or none"};
     if (options.mapping == "projective") {
         settings.mapping = {Mapping::Kind::Projective, 1};
     } else {

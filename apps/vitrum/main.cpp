@@ -7,7 +7,7 @@ namespace {
 void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
     command
         ->add_option("--refraction", options.refraction,
-                     "Refraction mode: paper, paper-center, axis, apparent-depth or none")
+                     "Refraction mode: paper, paper-center, axis, apparent-depth, vertex or none")
         ->capture_default_str();
     command
         ->add_option("--mapping", options.mapping,

@@ -83,10 +83,13 @@ enum class RefractionMode {
     Axis,          // O' = P - (n2/n1) |Vi| Vref: the virtual eye at the apparent distance
     ApparentDepth, // the real eye; what lies behind the plane scaled by n1/n2 along its normal
     None,          // straight through
+    // The real eye; each vertex behind the plane moved to where exact refraction shows it
+    // (a 1-D Snell solve per vertex, long edges tessellated; see README "Portals").
+    Vertex,
 };
 const char* toString(RefractionMode mode);
 // Parses the names above as written on the command line and in extras ("paper",
-// "paper-center", "axis", "apparent-depth", "none"); false for anything else.
+// "paper-center", "axis", "apparent-depth", "vertex", "none"); false for anything else.
 bool parseRefractionMode(const std::string& text, RefractionMode& mode);
 
 // Per-portal settings from a node's extras.vitrum, applying to every portal of its mesh:

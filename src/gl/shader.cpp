@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vitrum::gl {
 namespace {
@@ -16,6 +18,15 @@ std::string shaderLog(GLuint shader) {
     return log;
 }
 
+const char* stageName(GLenum type) {
+    switch (type) {
+    case GL_VERTEX_SHADER: return "vertex";
+    case GL_TESS_CONTROL_SHADER: return "tessellation control";
+    case GL_TESS_EVALUATION_SHADER: return "tessellation evaluation";
+    default: return "fragment";
+    }
+}
+
 Result<Shader> compile(std::string_view name, GLenum type, std::string_view source) {
     Shader shader(type);
     const char* text = source.data();
@@ -25,7 +36,7 @@ Result<Shader> compile(std::string_view name, GLenum type, std::string_view sour
     GLint ok = GL_FALSE;
     glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &ok);
     if (!ok)
-        return Error{std::string(name) + (type == GL_VERTEX_SHADER ? ": vertex" : ": fragment") +
+        return Error{std::string(name) + ": " + stageName(type) +
                      " shader does not compile: " + shaderLog(shader.id())};
     return shader;
 }
@@ -34,18 +45,32 @@ Result<Shader> compile(std::string_view name, GLenum type, std::string_view sour
 
 Result<Program> linkProgram(std::string_view name, std::string_view vertexSource,
                             std::string_view fragmentSource) {
-    Result<Shader> vertex = compile(name, GL_VERTEX_SHADER, vertexSource);
-    if (!vertex)
-        return vertex.error();
-    Result<Shader> fragment = compile(name, GL_FRAGMENT_SHADER, fragmentSource);
-    if (!fragment)
-        return fragment.error();
+    return linkProgram(name, vertexSource, {}, {}, fragmentSource);
+}
+
+Result<Program> linkProgram(std::string_view name, std::string_view vertexSource,
+                            std::string_view controlSource, std::string_view evaluationSource,
+                            std::string_view fragmentSource) {
+    const std::pair<GLenum, std::string_view> stages[] = {
+        {GL_VERTEX_SHADER, vertexSource},
+        {GL_TESS_CONTROL_SHADER, controlSource},
+        {GL_TESS_EVALUATION_SHADER, evaluationSource},
+        {GL_FRAGMENT_SHADER, fragmentSource}};
+    std::vector<Shader> shaders;
+    for (const auto& [stage, source] : stages) {
+        if (source.empty())
+            continue;
+        Result<Shader> shader = compile(name, stage, source);
+        if (!shader)
+            return shader.error();
+        shaders.push_back(std::move(shader).value());
+    }
     Program program;
-    glAttachShader(program.id(), vertex->id());
-    glAttachShader(program.id(), fragment->id());
+    for (const Shader& shader : shaders)
+        glAttachShader(program.id(), shader.id());
     glLinkProgram(program.id());
-    glDetachShader(program.id(), vertex->id());
-    glDetachShader(program.id(), fragment->id());
+    for (const Shader& shader : shaders)
+        glDetachShader(program.id(), shader.id());
     GLint ok = GL_FALSE;
     glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
     if (!ok) {

@@ -11,6 +11,10 @@ namespace vitrum::gl {
 
 Result<Program> linkProgram(std::string_view name, std::string_view vertexSource,
                             std::string_view fragmentSource);
+// The same with tessellation control and evaluation stages.
+Result<Program> linkProgram(std::string_view name, std::string_view vertexSource,
+                            std::string_view controlSource, std::string_view evaluationSource,
+                            std::string_view fragmentSource);
 
 // Checks a framebuffer's completeness; `what` names it in the error.
 Status checkFramebuffer(const Framebuffer& framebuffer, std::string_view what);

@@ -73,6 +73,112 @@ glm::mat4 apparentDepthMatrix(const Plane& plane, float factor) {
     return m;
 }
 
+RefractedPath refractedPath(const ParallelInterfaces& w, const glm::vec3& eyeF,
+                            const glm::vec3& xF) {
+    const glm::dvec3 eye(eyeF), x(xF), n(w.normal);
+    RefractedPath path;
+    const glm::dvec3 v = x - eye;
+    if (w.count == 0) {
+        path.warped = path.entry = xF;
+        path.direction = glm::vec3(glm::normalize(v));
+        path.length = glm::length(v);
+        return path;
+    }
+    // The layers: heights along the normal and indices. A layer x lies in front of counts
+    // its part down to x; the last one at least `tiny` (see the header).
+    const int crossed = w.count;
+    const glm::dvec3 horizontal = v - n * glm::dot(n, v);
+    const double distance = glm::length(horizontal);
+    double h[kMaxWarpInterfaces + 1], index[kMaxWarpInterfaces + 1];
+    for (int i = 0; i <= crossed; ++i) {
+        index[i] = w.indices[i];
+        const double below = i == 0 ? 0.0 : -(glm::dot(n, x) + w.offsets[i - 1]);
+        if (i == 0)
+            h[i] = std::max(glm::dot(n, eye) + w.offsets[0], 0.0);
+        else if (i < crossed)
+            h[i] = std::clamp(below, 0.0, static_cast<double>(w.offsets[i]) - w.offsets[i - 1]);
+        else
+            h[i] = std::max(below, 1e-5 * (h[0] + distance) + 1e-9);
+    }
+    const glm::dvec3 u =
+        distance > 0.0 ? horizontal / distance : glm::dvec3(0.0); // towards x's foot
+    // q = tan θ in the layer m of least index among those with height: p = n_m q / √(1 + q²)
+    // stays below every layer's index, so every tan θ_i is finite.
+    int m = -1;
+    for (int i = 0; i <= crossed; ++i)
+        if (h[i] > 0.0 && (m < 0 || index[i] < index[m]))
+            m = i;
+    double tangent[kMaxWarpInterfaces + 1] = {};
+    double q = 0.0;
+    if (m >= 0 && distance > 0.0) {
+        auto evaluate = [&](double qq, double& derivative) {
+            const double root = std::sqrt(1.0 + qq * qq);
+            const double p = index[m] * qq / root;
+            const double dp = index[m] / (root * root * root);
+            double sum = -distance;
+            derivative = 0.0;
+            for (int i = 0; i <= crossed; ++i) {
+                const double k = std::max(index[i] * index[i] - p * p, 1e-300);
+                tangent[i] = i == m ? qq : p / std::sqrt(k);
+                sum += h[i] * tangent[i];
+                derivative += h[i] * (i == m ? 1.0 : index[i] * index[i] / (k * std::sqrt(k)) * dp);
+            }
+            return sum;
+        };
+        double lo = 0.0, hi = distance / h[m]; // D(q) >= h_m q
+        double derivative = 0.0;
+        double f = evaluate(q, derivative);
+        for (int iteration = 0; iteration < 60 && hi - lo > 1e-15 * (1.0 + hi); ++iteration) {
+            if (f < 0.0)
+                lo = q;
+            else
+                hi = q;
+            double next = derivative > 0.0 ? q - f / derivative : 0.5 * (lo + hi);
+            if (!(next > lo && next < hi))
+                next = 0.5 * (lo + hi); // Newton left the bracket: bisect
+            const double step = std::abs(next - q);
+            q = next;
+            f = evaluate(q, derivative);
+            if (step <= 1e-14 * (1.0 + q))
+                break;
+        }
+        double unused = 0.0;
+        evaluate(q, unused);
+        path.invariant = index[m] * q / std::sqrt(1.0 + q * q);
+    }
+    double length = 0.0;
+    for (int i = 0; i <= crossed; ++i)
+        length += h[i] * std::sqrt(1.0 + tangent[i] * tangent[i]);
+    const glm::dvec3 first = (u * tangent[0] - n) / std::sqrt(1.0 + tangent[0] * tangent[0]);
+    const glm::dvec3 last =
+        (u * tangent[crossed] - n) / std::sqrt(1.0 + tangent[crossed] * tangent[crossed]);
+    path.warped = glm::vec3(eye + length * first);
+    path.entry = glm::vec3(eye + h[0] * (u * tangent[0] - n));
+    path.direction = glm::vec3(last);
+    path.crossed = crossed;
+    path.length = length;
+    return path;
+}
+
+float vertexTessellationLevel(const ParallelInterfaces& interfaces, const glm::vec3& eye,
+                              const glm::mat4& viewProjection, int width, int height,
+                              const glm::vec3& a, const glm::vec3& b) {
+    const glm::vec4 ca = viewProjection * glm::vec4(refractedPath(interfaces, eye, a).warped, 1.0f);
+    const glm::vec4 cb = viewProjection * glm::vec4(refractedPath(interfaces, eye, b).warped, 1.0f);
+    const glm::vec4 cm =
+        viewProjection * glm::vec4(refractedPath(interfaces, eye, 0.5f * (a + b)).warped, 1.0f);
+    if (ca.w <= 1e-6f || cb.w <= 1e-6f || cm.w <= 1e-6f)
+        return kMaxTessellationLevel; // an edge reaching behind the eye: as fine as allowed
+    const glm::vec2 half(0.5f * width, 0.5f * height);
+    const glm::vec2 pa = half * glm::vec2(ca) / ca.w, pb = half * glm::vec2(cb) / cb.w,
+                    pm = half * glm::vec2(cm) / cm.w;
+    const float length = glm::length(pa - pb);
+    const float deviation = glm::length(pm - 0.5f * (pa + pb));
+    const float segments = std::max(length / kTessellationSegmentPixels,
+                                    std::sqrt(deviation / kTessellationDeviationPixels));
+    return std::clamp(std::ceil(segments), 1.0f, kMaxTessellationLevel);
+}
+
 namespace {
 // cos θ2 by Snell's law, or a negative value under total internal reflection.
 float transmittedCosine(float cosIncident, float n1, float n2) {

@@ -37,6 +37,56 @@ std::optional<glm::mat4> refractionTransform(const glm::vec3& eye, const glm::ve
 // the plane's normal, about the plane.
 glm::mat4 apparentDepthMatrix(const Plane& plane, float factor);
 
+// Exact refraction through parallel flat interfaces, for RefractionMode::Vertex. The planes
+// share the unit `normal`, which points towards the eye; plane i is dot(normal, x) +
+// offsets[i] = 0, the eye lies on the positive side of every plane and the planes are listed
+// away from it. indices[0] is the eye's medium, indices[i + 1] the medium beyond plane i.
+constexpr int kMaxWarpInterfaces = 4;
+struct ParallelInterfaces {
+    int count = 0; // 0: no interface, nothing bends
+    glm::vec3 normal{0.0f, 0.0f, 1.0f};
+    float offsets[kMaxWarpInterfaces] = {};
+    float indices[kMaxWarpInterfaces + 1] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+};
+
+// The light path from `eye` to `x` that obeys Snell's law at every plane that `x` lies
+// behind. All of it lies in the plane of incidence (eye, x and the normal), where it is a 1-D
+// problem in the invariant p = n sin θ: the horizontal distance D between the feet of the eye
+// and of x is the sum of h_i tan θ_i over the layers crossed (h_i their heights along the
+// normal), increasing in p; it is solved by safeguarded Newton steps on q = tan θ in the
+// layer of least index (so that D(q) has no pole) with a bisection fallback. Every x has a
+// solution (TIR limits the eye's side only). `warped` is where the vertex is drawn: on the
+// incident ray from the eye at the path's length, so that depth stays ordered along each ray.
+// A point in front of the last plane is taken as lying just behind it (its height beyond it
+// 1e-5 of the path's scale): the map is then continuous across that plane, also where light
+// leaves a denser medium and points just beyond the plane outside the Snell window's
+// footprint are seen at the critical angle, so that clipping between a kept and a clipped
+// vertex lands where it should. (Such points are clipped; only continuity matters for them.)
+struct RefractedPath {
+    glm::vec3 warped{0.0f};    // eye + length × (direction of the first segment)
+    glm::vec3 entry{0.0f};     // where the path meets the first plane (x when it crosses none)
+    glm::vec3 direction{0.0f}; // unit direction of the last segment, arriving at x
+    int crossed = 0;           // planes the path crosses (all of them, see above)
+    double invariant = 0.0;    // p = n sin θ, the same in every layer
+    double length = 0.0;       // the path's geometric length
+};
+RefractedPath refractedPath(const ParallelInterfaces& interfaces, const glm::vec3& eye,
+                            const glm::vec3& x);
+
+// Vertex mode's tessellation level for an edge from a to b (world space) drawn by a view with
+// these interfaces and `viewProjection` into a width × height image: one segment per
+// kTessellationSegmentPixels of the warped edge's length on screen, and enough segments that
+// the warped curve strays less than kTessellationDeviationPixels from its chords (the
+// deviation of the warped midpoint from the chord, falling with the square of the segment
+// count), within [1, kMaxTessellationLevel]. The tessellation control shader in
+// src/render/renderer.cpp computes the same.
+constexpr float kTessellationSegmentPixels = 8.0f;
+constexpr float kTessellationDeviationPixels = 0.25f;
+constexpr float kMaxTessellationLevel = 64.0f;
+float vertexTessellationLevel(const ParallelInterfaces& interfaces, const glm::vec3& eye,
+                              const glm::mat4& viewProjection, int width, int height,
+                              const glm::vec3& a, const glm::vec3& b);
+
 // Schlick's approximation and the exact dielectric Fresnel reflectance for light crossing from
 // index n1 into n2 with cos θ1 = `cosIncident` (> 0). Both return 1 under total internal
 // reflection; Schlick takes its cosine on the less dense side.

@@ -68,6 +68,8 @@ public:
         root.width = settings_.width;
         root.height = settings_.height;
         root.eye = camera.position();
+        root.approxView = root.view;
+        root.approxEye = root.eye;
         enclosingVolume(root.eye, root.volume, root.medium);
         tree_.views.push_back(root);
         // Breadth first, so that the view budget cuts the deepest (least visible) views.
@@ -141,25 +143,60 @@ private:
                 draws.push_back(draw);
                 continue;
             }
+            // `visible`: the portal's part on the kept side, where it is (and in the frustum,
+            // unless the view is warped); `shown`: that part where the view draws it (warped
+            // in a vertex-mode view, then clipped to the frustum).
             std::vector<glm::vec3> visible = clipPolygon(portal.outline, view.clipPlane);
-            for (const glm::vec4& plane : frustum)
-                visible = clipPolygon(visible, plane);
-            if (visible.size() < 3) {
+            std::vector<glm::vec3> shown;
+            if (view.warp.count > 0) {
+                shown = warpOutline(view, visible);
+                for (const glm::vec4& plane : frustum)
+                    shown = clipPolygon(shown, plane);
+            } else {
+                for (const glm::vec4& plane : frustum)
+                    visible = clipPolygon(visible, plane);
+                shown = visible;
+            }
+            if (visible.size() < 3 || shown.size() < 3) {
                 draw.stop = StopReason::OutOfView;
                 draws.push_back(draw);
                 continue;
             }
             draw.coverage =
-                view.pixelScale * projectedArea(visible, viewProjection, view.width, view.height);
+                view.pixelScale * projectedArea(shown, viewProjection, view.width, view.height);
             if (view.depth >= settings_.maxDepth)
                 draw.stop = StopReason::DepthLimit;
             else if (draw.coverage < kMinPortalPixels)
                 draw.stop = StopReason::TooSmall;
             else
-                addChildren(index, view, portal, visible, draw);
+                addChildren(index, view, portal, visible, shown, draw);
             draws.push_back(draw);
         }
         tree_.views[index].portals = std::move(draws);
+    }
+
+    // The outline of a (clipped) portal polygon as a warped view draws it: each edge split in
+    // kOutlineSteps and every point moved by the view's warp (edges bend under it).
+    static std::vector<glm::vec3> warpOutline(const View& view,
+                                              const std::vector<glm::vec3>& polygon) {
+        constexpr int kOutlineSteps = 8;
+        std::vector<glm::vec3> out;
+        for (size_t i = 0; i < polygon.size(); ++i) {
+            const glm::vec3& a = polygon[i];
+            const glm::vec3& b = polygon[(i + 1) % polygon.size()];
+            for (int k = 0; k < kOutlineSteps; ++k) {
+                const float t = static_cast<float>(k) / kOutlineSteps;
+                out.push_back(refractedPath(view.warp, view.eye, a + t * (b - a)).warped);
+            }
+        }
+        return out;
+    }
+
+    // The direction in which the view's light path arrives at x (bent in a warped view).
+    static glm::vec3 arrivalDirection(const View& view, const glm::vec3& x) {
+        if (view.warp.count > 0)
+            return refractedPath(view.warp, view.eye, x).direction;
+        return glm::normalize(x - view.eye);
     }
 
     // The grid rectangle of `child`: the bounding rectangle, in the portal's plane, of the
@@ -183,7 +220,8 @@ private:
     }
 
     void addChildren(int parent, const View& view, const Portal& portal,
-                     const std::vector<glm::vec3>& visible, PortalDraw& draw) {
+                     const std::vector<glm::vec3>& visible, const std::vector<glm::vec3>& shown,
+                     PortalDraw& draw) {
         const Material& material = scene_.materials[portal.material];
         const glm::vec3 tint(material.baseColorFactor);
         const float side = portal.plane.signedDistance(view.eye);
@@ -192,6 +230,9 @@ private:
             side >= 0.0f ? portal.plane : Plane{-portal.plane.normal, -portal.plane.d};
         const glm::vec4 nearSide(facing.normal, facing.d - clipOffset_);
         const glm::vec4 farSide(-facing.normal, -facing.d - clipOffset_);
+        // Children not made from the real eye: from the view's camera, or in a warped view
+        // from the camera `axis` would have had (View::approxView).
+        const Base approx{view.approxView, view.approxEye, visible, shown, visible};
 
         if (portal.kind == PortalKind::Mirror) {
             const float weight = view.weight * maxComponent(tint);
@@ -199,8 +240,8 @@ private:
                 draw.stop = StopReason::Faint;
                 return;
             }
-            draw.reflection = addView(parent, view, portal, ViewKind::Reflection,
-                                      mirrorMatrix(portal.plane), nearSide, weight, visible);
+            draw.reflection = addView(parent, view, portal, ViewKind::Reflection, approx,
+                                      mirrorMatrix(portal.plane), nearSide, weight);
             if (draw.reflection < 0)
                 draw.stop = stopOfLastAttempt_;
             return;
@@ -215,7 +256,7 @@ private:
             middle += x / static_cast<float>(visible.size());
         samples.push_back(middle);
         for (const glm::vec3& x : samples) {
-            const float cosine = std::abs(glm::dot(glm::normalize(view.eye - x), facing.normal));
+            const float cosine = std::abs(glm::dot(arrivalDirection(view, x), facing.normal));
             const float f = fresnel(cosine, draw.nNear, draw.nFar);
             fMin = std::min(fMin, f);
             fMax = std::max(fMax, f);
@@ -224,9 +265,8 @@ private:
         const float reflectionWeight = view.weight * t * fMax;
         const float refractionWeight = view.weight * t * (1.0f - fMin) * maxComponent(tint);
         if (reflectionWeight >= kFaintWeight)
-            draw.reflection =
-                addView(parent, view, portal, ViewKind::Reflection, mirrorMatrix(portal.plane),
-                        nearSide, reflectionWeight, visible);
+            draw.reflection = addView(parent, view, portal, ViewKind::Reflection, approx,
+                                      mirrorMatrix(portal.plane), nearSide, reflectionWeight);
         if (fMin >= 1.0f) {
             draw.stop = StopReason::TotalInternalReflection;
             return;
@@ -235,19 +275,43 @@ private:
             draw.stop = StopReason::Faint;
             return;
         }
-        const RefractionMotion refraction = refractionMotion(view, portal, facing, draw);
-        if (!refraction.transform) {
-            draw.stop = StopReason::TotalInternalReflection;
-            return;
+        RefractionMode mode = refractionMode(portal);
+        std::optional<ParallelInterfaces> warp;
+        if (mode == RefractionMode::Vertex) {
+            warp = vertexWarp(view, facing, draw);
+            if (!warp)
+                mode = RefractionMode::Axis; // not one 1-D problem: `axis`, see vertexWarp
         }
-        draw.refraction = addView(parent, view, portal, ViewKind::Refraction, *refraction.transform,
-                                  farSide, refractionWeight, visible);
+        // The `axis` motion from the approximate camera: the fallback's camera, and a warped
+        // child's approxView.
+        const RefractionMotion refraction =
+            refractionMotion(view.approxView, view.approxEye, portal, facing, draw,
+                             mode == RefractionMode::Vertex ? RefractionMode::Axis : mode);
+        if (warp) {
+            // Vertex mode: the parent's eye and view matrix, no camera transform.
+            const Base real{view.view, view.eye, shown, shown, visible};
+            draw.refraction = addView(parent, view, portal, ViewKind::Refraction, real,
+                                      glm::mat4(1.0f), farSide, refractionWeight, warp->count);
+        } else {
+            if (!refraction.transform) {
+                draw.stop = StopReason::TotalInternalReflection;
+                return;
+            }
+            draw.refraction = addView(parent, view, portal, ViewKind::Refraction, approx,
+                                      *refraction.transform, farSide, refractionWeight);
+        }
         if (draw.refraction < 0) {
             draw.stop = stopOfLastAttempt_;
             return;
         }
         View& child = tree_.views[draw.refraction];
-        child.mode = refraction.mode;
+        child.mode = mode;
+        if (warp) {
+            child.warp = *warp;
+            child.approxView =
+                refraction.transform ? view.approxView * *refraction.transform : view.approxView;
+            child.approxEye = glm::vec3(glm::inverse(child.approxView)[3]);
+        }
         // Without bending (mode none) light passes the volume as if it were not there: the
         // view stays in its medium and sees straight past all of the volume's faces.
         if (portal.volume && refraction.mode == RefractionMode::None)
@@ -264,32 +328,65 @@ private:
         std::optional<glm::mat4> transform; // W: child view = parent view × W
     };
 
-    // The world transform W of a refraction view (child view = parent view × W), by the
-    // portal's mode; empty under total internal reflection at the mode's point.
-    RefractionMotion refractionMotion(const View& view, const Portal& portal, const Plane& facing,
-                                      const PortalDraw& draw) const {
-        const PortalSettings& own = scene_.instances[portal.instance].portalSettings;
-        RefractionMode mode = own.refraction.value_or(settings_.refraction);
+    RefractionMode refractionMode(const Portal& portal) const {
         if (!portal.volume)
-            mode = RefractionMode::None; // thin glass: light passes straight through
+            return RefractionMode::None; // thin glass: light passes straight through
+        const PortalSettings& own = scene_.instances[portal.instance].portalSettings;
+        return own.refraction.value_or(settings_.refraction);
+    }
+
+    // Vertex mode's interfaces for a child of `view` through the plane `facing`: the first
+    // one below an unwarped view, one more when the plane is parallel to the view's own (the
+    // far face of a slab: E -> P1 -> P2 -> X is again one 1-D problem). Empty where the path
+    // is not one 1-D problem (a face not parallel to the view's planes: the sides of a box
+    // seen through its top, a cylinder's sides, or too many planes): the child falls back to
+    // `axis` from the view's approxView.
+    std::optional<ParallelInterfaces> vertexWarp(const View& view, const Plane& facing,
+                                                 const PortalDraw& draw) const {
+        ParallelInterfaces w = view.warp;
+        if (w.count == 0) {
+            w.normal = facing.normal;
+            w.indices[0] = draw.nNear;
+        } else if (w.count >= kMaxWarpInterfaces ||
+                   glm::dot(w.normal, facing.normal) < 1.0f - 1e-5f ||
+                   std::abs(w.indices[w.count] - draw.nNear) > 1e-6f) {
+            return std::nullopt;
+        }
+        // The plane through the portal with the common normal, beyond the last one.
+        const float offset = facing.d * glm::dot(w.normal, facing.normal);
+        if (w.count > 0 && offset <= w.offsets[w.count - 1])
+            return std::nullopt;
+        w.offsets[w.count] = offset;
+        w.indices[w.count + 1] = draw.nFar;
+        ++w.count;
+        return w;
+    }
+
+    // The world transform W of a refraction view (child view = parent view × W) in `mode`,
+    // from the camera (viewMatrix, eye); empty under total internal reflection at the mode's
+    // point.
+    RefractionMotion refractionMotion(const glm::mat4& viewMatrix, const glm::vec3& eye,
+                                      const Portal& portal, const Plane& facing,
+                                      const PortalDraw& draw, RefractionMode mode) const {
         const float eta = draw.nNear / draw.nFar;
         switch (mode) {
         case RefractionMode::None: return {mode, glm::mat4(1.0f)};
         case RefractionMode::ApparentDepth: return {mode, apparentDepthMatrix(facing, eta)};
         case RefractionMode::Paper:
         case RefractionMode::PaperCenter:
-        case RefractionMode::Axis: break;
+        case RefractionMode::Axis:
+        case RefractionMode::Vertex: break;
         }
         glm::vec3 p = portal.centroid;
         if (mode != RefractionMode::PaperCenter) {
             // Where the view direction meets the plane, unless that is behind the eye or far
             // outside the portal.
-            const glm::mat4 eyeToWorld = glm::inverse(view.view);
+            const glm::mat4 eyeToWorld = glm::inverse(viewMatrix);
             const glm::vec3 forward = glm::normalize(-glm::vec3(eyeToWorld[2]));
             const float along = glm::dot(facing.normal, forward);
             if (along < -1e-6f) {
-                const float distance = -facing.signedDistance(view.eye) / along;
-                const glm::vec3 hit = view.eye + distance * forward;
+                const float distance = -facing.signedDistance(eye) / along;
+                const glm::vec3 hit = eye + distance * forward;
                 float radius = 0.0f;
                 for (const glm::vec3& corner : portal.outline)
                     radius = std::max(radius, glm::distance(corner, portal.centroid));
@@ -298,20 +395,32 @@ private:
             }
         }
         const float distanceScale = mode == RefractionMode::Axis ? draw.nFar / draw.nNear : 1.0f;
-        std::optional<glm::mat4> t =
-            refractionTransform(view.eye, p, facing.normal, eta, distanceScale);
+        std::optional<glm::mat4> t = refractionTransform(eye, p, facing.normal, eta, distanceScale);
         if (!t && p != portal.centroid)
-            t = refractionTransform(view.eye, portal.centroid, facing.normal, eta, distanceScale);
+            t = refractionTransform(eye, portal.centroid, facing.normal, eta, distanceScale);
         if (!t)
             return {mode, std::nullopt};
         return {mode, glm::inverse(*t)};
     }
 
+    // What a child is made from: the camera its transform applies to, the portal's visible
+    // part as that camera sees it (`framed`, the child's frustum is narrowed to it), as the
+    // parent draws it (`inParent`) and where it lies (`onPlane`, for the grid rectangle).
+    struct Base {
+        const glm::mat4& view;
+        const glm::vec3& eye;
+        const std::vector<glm::vec3>& framed;
+        const std::vector<glm::vec3>& inParent;
+        const std::vector<glm::vec3>& onPlane;
+    };
+
     // Adds a child view seen through `portal`, with the frustum narrowed to the visible part
-    // of the portal; -1 (with stopOfLastAttempt_ set) when it cannot be made.
-    int addView(int parent, const View& view, const Portal& portal, ViewKind kind,
+    // of the portal; -1 (with stopOfLastAttempt_ set) when it cannot be made. `warpPlanes`:
+    // the interfaces a vertex-mode child warps by (its far plane moves out by as many scene
+    // extents: warped points lie at the path's length).
+    int addView(int parent, const View& view, const Portal& portal, ViewKind kind, const Base& base,
                 const glm::mat4& worldTransform, const glm::vec4& clipPlane, float weight,
-                const std::vector<glm::vec3>& visible) {
+                int warpPlanes = 0) {
         if (static_cast<int>(tree_.views.size()) > settings_.maxViews) {
             stopOfLastAttempt_ = StopReason::Budget;
             return -1;
@@ -321,23 +430,28 @@ private:
         child.portal = static_cast<int>(&portal - scene_.portals.data());
         child.kind = kind;
         child.depth = view.depth + 1;
-        child.view = view.view * worldTransform;
+        child.view = base.view * worldTransform;
         child.clipPlane = clipPlane;
         child.mirrored = view.mirrored != (glm::determinant(glm::mat3(worldTransform)) < 0.0f);
         child.volume = view.volume;
         child.medium = view.medium;
         child.weight = weight;
         child.eye = glm::vec3(glm::inverse(child.view)[3]);
+        child.approxView = child.view;
+        child.approxEye = child.eye;
         const int resolution = scene_.instances[portal.instance].portalSettings.resolution.value_or(
             settings_.portalResolution);
         child.width = child.height = resolution;
 
         // Off-axis frustum around the visible polygon as the child's eye sees it.
         const float minDepth = std::max(1e-4f * bounds_.extent(), 1e-5f);
-        std::vector<glm::vec3> eyeSpace;
-        for (const glm::vec3& x : visible)
-            eyeSpace.push_back(glm::vec3(child.view * glm::vec4(x, 1.0f)));
-        eyeSpace = clipPolygon(eyeSpace, glm::vec4(0.0f, 0.0f, -1.0f, -minDepth));
+        auto inEyeSpace = [&](const std::vector<glm::vec3>& polygon) {
+            std::vector<glm::vec3> e;
+            for (const glm::vec3& x : polygon)
+                e.push_back(glm::vec3(child.view * glm::vec4(x, 1.0f)));
+            return clipPolygon(e, glm::vec4(0.0f, 0.0f, -1.0f, -minDepth));
+        };
+        const std::vector<glm::vec3> eyeSpace = inEyeSpace(base.framed);
         if (eyeSpace.size() < 3) {
             stopOfLastAttempt_ = StopReason::OutOfView;
             return -1;
@@ -364,15 +478,18 @@ private:
                               (corner & 4) ? bounds_.max.z : bounds_.min.z);
             zFar = std::max(zFar, -(child.view * glm::vec4(c, 1.0f)).z);
         }
-        zFar = std::max(1.05f * zFar, 2.0f * zNear);
+        zFar = std::max(1.05f * zFar + warpPlanes * bounds_.extent(), 2.0f * zNear);
         child.projection =
             glm::frustum(left * zNear, right * zNear, bottom * zNear, top * zNear, zNear, zFar);
-        setGridRectangle(portal, eyeSpace, child);
+        const std::vector<glm::vec3> onPlane =
+            &base.onPlane == &base.framed ? eyeSpace : inEyeSpace(base.onPlane);
+        if (onPlane.size() >= 3)
+            setGridRectangle(portal, onPlane, child);
         const float portalPixels =
             view.pixelScale *
-            projectedArea(visible, view.projection * view.view, view.width, view.height);
+            projectedArea(base.inParent, view.projection * view.view, view.width, view.height);
         const float imagePixels =
-            projectedArea(visible, child.projection * child.view, child.width, child.height);
+            projectedArea(base.framed, child.projection * child.view, child.width, child.height);
         child.pixelScale = portalPixels / std::max(imagePixels, 1.0f);
         tree_.views.push_back(child);
         const int index = static_cast<int>(tree_.views.size()) - 1;

@@ -2,6 +2,7 @@
 // of views one frame renders. Pure CPU; the renderer executes it.
 #pragma once
 
+#include "math/portal_math.h"
 #include "vitrum/settings.h"
 
 #include <glm/glm.hpp>
@@ -71,6 +72,18 @@ struct View {
     glm::vec3 gridOrigin{0.0f};
     glm::vec3 gridU{0.0f};
     glm::vec3 gridV{0.0f};
+    // Vertex mode (RefractionMode::Vertex): the parallel interfaces between this view's eye and
+    // what it draws. The view keeps its parent's eye and view matrix; each vertex behind the
+    // interfaces is drawn where exact refraction shows it (refractedPath). count 0: no warp.
+    // A parent samples a warped child's image at the warped position of its own surface points
+    // (the same eye sees both, so the mapping is exact).
+    ParallelInterfaces warp;
+    // The camera an `axis` view would have in this place of the tree; in a warped view, the
+    // children that cannot be made from the real eye (reflections; refractions through faces
+    // not parallel to the warp's planes, or in other modes) are made from it, as `axis` would.
+    // Elsewhere the view's own camera.
+    glm::mat4 approxView{1.0f};
+    glm::vec3 approxEye{0.0f};
     std::vector<int> children;
     std::vector<PortalDraw> portals; // portals drawn specially here; other glass is hidden
 };

@@ -31,14 +31,19 @@ layout(location = 3) in vec4 color;
 layout(location = 0) uniform mat4 model;
 layout(location = 1) uniform mat4 viewProjection;
 layout(location = 2) uniform mat3 normalMatrix;
+layout(location = 18) uniform vec3 eyePosition;
 layout(location = 19) uniform vec4 clipPlane;
 out vec3 worldPosition;
 out vec3 worldNormal;
 out vec2 texCoord;
 out vec4 vertexColor;
+out vec3 warpedPosition;    // where it is drawn: here, where it is
+out vec3 incidentDirection; // the light path's direction arriving here (not unit)
 void main() {
     vec4 world = model * vec4(position, 1.0);
     worldPosition = world.xyz;
+    warpedPosition = world.xyz;
+    incidentDirection = world.xyz - eyePosition;
     worldNormal = normalMatrix * normal;
     texCoord = uv;
     vertexColor = color;
@@ -47,7 +52,194 @@ void main() {
 }
 )";
 
-constexpr const char* kFragmentShader = R"(#version 450 core
+// Vertex mode (RefractionMode::Vertex; View::warp): the view sees from the real eye and every
+// point behind the view's parallel interfaces is drawn where exact refraction shows it. A
+// program of its own: the vertex stage only goes to world space, the control stage picks
+// per-edge tessellation levels from the warped edges on screen, the evaluation stage warps
+// each tessellated vertex. Lighting and clipping use the original position; the fragment
+// stage is the forward one.
+constexpr const char* kWarpVertexShader = R"(#version 450 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec2 uv;
+layout(location = 3) in vec4 color;
+layout(location = 0) uniform mat4 model;
+layout(location = 2) uniform mat3 normalMatrix;
+out vec3 vsPosition;
+out vec3 vsNormal;
+out vec2 vsUv;
+out vec4 vsColor;
+void main() {
+    vsPosition = (model * vec4(position, 1.0)).xyz;
+    vsNormal = normalMatrix * normal;
+    vsUv = uv;
+    vsColor = color;
+}
+)";
+
+// refractedPath() of src/math/portal_math.cpp in single precision: the path from the eye to x
+// through the parallel planes x lies behind, solved for q = tan θ in the layer of least index
+// by safeguarded Newton steps (bisection when a step leaves the bracket). Called with
+// warpCount >= 1 only (the program draws warped views only).
+constexpr const char* kWarpFunctions = R"(
+layout(location = 1) uniform mat4 viewProjection;
+layout(location = 18) uniform vec3 eyePosition;
+layout(location = 19) uniform vec4 clipPlane;
+layout(location = 22) uniform vec2 viewportSize;
+layout(location = 23) uniform int warpCount;
+layout(location = 24) uniform vec3 warpNormal;    // towards the eye
+layout(location = 25) uniform float warpOffsets[4]; // plane i: dot(warpNormal, x) + offset = 0
+layout(location = 29) uniform float warpIndices[5]; // [0] the eye's medium, [i + 1] beyond plane i
+
+void refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
+    vec3 n = warpNormal;
+    int crossed = warpCount;
+    vec3 v = x - eyePosition;
+    vec3 horizontal = v - n * dot(n, v);
+    float distance = length(horizontal);
+    vec3 u = distance > 0.0 ? horizontal / distance : vec3(0.0);
+    float h[5];
+    float index[5];
+    float t[5];
+    int m = -1;
+    for (int i = 0; i <= crossed; ++i) {
+        index[i] = warpIndices[i];
+        float below = i == 0 ? 0.0 : -(dot(n, x) + warpOffsets[i - 1]);
+        if (i == 0)
+            h[i] = max(dot(n, eyePosition) + warpOffsets[0], 0.0);
+        else if (i < crossed)
+            h[i] = clamp(below, 0.0, warpOffsets[i] - warpOffsets[i - 1]);
+        else
+            h[i] = max(below, 1e-5 * (h[0] + distance) + 1e-9);
+        t[i] = 0.0;
+        if (h[i] > 0.0 && (m < 0 || index[i] < index[m]))
+            m = i;
+    }
+    if (m >= 0 && distance > 0.0) {
+        float lo = 0.0, hi = distance / h[m], q = 0.0;
+        for (int iteration = 0; iteration < 16; ++iteration) {
+            float root2 = 1.0 + q * q;
+            float root = sqrt(root2);
+            float p = index[m] * q / root;
+            float dp = index[m] / (root2 * root);
+            float f = -distance, df = 0.0;
+            for (int i = 0; i <= crossed; ++i) {
+                // n_i² - p², without cancellation when n_i = n_m
+                float k = max(index[i] * index[i] - index[m] * index[m] +
+                              index[m] * index[m] / root2, 1e-30);
+                t[i] = i == m ? q : p * inversesqrt(k);
+                f += h[i] * t[i];
+                df += h[i] * (i == m ? 1.0 : index[i] * index[i] * inversesqrt(k) / k * dp);
+            }
+            if (f < 0.0)
+                lo = q;
+            else
+                hi = q;
+            float next = df > 0.0 ? q - f / df : 0.5 * (lo + hi);
+            if (!(next > lo && next < hi))
+                next = 0.5 * (lo + hi);
+            bool done = abs(next - q) <= 1e-7 * (1.0 + q);
+            q = next;
+            if (done)
+                break;
+        }
+        float root2 = 1.0 + q * q;
+        float p = index[m] * q * inversesqrt(root2);
+        for (int i = 0; i <= crossed; ++i) {
+            float k = max(index[i] * index[i] - index[m] * index[m] +
+                          index[m] * index[m] / root2, 1e-30);
+            t[i] = i == m ? q : p * inversesqrt(k);
+        }
+    }
+    float pathLength = 0.0;
+    for (int i = 0; i <= crossed; ++i)
+        pathLength += h[i] * sqrt(1.0 + t[i] * t[i]);
+    warped = eyePosition + pathLength * (u * t[0] - n) * inversesqrt(1.0 + t[0] * t[0]);
+    direction = u * t[crossed] - n;
+}
+
+vec3 warp(vec3 x) {
+    vec3 warped, direction;
+    refractedPath(x, warped, direction);
+    return warped;
+}
+)";
+
+// vertexTessellationLevel() of src/math/portal_math.cpp: one segment per 8 pixels of the
+// warped edge, and enough that the warped curve strays under 0.25 pixels from its chords.
+constexpr const char* kWarpControlShader = R"(
+layout(vertices = 3) out;
+in vec3 vsPosition[];
+in vec3 vsNormal[];
+in vec2 vsUv[];
+in vec4 vsColor[];
+out vec3 tcPosition[];
+out vec3 tcNormal[];
+out vec2 tcUv[];
+out vec4 tcColor[];
+
+float level(vec3 a, vec3 b) {
+    vec4 ca = viewProjection * vec4(warp(a), 1.0);
+    vec4 cb = viewProjection * vec4(warp(b), 1.0);
+    vec4 cm = viewProjection * vec4(warp(0.5 * (a + b)), 1.0);
+    if (ca.w <= 1e-6 || cb.w <= 1e-6 || cm.w <= 1e-6)
+        return 64.0;
+    vec2 halfSize = 0.5 * viewportSize;
+    vec2 pa = halfSize * ca.xy / ca.w, pb = halfSize * cb.xy / cb.w, pm = halfSize * cm.xy / cm.w;
+    float segments = max(length(pa - pb) / 8.0, sqrt(length(pm - 0.5 * (pa + pb)) / 0.25));
+    return clamp(ceil(segments), 1.0, 64.0);
+}
+
+void main() {
+    tcPosition[gl_InvocationID] = vsPosition[gl_InvocationID];
+    tcNormal[gl_InvocationID] = vsNormal[gl_InvocationID];
+    tcUv[gl_InvocationID] = vsUv[gl_InvocationID];
+    tcColor[gl_InvocationID] = vsColor[gl_InvocationID];
+    if (gl_InvocationID == 0) {
+        bool kept = false;
+        for (int i = 0; i < 3; ++i)
+            kept = kept || dot(clipPlane, vec4(vsPosition[i], 1.0)) >= 0.0;
+        if (!kept) {
+            // Wholly on the clipped side (clip distances are linear): no patch at all.
+            gl_TessLevelOuter[0] = gl_TessLevelOuter[1] = gl_TessLevelOuter[2] = 0.0;
+            gl_TessLevelInner[0] = 0.0;
+        } else {
+            gl_TessLevelOuter[0] = level(vsPosition[1], vsPosition[2]);
+            gl_TessLevelOuter[1] = level(vsPosition[2], vsPosition[0]);
+            gl_TessLevelOuter[2] = level(vsPosition[0], vsPosition[1]);
+            gl_TessLevelInner[0] =
+                max(gl_TessLevelOuter[0], max(gl_TessLevelOuter[1], gl_TessLevelOuter[2]));
+        }
+    }
+}
+)";
+
+constexpr const char* kWarpEvaluationShader = R"(
+layout(triangles, equal_spacing, ccw) in;
+in vec3 tcPosition[];
+in vec3 tcNormal[];
+in vec2 tcUv[];
+in vec4 tcColor[];
+out vec3 worldPosition;
+out vec3 worldNormal;
+out vec2 texCoord;
+out vec4 vertexColor;
+out vec3 warpedPosition;
+out vec3 incidentDirection;
+void main() {
+    vec3 b = gl_TessCoord;
+    vec3 x = b.x * tcPosition[0] + b.y * tcPosition[1] + b.z * tcPosition[2];
+    worldPosition = x;
+    worldNormal = b.x * tcNormal[0] + b.y * tcNormal[1] + b.z * tcNormal[2];
+    texCoord = b.x * tcUv[0] + b.y * tcUv[1] + b.z * tcUv[2];
+    vertexColor = b.x * tcColor[0] + b.y * tcColor[1] + b.z * tcColor[2];
+    refractedPath(x, warpedPosition, incidentDirection);
+    gl_ClipDistance[0] = dot(clipPlane, vec4(x, 1.0));
+    gl_Position = viewProjection * vec4(warpedPosition, 1.0);
+}
+)";
+
+constexpr const char* kFragmentShader = R"(
 struct Light {
     vec4 positionType;   // w: 0 directional, 1 point, 2 spot
     vec4 directionRange; // w: range, 0 for none
@@ -84,6 +276,18 @@ layout(location = 16) uniform float transmission;
 layout(location = 17) uniform int fresnelMode;        // 0 Schlick, 1 exact, 2 none
 layout(location = 18) uniform vec3 eyePosition;       // the view's (virtual) eye, world space
 layout(location = 20) uniform int gridSize;           // 0: projective mapping
+// Bit 0 (reflection), bit 1 (refraction): the child sees from this view's eye through a warp
+// (vertex mode), so its image is sampled where this point is drawn, not where it is.
+layout(location = 21) uniform int warpedLookup;
+// A warped view inside a (convex) volume draws only what lies inside it: what lies beyond its
+// faces is seen through them, in their children. Without this the warp's chords would let
+// surfaces a millimetre outside a face (a pool's tiles) poke through it. Planes outwards,
+// moved out by the clip offset. Only in the warp program (WARPED_VIEW), so that the forward
+// program keeps no discard.
+#ifdef WARPED_VIEW
+layout(location = 35) uniform int volumePlaneCount;
+layout(location = 36) uniform vec4 volumePlanes[32];
+#endif
 layout(binding = 0) uniform sampler2D baseColorTexture;
 layout(binding = 1) uniform sampler2D reflectionImage;
 layout(binding = 2) uniform sampler2D refractionImage;
@@ -91,6 +295,8 @@ in vec3 worldPosition;
 in vec3 worldNormal;
 in vec2 texCoord;
 in vec4 vertexColor;
+in vec3 warpedPosition;
+in vec3 incidentDirection;
 layout(location = 0) out vec4 fragColor;
 
 vec3 irradiance(vec3 n) {
@@ -127,7 +333,8 @@ vec3 irradiance(vec3 n) {
 // linear interpolation of texture coordinates over an N × N grid.
 vec2 portalCoord(mat4 toClip, int gridSet) {
     if (gridSize == 0) {
-        vec4 clip = toClip * vec4(worldPosition, 1.0);
+        vec3 x = ((warpedLookup >> gridSet) & 1) != 0 ? warpedPosition : worldPosition;
+        vec4 clip = toClip * vec4(x, 1.0);
         return 0.5 * clip.xy / clip.w + 0.5;
     }
     vec3 d = worldPosition - gridFrames[gridSet].origin.xyz;
@@ -177,6 +384,11 @@ void main() {
     vec4 base = baseColorFactor * vertexColor;
     if (hasTexture)
         base *= texture(baseColorTexture, texCoord);
+#ifdef WARPED_VIEW
+    for (int i = 0; i < volumePlaneCount; ++i)
+        if (dot(volumePlanes[i], vec4(worldPosition, 1.0)) > 0.0)
+            discard;
+#endif
     vec3 color = base.rgb;
     if (shading == 1) {
         vec3 n = normalize(worldNormal);
@@ -187,7 +399,7 @@ void main() {
         color = baseColorFactor.rgb * reflection();
     } else if (shading == 3) {
         vec3 lit = base.rgb * (ambient + irradiance(facingNormal));
-        float cos1 = abs(dot(normalize(eyePosition - worldPosition), facingNormal));
+        float cos1 = abs(dot(normalize(incidentDirection), facingNormal));
         float f = fresnel(cos1);
         vec3 reflected = reflection();
         vec3 refracted = hasRefraction
@@ -221,7 +433,16 @@ enum Location {
     kEyePosition = 18,
     kClipPlane = 19,
     kGridSize = 20,
+    kWarpedLookup = 21,
+    kViewportSize = 22,
+    kWarpCount = 23,
+    kWarpNormal = 24,
+    kWarpOffsets = 25,
+    kWarpIndices = 29,
+    kVolumePlaneCount = 35,
+    kVolumePlanes = 36,
 };
+constexpr int kMaxVolumePlanes = 32;
 
 enum Shading { kBaseColour = 0, kLit = 1, kMirror = 2, kGlass = 3 };
 
@@ -347,6 +568,7 @@ struct Renderer::Impl {
     const Scene& scene;
     GpuScene gpu;
     gl::Program forward;
+    gl::Program warp; // vertex-mode views (View::warp): tessellated and warped
     FrameTarget target;
     TargetPool pool;
     gl::Buffer grid{gl::NoCreate};
@@ -361,12 +583,13 @@ struct Renderer::Impl {
         bool mirrors = false;
     };
     std::vector<InstanceFrame> instanceFrames; // [Scene::instances index]
+    float volumeTolerance = 0.0f; // m; as far as a volume's faces are moved out (clip offset)
     int maxSamples = 0;
     int maxSize = 0;
     int maxTextureSize = 0;
 
-    Impl(const Scene& s, GpuScene g, gl::Program p)
-        : scene(s), gpu(std::move(g)), forward(std::move(p)) {}
+    Impl(const Scene& s, GpuScene g, gl::Program p, gl::Program w)
+        : scene(s), gpu(std::move(g)), forward(std::move(p)), warp(std::move(w)) {}
 
     // The paper's grid for every portal drawn this frame, in one buffer made for the frame:
     // for each draw, the grid rectangles of its reflection and refraction views and the
@@ -393,10 +616,15 @@ struct Renderer::Impl {
                     frames.insert(frames.end(), {glm::vec4(origin, 1.0f), glm::vec4(u, 0.0f),
                                                  glm::vec4(w, 0.0f)});
                     const glm::mat4 toClip = v ? v->projection * v->view : glm::mat4(1.0f);
+                    // A vertex-mode child sees the grid point where this view draws it.
+                    const View& self = tree.views[viewIndex];
+                    const bool warped = v && v->warp.count > 0 && self.warp.count > 0;
                     for (int j = 0; j <= n; ++j)
                         for (int i = 0; i <= n; ++i) {
-                            const glm::vec3 x = origin + (static_cast<float>(i) / n) * u +
-                                                (static_cast<float>(j) / n) * w;
+                            glm::vec3 x = origin + (static_cast<float>(i) / n) * u +
+                                          (static_cast<float>(j) / n) * w;
+                            if (warped)
+                                x = refractedPath(self.warp, self.eye, x).warped;
                             const glm::vec4 clip = toClip * glm::vec4(x, 1.0f);
                             coords.push_back(0.5f * glm::vec2(clip) / clip.w + 0.5f);
                         }
@@ -417,13 +645,18 @@ struct Renderer::Impl {
         const View& view = tree.views[index];
         glViewport(0, 0, view.width, view.height);
         const glm::mat4 viewProjection = view.projection * view.view;
+        const bool warped = useProgramFor(view);
+        const GLenum primitives = warped ? GL_PATCHES : GL_TRIANGLES;
         glUniformMatrix4fv(kViewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
         glUniform4fv(kClipPlane, 1, glm::value_ptr(view.clipPlane));
         glUniform3fv(kEyePosition, 1, glm::value_ptr(view.eye));
 
         // Only what can reach the view's image: inside its (narrowed) frustum and on the kept
-        // side of its clip plane.
-        std::vector<glm::vec4> planes = frustumPlanes(viewProjection);
+        // side of its clip plane. A warped view's frustum holds where things are drawn, not
+        // where they are: only its clip plane culls.
+        std::vector<glm::vec4> planes;
+        if (!warped)
+            planes = frustumPlanes(viewProjection);
         planes.push_back(view.clipPlane);
         for (size_t i = 0; i < scene.instances.size(); ++i) {
             if (outside(instanceFrames[i].bounds, planes))
@@ -439,7 +672,7 @@ struct Renderer::Impl {
                 setMaterial(material, material.kind == MaterialKind::Lit ? kLit : kBaseColour);
                 const GpuPrimitive& gpuPrimitive = gpu.meshes[instance.mesh][p];
                 glBindVertexArray(gpuPrimitive.vertexArray.id());
-                glDrawElements(GL_TRIANGLES, gpuPrimitive.indexCount, GL_UNSIGNED_INT, nullptr);
+                glDrawElements(primitives, gpuPrimitive.indexCount, GL_UNSIGNED_INT, nullptr);
                 stats.trianglesDrawn += static_cast<size_t>(gpuPrimitive.indexCount / 3);
                 ++stats.drawCalls;
             }
@@ -467,6 +700,7 @@ struct Renderer::Impl {
             glDisable(GL_CULL_FACE);
             glm::mat4 matrices[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};
             const int children[2] = {draw.reflection, draw.refraction};
+            int warpedLookup = 0;
             for (int layer = 0; layer < 2; ++layer) {
                 const bool present = children[layer] >= 0;
                 glUniform1i(layer == 0 ? kHasReflection : kHasRefraction, present ? 1 : 0);
@@ -474,8 +708,11 @@ struct Renderer::Impl {
                     continue;
                 const View& child = tree.views[children[layer]];
                 matrices[layer] = child.projection * child.view;
+                if (child.warp.count > 0)
+                    warpedLookup |= 1 << layer;
                 glBindTextureUnit(1 + layer, images.at(children[layer])->colour.id());
             }
+            glUniform1i(kWarpedLookup, warpedLookup);
             glUniformMatrix4fv(kReflectionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[0]));
             glUniformMatrix4fv(kRefractionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[1]));
             const GpuPortal& gpuPortal = gpu.portals[draw.portal];
@@ -484,11 +721,40 @@ struct Renderer::Impl {
                                   static_cast<GLintptr>(gridOffsets[index][d]),
                                   static_cast<GLsizeiptr>(gridBytesPerDraw));
             glBindVertexArray(gpuPortal.vertexArray.id());
-            glDrawElements(GL_TRIANGLES, gpuPortal.indexCount, GL_UNSIGNED_INT, nullptr);
+            glDrawElements(primitives, gpuPortal.indexCount, GL_UNSIGNED_INT, nullptr);
             stats.trianglesDrawn += static_cast<size_t>(gpuPortal.indexCount / 3);
             ++stats.drawCalls;
         }
         glBindVertexArray(0);
+    }
+
+    // Makes the view's program current: the warp program for a vertex-mode view (with its
+    // interfaces set), the forward one otherwise. True for the warp program.
+    bool useProgramFor(const View& view) {
+        if (view.warp.count == 0) {
+            glUseProgram(forward.id());
+            return false;
+        }
+        glUseProgram(warp.id());
+        glPatchParameteri(GL_PATCH_VERTICES, 3);
+        glUniform2f(kViewportSize, static_cast<float>(view.width), static_cast<float>(view.height));
+        glUniform1i(kWarpCount, view.warp.count);
+        glUniform3fv(kWarpNormal, 1, glm::value_ptr(view.warp.normal));
+        glUniform1fv(kWarpOffsets, kMaxWarpInterfaces, view.warp.offsets);
+        glUniform1fv(kWarpIndices, kMaxWarpInterfaces + 1, view.warp.indices);
+        std::vector<glm::vec4> planes;
+        if (view.volume >= 0)
+            for (const Portal& portal : scene.portals)
+                if (portal.volume && portal.instance == view.volume)
+                    planes.emplace_back(portal.plane.normal, portal.plane.d - volumeTolerance);
+        // More faces than the shader holds: none (the depth test alone, as other views).
+        if (planes.size() > static_cast<size_t>(kMaxVolumePlanes))
+            planes.clear();
+        glUniform1i(kVolumePlaneCount, static_cast<GLint>(planes.size()));
+        if (!planes.empty())
+            glUniform4fv(kVolumePlanes, static_cast<GLsizei>(planes.size()),
+                         glm::value_ptr(planes[0]));
+        return true;
     }
 
     // True when the box lies wholly on the negative side of one of the planes.
@@ -574,13 +840,22 @@ Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Renderer::~Renderer() = default;
 
 Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
-    Result<gl::Program> program = gl::linkProgram("forward shader", kVertexShader, kFragmentShader);
+    const std::string header = "#version 450 core\n";
+    Result<gl::Program> program =
+        gl::linkProgram("forward shader", kVertexShader, header + kFragmentShader);
     if (!program)
         return program.error();
+    Result<gl::Program> warp = gl::linkProgram("vertex-mode shader", kWarpVertexShader,
+                                               header + kWarpFunctions + kWarpControlShader,
+                                               header + kWarpFunctions + kWarpEvaluationShader,
+                                               header + "#define WARPED_VIEW\n" + kFragmentShader);
+    if (!warp)
+        return warp.error();
     Result<GpuScene> gpu = uploadScene(scene);
     if (!gpu)
         return gpu.error();
-    auto impl = std::make_unique<Impl>(scene, std::move(gpu).value(), std::move(program).value());
+    auto impl = std::make_unique<Impl>(scene, std::move(gpu).value(), std::move(program).value(),
+                                       std::move(warp).value());
     glGetIntegerv(GL_MAX_SAMPLES, &impl->maxSamples);
     GLint renderbuffer = 0, viewport[2] = {0, 0};
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
@@ -596,6 +871,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
         impl->instanceFrames.push_back(frame);
     }
     impl->maxSize = std::min({renderbuffer, viewport[0], viewport[1]});
+    impl->volumeTolerance = std::max(1e-5f * scene.bounds().extent(), 1e-5f);
     return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
@@ -639,9 +915,10 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glEnable(GL_CLIP_DISTANCE0);
-    glUseProgram(r.forward.id());
-    glUniform3fv(kAmbient, 1, glm::value_ptr(r.scene.settings.ambient));
-    glUniform1i(kLightCount, r.gpu.lightCount);
+    for (const gl::Program* program : {&r.forward, &r.warp}) {
+        glProgramUniform3fv(program->id(), kAmbient, 1, glm::value_ptr(r.scene.settings.ambient));
+        glProgramUniform1i(program->id(), kLightCount, r.gpu.lightCount);
+    }
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, r.gpu.lights.id());
     if (settings.mapping.kind == Mapping::Kind::Grid)
         r.uploadGrids(tree, settings.mapping.gridSize);

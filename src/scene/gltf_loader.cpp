@@ -697,10 +697,11 @@ private:
             RefractionMode mode = RefractionMode::Paper;
             if (!refraction->is_string() ||
                 !parseRefractionMode(refraction->get<std::string>(), mode))
-                refuse(object, "extras.vitrum.refraction " +
-                                   (refraction->is_string() ? quoted(refraction->get<std::string>())
-                                                            : refraction->dump()) +
-                                   ": expected paper, paper-center, axis, apparent-depth or none");
+                refuse(object,
+                       "extras.vitrum.refraction " +
+                           (refraction->is_string() ? quoted(refraction->get<std::string>())
+                                                    : refraction->dump()) +
+                           ": expected paper, paper-center, axis, apparent-depth, vertex or none");
             settings.refraction = mode;
         }
         return settings;

@@ -18,11 +18,10 @@ namespace {
 constexpr struct {
     RefractionMode mode;
     const char* name;
-} kRefractionModes[] = {{RefractionMode::Paper, "paper"},
-                        {RefractionMode::PaperCenter, "paper-center"},
-                        {RefractionMode::Axis, "axis"},
-                        {RefractionMode::ApparentDepth, "apparent-depth"},
-                        {RefractionMode::None, "none"}};
+} kRefractionModes[] = {
+    {RefractionMode::Paper, "paper"},   {RefractionMode::PaperCenter, "paper-center"},
+    {RefractionMode::Axis, "axis"},     {RefractionMode::ApparentDepth, "apparent-depth"},
+    {RefractionMode::Vertex, "vertex"}, {RefractionMode::None, "none"}};
 } // namespace
 
 const char* toString(RefractionMode mode) {

@@ -78,7 +78,7 @@ expect_refusal "unwritable output" "^vitrum: error: $work/no/such/dir/x.png|^vit
 expect_refusal "export to a missing folder" "^vitrum: error: $work/missing/x.glb: " export-default "$work/missing/x.glb"
 
 expect_refusal "portal resolution 0" "^vitrum: error: --portal-res 0: must be 1 to 16384" render --portal-res 0 "${out[@]}"
-expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': expected paper, paper-center, axis, apparent-depth or none" render --refraction bent "${out[@]}"
+expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': expected paper, paper-center, axis, apparent-depth, vertex or none" render --refraction bent "${out[@]}"
 expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" render --max-depth -1 "${out[@]}"
 expect_refusal "bad mapping" "^vitrum: error: --mapping 'grid:0': expected projective or grid:N with N from 1 to 64" render --mapping grid:0 "${out[@]}"
 expect_refusal "bad fresnel" "^vitrum: error: --fresnel 'maybe': expected schlick, exact or none" render --fresnel maybe "${out[@]}"

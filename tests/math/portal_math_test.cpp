@@ -2,6 +2,7 @@
 #include "math/portal_math.h"
 
 #include <glm/gtc/constants.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -226,6 +227,125 @@ TEST_P(RefractionByHand, PaperAndAxisMatchTheClosedForm) {
 INSTANTIATE_TEST_SUITE_P(AnglesAndIndices, RefractionByHand,
                          ::testing::Combine(::testing::Values(10.0f, 30.0f, 45.0f, 60.0f, 80.0f),
                                             ::testing::Values(1.333f, 1.5f, 2.4f)));
+
+} // namespace
+} // namespace vitrum
+
+namespace vitrum {
+namespace {
+
+// One interface y = 0 with the eye on the side `eyeSide` (+1 above, -1 below) in n1, n2 beyond.
+ParallelInterfaces surface(float n1, float n2, float eyeSide = 1.0f) {
+    ParallelInterfaces w;
+    w.count = 1;
+    w.normal = {0.0f, eyeSide, 0.0f};
+    w.offsets[0] = 0.0f;
+    w.indices[0] = n1;
+    w.indices[1] = n2;
+    return w;
+}
+
+// The brief's 1-D problem solved by plain bisection, in double: the offset x in [0, D] of P
+// from the eye's foot where f(x) = n1 x / √(x² + h1²) - n2 (D - x) / √((D - x)² + h2²) = 0.
+double bruteForceOffset(double n1, double n2, double h1, double h2, double d) {
+    double lo = 0.0, hi = d;
+    for (int i = 0; i < 200; ++i) {
+        const double x = 0.5 * (lo + hi);
+        const double f = n1 * x / std::sqrt(x * x + h1 * h1) -
+                         n2 * (d - x) / std::sqrt((d - x) * (d - x) + h2 * h2);
+        (f < 0.0 ? lo : hi) = x;
+    }
+    return 0.5 * (lo + hi);
+}
+
+TEST(RefractedPath, SingleInterfaceMatchesABruteForceSolveOfTheBriefsEquation) {
+    const struct {
+        float n1, n2;
+        glm::vec3 eye, x;
+    } cases[] = {
+        {1.0f, 1.333f, {0.2f, 1.5f, 2.0f}, {-0.3f, -1.0f, -0.5f}}, // into a pool, oblique
+        {1.0f, 1.5f, {3.0f, 0.4f, 0.0f}, {-1.0f, -0.2f, 0.5f}},    // grazing into glass
+        {1.333f, 1.0f, {0.5f, -1.0f, 0.2f}, {-2.0f, 0.5f, -3.0f}}, // from under water
+        {1.333f, 1.0f, {0.0f, -1.0f, 0.0f}, {40.0f, 0.01f, 0.0f}}, // near the critical angle
+        {1.0f, 1.333f, {0.0f, 2.0f, 0.0f}, {0.0f, -1.0f, 0.0f}},   // straight down
+    };
+    for (const auto& c : cases) {
+        const float side = c.eye.y > 0.0f ? 1.0f : -1.0f;
+        const RefractedPath path = refractedPath(surface(c.n1, c.n2, side), c.eye, c.x);
+        const double h1 = side * c.eye.y, h2 = -side * c.x.y;
+        const glm::dvec2 foot(c.eye.x, c.eye.z), target(c.x.x, c.x.z);
+        const double d = glm::length(target - foot);
+        const double expected = bruteForceOffset(c.n1, c.n2, h1, h2, d);
+        const double offset = glm::length(glm::dvec2(path.entry.x, path.entry.z) - foot);
+        EXPECT_NEAR(offset, expected, 1e-5 * (1.0 + d)) << c.n1 << " " << c.x.x;
+        EXPECT_NEAR(path.entry.y, 0.0f, 1e-5f);
+        // Snell's law at P, and the drawn point on the incident ray at the path's length.
+        const glm::vec3 in = glm::normalize(path.entry - c.eye);
+        const glm::vec3 out = glm::normalize(c.x - path.entry);
+        const float sin1 = glm::length(glm::vec2(in.x, in.z));
+        const float sin2 = glm::length(glm::vec2(out.x, out.z));
+        EXPECT_NEAR(c.n1 * sin1, c.n2 * sin2, 1e-4f);
+        expectNear(path.direction, out, 1e-4f);
+        const float length = glm::distance(c.eye, path.entry) + glm::distance(path.entry, c.x);
+        expectNear(path.warped, c.eye + in * length, 1e-4f * (1.0f + length));
+    }
+}
+
+TEST(RefractedPath, SlabShiftsTheRayByTheSlabFormula) {
+    // A slab of glass (n = 1.5) between y = 0 and y = -t, air on both sides; x below it.
+    const float t = 0.3f;
+    ParallelInterfaces w = surface(1.0f, 1.5f);
+    w.count = 2;
+    w.offsets[1] = t;
+    w.indices[2] = 1.0f;
+    const glm::vec3 eye(0.0f, 1.0f, 0.0f);
+    for (const glm::vec3 x : {glm::vec3(1.5f, -0.8f, 0.3f), glm::vec3(-0.2f, -0.5f, 0.1f),
+                              glm::vec3(6.0f, -0.4f, -2.0f)}) {
+        const RefractedPath path = refractedPath(w, eye, x);
+        const glm::vec3 first = glm::normalize(path.entry - eye);
+        // Light leaves parallel to how it came in ...
+        expectNear(path.direction, first, 1e-4f);
+        // ... displaced sideways by t sin(θ1 - θ2) / cos θ2: x's distance from the incident line.
+        const float theta1 = std::acos(first.y * -1.0f);
+        const float theta2 = std::asin(std::sin(theta1) / 1.5f);
+        const float shift = t * std::sin(theta1 - theta2) / std::cos(theta2);
+        const glm::vec3 along = x - eye;
+        const float distance = glm::length(along - first * glm::dot(along, first));
+        EXPECT_NEAR(distance, shift, 1e-4f) << x.x;
+        EXPECT_EQ(path.crossed, 2);
+    }
+}
+
+TEST(RefractedPath, PointsInFrontOfThePlaneAreContinuousWithThoseJustBehindIt) {
+    // From under water, a point just above the surface far outside the Snell window's
+    // footprint is seen at the critical angle; one just below it, where it is.
+    const ParallelInterfaces w = surface(1.333f, 1.0f, -1.0f);
+    const glm::vec3 eye(0.0f, -1.0f, 0.0f);
+    const glm::vec3 above = refractedPath(w, eye, {5.0f, 1e-6f, 0.0f}).warped;
+    const glm::vec3 below = refractedPath(w, eye, {5.0f, -1e-6f, 0.0f}).warped;
+    EXPECT_LT(glm::distance(above, below), 1e-2f);
+    const glm::vec3 direction = glm::normalize(above - eye);
+    EXPECT_NEAR(std::asin(direction.x), std::asin(1.0f / 1.333f), 2e-2f);
+    // No interface: nothing moves.
+    expectNear(refractedPath(ParallelInterfaces{}, eye, {1.0f, 2.0f, 3.0f}).warped, {1, 2, 3});
+}
+
+TEST(VertexTessellation, LevelGrowsWithTheWarpedEdgesLengthOnScreenAndStaysInRange) {
+    const ParallelInterfaces w = surface(1.0f, 1.333f);
+    const glm::vec3 eye(0.0f, 2.0f, 2.0f);
+    const glm::mat4 viewProjection =
+        glm::perspective(1.0f, 1.0f, 0.1f, 100.0f) *
+        glm::lookAt(eye, glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+    const float tiny = vertexTessellationLevel(w, eye, viewProjection, 512, 512,
+                                               {0.0f, -1.0f, 0.0f}, {0.001f, -1.0f, 0.0f});
+    const float shortEdge = vertexTessellationLevel(w, eye, viewProjection, 512, 512,
+                                                    {0.0f, -1.0f, 0.0f}, {0.2f, -1.0f, 0.0f});
+    const float longEdge = vertexTessellationLevel(w, eye, viewProjection, 512, 512,
+                                                   {-3.0f, -1.0f, 0.0f}, {3.0f, -1.0f, 0.0f});
+    EXPECT_EQ(tiny, 1.0f);
+    EXPECT_GT(longEdge, shortEdge);
+    EXPECT_LE(longEdge, kMaxTessellationLevel);
+}
 
 } // namespace
 } // namespace vitrum

@@ -527,11 +527,9 @@ TEST(LoaderScene, PortalSettingsApplyToTheirOwnNodeOnly) {
 
 TEST(LoaderScene, PortalSettingsTakeEveryModeAndTheLimitsOfResolution) {
     const std::pair<const char*, RefractionMode> modes[] = {
-        {"paper", RefractionMode::Paper},
-        {"paper-center", RefractionMode::PaperCenter},
-        {"axis", RefractionMode::Axis},
-        {"apparent-depth", RefractionMode::ApparentDepth},
-        {"none", RefractionMode::None}};
+        {"paper", RefractionMode::Paper},   {"paper-center", RefractionMode::PaperCenter},
+        {"axis", RefractionMode::Axis},     {"apparent-depth", RefractionMode::ApparentDepth},
+        {"vertex", RefractionMode::Vertex}, {"none", RefractionMode::None}};
     for (const auto& [name, mode] : modes) {
         Result<Scene> scene = loadBuilt(glassWithSettings({{"refraction", name}}), "mode");
         ASSERT_TRUE(scene) << scene.error().message;
@@ -1002,13 +1000,13 @@ const std::vector<BadInput>& badInputs() {
              return glassWith(dir, {{"refraction", "bogus"}});
          },
          "nodes[1] \"Glass\": extras.vitrum.refraction \"bogus\": expected paper, paper-center, "
-         "axis, apparent-depth or none"},
+         "axis, apparent-depth, vertex or none"},
         {"refraction mode not a string",
          [](const fs::path& dir) {
              return glassWith(dir, {{"refraction", 2}});
          },
          "nodes[1] \"Glass\": extras.vitrum.refraction 2: expected paper, paper-center, axis, "
-         "apparent-depth or none"},
+         "apparent-depth, vertex or none"},
         {"portal settings without a mesh",
          [](const fs::path& dir) {
              GltfBuilder b = glassWithSettings(json::object());

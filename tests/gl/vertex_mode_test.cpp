@@ -1,0 +1,149 @@
+// Vertex mode (RefractionMode::Vertex): markers behind flat interfaces land on the pixel where
+// exact refraction (the CPU's refractedPath, itself checked against a brute-force solve and the
+// slab formula in the unit tests) puts them.
+#include "gl/gl_environment.h"
+#include "math/portal_math.h"
+#include "plan/view_tree.h"
+#include "support/test_scenes.h"
+#include "vitrum/renderer.h"
+
+#include <cstdio>
+
+namespace vitrum {
+namespace {
+
+using test::lookingAt;
+using test::place;
+using test::translation;
+
+constexpr int kSize = 256;
+
+Image8 render(const Scene& scene, const Camera& camera, RefractionMode mode) {
+    RenderSettings s;
+    s.width = s.height = kSize;
+    s.portalResolution = 512;
+    s.refraction = mode;
+    s.fresnel = FresnelMode::None;
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    EXPECT_TRUE(renderer) << renderer.error().message;
+    Result<FrameStats> drawn = (*renderer)->renderFrame(camera, s);
+    EXPECT_TRUE(drawn) << drawn.error().message;
+    EXPECT_NO_GL_ERROR();
+    return toSrgb8((*renderer)->readFrame());
+}
+
+// The centroid of the red pixels, in pixels (row 0 at the top); (-1, -1) when there are none.
+glm::vec2 redCentroid(const Image8& image) {
+    glm::vec2 sum(0.0f);
+    int count = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x)
+            if (image.pixel(x, y)[0] > 128 && image.pixel(x, y)[1] < 64 &&
+                image.pixel(x, y)[2] < 64) {
+                sum += glm::vec2(x + 0.5f, y + 0.5f);
+                ++count;
+            }
+    return count > 4 ? sum / static_cast<float>(count) : glm::vec2(-1.0f);
+}
+
+glm::vec2 pixelOf(const Scene& scene, const Camera& camera, glm::vec3 p) {
+    const glm::vec4 clip =
+        cameraProjection(scene, camera, kSize, kSize) * cameraView(camera) * glm::vec4(p, 1.0f);
+    return {(0.5f * clip.x / clip.w + 0.5f) * kSize, (0.5f - 0.5f * clip.y / clip.w) * kSize};
+}
+
+// A 10 cm red square at `centre` facing +Y (or -Y), unlit.
+void marker(Scene& scene, glm::vec3 centre, bool facingUp = true) {
+    place(scene, "marker", makeQuad(0.1f, 0.1f, 0), test::unlitMaterial({1, 0, 0}),
+          glm::rotate(translation(centre), glm::radians(facingUp ? -90.0f : 90.0f),
+                      glm::vec3(1, 0, 0)));
+}
+
+Scene pool() {
+    Scene scene;
+    scene.source = "pool";
+    place(scene, "water", makeBox({6.0f, 2.0f, 6.0f}, 0), test::glassVolume(1.333f),
+          translation({0.0f, -1.0f, 0.0f}));
+    return scene;
+}
+
+ParallelInterfaces poolSurface(float eyeSide) {
+    ParallelInterfaces w;
+    w.count = 1;
+    w.normal = {0.0f, eyeSide, 0.0f};
+    w.indices[0] = eyeSide > 0.0f ? 1.0f : 1.333f;
+    w.indices[1] = eyeSide > 0.0f ? 1.333f : 1.0f;
+    return w;
+}
+
+void expectAt(const Image8& image, glm::vec2 expected, float tolerance, const char* what) {
+    const glm::vec2 seen = redCentroid(image);
+    ASSERT_GE(seen.x, 0.0f) << what << ": no marker";
+    std::printf("  %s: marker at (%.2f, %.2f), exact (%.2f, %.2f): %.2f px off\n", what, seen.x,
+                seen.y, expected.x, expected.y, glm::distance(seen, expected));
+    EXPECT_NEAR(seen.x, expected.x, tolerance) << what;
+    EXPECT_NEAR(seen.y, expected.y, tolerance) << what;
+}
+
+TEST(VertexMode, MarkerUnderAPoolSurfaceLandsWhereExactSnellPutsIt) {
+    Scene scene = pool();
+    // Off the view's axis, where `axis` is off too.
+    const glm::vec3 centre(-0.5f, -1.3f, 0.2f);
+    marker(scene, centre);
+    (void)finalizeScene(scene);
+    const glm::vec3 eye(0.0f, 1.2f, 1.5f);
+    const Camera camera = lookingAt(eye, {0.2f, -0.6f, -0.5f}, 60.0f);
+    const glm::vec2 exact =
+        pixelOf(scene, camera, refractedPath(poolSurface(1.0f), eye, centre).warped);
+    expectAt(render(scene, camera, RefractionMode::Vertex), exact, 0.75f, "vertex");
+    // The test tells the modes apart: `axis` and straight lines put it elsewhere.
+    const float axisError =
+        glm::distance(redCentroid(render(scene, camera, RefractionMode::Axis)), exact);
+    std::printf("  axis: %.2f px off\n", axisError);
+    EXPECT_GT(axisError, 2.0f);
+    EXPECT_GT(glm::distance(pixelOf(scene, camera, centre), exact), 10.0f);
+}
+
+TEST(VertexMode, MarkerAboveTheSurfaceSeenFromUnderWaterLandsWhereExactSnellPutsIt) {
+    Scene scene = pool();
+    const glm::vec3 centre(0.3f, 0.6f, -0.9f);
+    marker(scene, centre, false);
+    (void)finalizeScene(scene);
+    const glm::vec3 eye(0.0f, -1.0f, 1.0f);
+    const Camera camera = lookingAt(eye, {0.2f, 0.5f, -0.5f}, 60.0f);
+    const glm::vec2 exact =
+        pixelOf(scene, camera, refractedPath(poolSurface(-1.0f), eye, centre).warped);
+    expectAt(render(scene, camera, RefractionMode::Vertex), exact, 0.75f, "vertex");
+    EXPECT_GT(glm::distance(pixelOf(scene, camera, centre), exact), 10.0f);
+}
+
+TEST(VertexMode, MarkerBelowAGlassSlabIsShiftedAsTheSlabFormulaSays) {
+    // A 30 cm slab of n = 1.5 between y = 0 and y = -0.3, the marker 30 cm below it: seen
+    // through the entry face, then the parallel exit face (two interfaces, exact).
+    Scene scene;
+    scene.source = "slab";
+    place(scene, "slab", makeBox({4.0f, 0.3f, 4.0f}, 0), test::glassVolume(1.5f),
+          translation({0.0f, -0.15f, 0.0f}));
+    const glm::vec3 centre(0.3f, -0.6f, -0.4f);
+    marker(scene, centre);
+    (void)finalizeScene(scene);
+    const glm::vec3 eye(0.0f, 1.0f, 1.2f);
+    const Camera camera = lookingAt(eye, {0.2f, -0.5f, -0.4f}, 60.0f);
+    ParallelInterfaces slab = poolSurface(1.0f);
+    slab.count = 2;
+    slab.offsets[1] = 0.3f;
+    slab.indices[1] = 1.5f;
+    slab.indices[2] = 1.0f;
+    const RefractedPath path = refractedPath(slab, eye, centre);
+    const glm::vec2 exact = pixelOf(scene, camera, path.warped);
+    const Image8 image = render(scene, camera, RefractionMode::Vertex);
+    expectAt(image, exact, 0.75f, "vertex");
+    // The shift from where it would be without the slab, in pixels, as measured and as the
+    // slab formula predicts (the unit tests check refractedPath against t sin(θ1-θ2)/cos θ2).
+    const glm::vec2 straight = pixelOf(scene, camera, centre);
+    EXPECT_NEAR(glm::distance(redCentroid(image), straight), glm::distance(exact, straight), 0.75f);
+    EXPECT_GT(glm::distance(exact, straight), 5.0f);
+}
+
+} // namespace
+} // namespace vitrum
