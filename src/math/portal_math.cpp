@@ -73,9 +73,12 @@ glm::mat4 apparentDepthMatrix(const Plane& plane, float factor) {
     return m;
 }
 
-RefractedPath refractedPath(const ParallelInterfaces& w, const glm::vec3& eyeF,
-                            const glm::vec3& xF) {
-    const glm::dvec3 eye(eyeF), x(xF), n(w.normal);
+namespace {
+
+// The path to x, with x taken as lying at least a hair behind the last plane.
+RefractedPath solvePath(const ParallelInterfaces& w, const glm::dvec3& eye, const glm::dvec3& x) {
+    const glm::dvec3 n(w.normal);
+    const glm::vec3 xF(x);
     RefractedPath path;
     const glm::dvec3 v = x - eye;
     if (w.count == 0) {
@@ -128,7 +131,11 @@ RefractedPath refractedPath(const ParallelInterfaces& w, const glm::vec3& eyeF,
         double lo = 0.0, hi = distance / h[m]; // D(q) >= h_m q
         double derivative = 0.0;
         double f = evaluate(q, derivative);
-        for (int iteration = 0; iteration < 60 && hi - lo > 1e-15 * (1.0 + hi); ++iteration) {
+        for (int iteration = 0; iteration < 60; ++iteration) {
+            // Converged when the Newton step is below resolution (tested before the bracket:
+            // a step too small to move q must not turn into a bisection).
+            if (derivative > 0.0 && std::abs(f) <= 1e-14 * (1.0 + q) * derivative)
+                break;
             if (f < 0.0)
                 lo = q;
             else
@@ -136,10 +143,9 @@ RefractedPath refractedPath(const ParallelInterfaces& w, const glm::vec3& eyeF,
             double next = derivative > 0.0 ? q - f / derivative : 0.5 * (lo + hi);
             if (!(next > lo && next < hi))
                 next = 0.5 * (lo + hi); // Newton left the bracket: bisect
-            const double step = std::abs(next - q);
             q = next;
             f = evaluate(q, derivative);
-            if (step <= 1e-14 * (1.0 + q))
+            if (hi - lo <= 1e-15 * (1.0 + hi))
                 break;
         }
         double unused = 0.0;
@@ -158,6 +164,32 @@ RefractedPath refractedPath(const ParallelInterfaces& w, const glm::vec3& eyeF,
     path.crossed = crossed;
     path.length = length;
     return path;
+}
+
+} // namespace
+
+RefractedPath refractedPath(const ParallelInterfaces& w, const glm::vec3& eyeF,
+                            const glm::vec3& xF) {
+    const glm::dvec3 eye(eyeF), x(xF), n(w.normal);
+    const double front = w.count > 0 ? glm::dot(n, x) + w.offsets[w.count - 1] : -1.0;
+    if (front <= 0.0)
+        return solvePath(w, eye, x);
+    // In front of the last plane (a clipped vertex): the warp continued linearly from its foot
+    // on the plane, by its rate of change with depth there, so that a segment crossing the
+    // plane stays nearly straight under the warp and clipping it lands where it should. Where
+    // that rate explodes (leaving a denser medium outside the Snell window's footprint, where
+    // everything just beyond the plane is seen at the critical angle) the point is taken as
+    // lying a hair behind the plane instead, which keeps the map continuous.
+    const glm::dvec3 foot = x - n * front;
+    const glm::dvec3 v = foot - eye;
+    const double scale =
+        1e-3 * (glm::dot(n, eye) + w.offsets[0] + glm::length(v - n * glm::dot(n, v))) + 1e-9;
+    RefractedPath inner = solvePath(w, eye, foot - n * scale);
+    const glm::dvec3 slope = (foot - glm::dvec3(inner.warped)) / scale;
+    if (glm::length(slope) > kMaxWarpSlope)
+        return solvePath(w, eye, x);
+    inner.warped = glm::vec3(foot + front * slope);
+    return inner;
 }
 
 float vertexTessellationLevel(const ParallelInterfaces& interfaces, const glm::vec3& eye,

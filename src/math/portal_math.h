@@ -57,11 +57,13 @@ struct ParallelInterfaces {
 // layer of least index (so that D(q) has no pole) with a bisection fallback. Every x has a
 // solution (TIR limits the eye's side only). `warped` is where the vertex is drawn: on the
 // incident ray from the eye at the path's length, so that depth stays ordered along each ray.
-// A point in front of the last plane is taken as lying just behind it (its height beyond it
-// 1e-5 of the path's scale): the map is then continuous across that plane, also where light
-// leaves a denser medium and points just beyond the plane outside the Snell window's
-// footprint are seen at the critical angle, so that clipping between a kept and a clipped
-// vertex lands where it should. (Such points are clipped; only continuity matters for them.)
+// A point in front of the last plane (clipped, but the clipper interpolates towards it) gets
+// the warp continued linearly from its foot on the plane, so that a segment crossing the plane
+// stays nearly straight; where that rate of change exceeds kMaxWarpSlope (leaving a denser
+// medium outside the Snell window's footprint, where everything just beyond the plane is seen
+// at the critical angle) it is taken as lying a hair behind the plane (1e-5 of the path's
+// scale), which keeps the map continuous there.
+constexpr double kMaxWarpSlope = 8.0;
 struct RefractedPath {
     glm::vec3 warped{0.0f};    // eye + length × (direction of the first segment)
     glm::vec3 entry{0.0f};     // where the path meets the first plane (x when it crosses none)

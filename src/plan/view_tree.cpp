@@ -308,9 +308,11 @@ private:
         child.mode = mode;
         if (warp) {
             child.warp = *warp;
+            child.eye = view.eye; // exactly, not through an inverse
             child.approxView =
                 refraction.transform ? view.approxView * *refraction.transform : view.approxView;
-            child.approxEye = glm::vec3(glm::inverse(child.approxView)[3]);
+            child.approxEye = refraction.transform ? glm::vec3(glm::inverse(child.approxView)[3])
+                                                   : view.approxEye;
         }
         // Without bending (mode none) light passes the volume as if it were not there: the
         // view stays in its medium and sees straight past all of the volume's faces.

@@ -91,7 +91,7 @@ layout(location = 24) uniform vec3 warpNormal;    // towards the eye
 layout(location = 25) uniform float warpOffsets[4]; // plane i: dot(warpNormal, x) + offset = 0
 layout(location = 29) uniform float warpIndices[5]; // [0] the eye's medium, [i + 1] beyond plane i
 
-void refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
+void solvePath(vec3 x, out vec3 warped, out vec3 direction) {
     vec3 n = warpNormal;
     int crossed = warpCount;
     vec3 v = x - eyePosition;
@@ -131,6 +131,10 @@ void refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
                 f += h[i] * t[i];
                 df += h[i] * (i == m ? 1.0 : index[i] * index[i] * inversesqrt(k) / k * dp);
             }
+            // Converged when the Newton step is below float resolution (testing the bracket
+            // first would turn a step too small to move q into a bisection).
+            if (df > 0.0 && abs(f) <= 1e-7 * (1.0 + q) * df)
+                break;
             if (f < 0.0)
                 lo = q;
             else
@@ -138,10 +142,7 @@ void refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
             float next = df > 0.0 ? q - f / df : 0.5 * (lo + hi);
             if (!(next > lo && next < hi))
                 next = 0.5 * (lo + hi);
-            bool done = abs(next - q) <= 1e-7 * (1.0 + q);
             q = next;
-            if (done)
-                break;
         }
         float root2 = 1.0 + q * q;
         float p = index[m] * q * inversesqrt(root2);
@@ -156,6 +157,27 @@ void refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
         pathLength += h[i] * sqrt(1.0 + t[i] * t[i]);
     warped = eyePosition + pathLength * (u * t[0] - n) * inversesqrt(1.0 + t[0] * t[0]);
     direction = u * t[crossed] - n;
+}
+
+// In front of the last plane: continued linearly from the foot (kMaxWarpSlope = 8).
+void refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
+    vec3 n = warpNormal;
+    float front = dot(n, x) + warpOffsets[warpCount - 1];
+    if (front <= 0.0) {
+        solvePath(x, warped, direction);
+        return;
+    }
+    vec3 foot = x - n * front;
+    vec3 v = foot - eyePosition;
+    float scale =
+        1e-3 * (dot(n, eyePosition) + warpOffsets[0] + length(v - n * dot(n, v))) + 1e-9;
+    vec3 inner;
+    solvePath(foot - n * scale, inner, direction);
+    vec3 slope = (foot - inner) / scale;
+    if (length(slope) > 8.0)
+        solvePath(x, warped, direction);
+    else
+        warped = foot + front * slope;
 }
 
 vec3 warp(vec3 x) {
@@ -653,13 +675,17 @@ struct Renderer::Impl {
 
         // Only what can reach the view's image: inside its (narrowed) frustum and on the kept
         // side of its clip plane. A warped view's frustum holds where things are drawn, not
-        // where they are: only its clip plane culls.
-        std::vector<glm::vec4> planes;
-        if (!warped)
-            planes = frustumPlanes(viewProjection);
+        // where they are: its clip plane culls, and the side planes by outsideWarped.
+        std::vector<glm::vec4> planes = frustumPlanes(viewProjection);
+        std::vector<glm::vec4> sides;
+        if (warped) {
+            sides = warpCullingPlanes(view, planes);
+            planes.clear();
+        }
         planes.push_back(view.clipPlane);
         for (size_t i = 0; i < scene.instances.size(); ++i) {
-            if (outside(instanceFrames[i].bounds, planes))
+            if (outside(instanceFrames[i].bounds, planes) ||
+                outsideWarped(instanceFrames[i].bounds, view, sides))
                 continue;
             const Instance& instance = scene.instances[i];
             const Mesh& mesh = scene.meshes[instance.mesh];
@@ -755,6 +781,42 @@ struct Renderer::Impl {
             glUniform4fv(kVolumePlanes, static_cast<GLsizei>(planes.size()),
                          glm::value_ptr(planes[0]));
         return true;
+    }
+
+    // A warped view's culling planes: the frustum's side planes (they pass through the eye)
+    // that the eye's foot on the first interface lies outside of. A point X is drawn on the
+    // ray from the eye through its path's entry point P1, and P1 lies on the first plane
+    // between the eye's foot and X's projection onto it: where both are outside a side plane,
+    // so is P1, and X is not seen.
+    static std::vector<glm::vec4> warpCullingPlanes(const View& view,
+                                                    const std::vector<glm::vec4>& frustum) {
+        const glm::vec3 n = view.warp.normal;
+        const glm::vec3 foot = view.eye - n * (glm::dot(n, view.eye) + view.warp.offsets[0]);
+        std::vector<glm::vec4> sides;
+        for (int k = 0; k < 4; ++k)
+            if (glm::dot(glm::vec3(frustum[k]), foot) + frustum[k].w < 0.0f)
+                sides.push_back(frustum[k]);
+        return sides;
+    }
+
+    // True when the box's projection onto the view's first interface lies wholly outside one
+    // of the planes (see warpCullingPlanes).
+    static bool outsideWarped(const Bounds& box, const View& view,
+                              const std::vector<glm::vec4>& sides) {
+        const glm::vec3 n = view.warp.normal;
+        for (const glm::vec4& plane : sides) {
+            bool all = true;
+            for (int corner = 0; corner < 8 && all; ++corner) {
+                const glm::vec3 c((corner & 1) ? box.max.x : box.min.x,
+                                  (corner & 2) ? box.max.y : box.min.y,
+                                  (corner & 4) ? box.max.z : box.min.z);
+                const glm::vec3 projected = c - n * (glm::dot(n, c) + view.warp.offsets[0]);
+                all = glm::dot(glm::vec3(plane), projected) + plane.w < 0.0f;
+            }
+            if (all)
+                return true;
+        }
+        return false;
     }
 
     // True when the box lies wholly on the negative side of one of the planes.

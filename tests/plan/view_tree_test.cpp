@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <set>
 
 namespace vitrum {
@@ -291,6 +293,201 @@ TEST(ViewTree, MirrorSeenNearlyEdgeOnGivesAFiniteViewOrNone) {
                     ASSERT_TRUE(std::isfinite(view.projection[c][r])) << degrees;
                     ASSERT_TRUE(std::isfinite(view.view[c][r])) << degrees;
                 }
+    }
+}
+
+} // namespace
+} // namespace vitrum
+
+namespace vitrum {
+namespace {
+
+// A pool: a water box (n = 1.333) whose surface is y = 0, 1 m deep.
+Scene waterBox() {
+    Scene scene;
+    scene.source = "pool";
+    place(scene, "water", makeBox({4.0f, 1.0f, 4.0f}, 0), test::glassVolume(1.333f),
+          translation({0.0f, -0.5f, 0.0f}));
+    place(scene, "bottom", makeQuad(10.0f, 10.0f, 0), test::unlitMaterial(glm::vec3(0.5f)),
+          glm::rotate(translation({0, -1.2f, 0}), glm::radians(-90.0f), glm::vec3(1, 0, 0)));
+    (void)finalizeScene(scene);
+    return scene;
+}
+
+const View* childThrough(const ViewTree& tree, const Scene& scene, const View& parent,
+                         glm::vec3 normal) {
+    for (const PortalDraw& draw : parent.portals)
+        if (draw.refraction >= 0 &&
+            glm::dot(scene.portals[draw.portal].plane.normal, normal) > 0.999f)
+            return &tree.views[draw.refraction];
+    return nullptr;
+}
+
+void expectSameMatrix(const glm::mat4& a, const glm::mat4& b) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            EXPECT_NEAR(a[c][r], b[c][r], 1e-6f);
+}
+
+TEST(ViewTree, VertexModeChildrenKeepTheParentsEyeAndViewAndStackParallelFaces) {
+    const Scene scene = waterBox();
+    RenderSettings s = settings(3);
+    s.refraction = RefractionMode::Vertex;
+    s.fresnel = FresnelMode::None;
+    const ViewTree tree = planViews(scene, lookingAt({0.5f, 2.0f, 2.5f}, {0, -1, 0}, 60.0f), s);
+    const View& root = tree.views[0];
+    const View* inside = childThrough(tree, scene, root, {0, 1, 0});
+    ASSERT_NE(inside, nullptr);
+    EXPECT_EQ(inside->mode, RefractionMode::Vertex);
+    expectSameMatrix(inside->view, root.view);
+    EXPECT_EQ(inside->eye, root.eye);
+    EXPECT_EQ(inside->volume, 0);
+    ASSERT_EQ(inside->warp.count, 1);
+    EXPECT_NEAR(inside->warp.normal.y, 1.0f, 1e-6f);
+    EXPECT_NEAR(inside->warp.offsets[0], 0.0f, 1e-6f);
+    EXPECT_EQ(inside->warp.indices[0], 1.0f);
+    EXPECT_EQ(inside->warp.indices[1], 1.333f);
+    // It keeps what lies below the surface.
+    EXPECT_GT(glm::dot(inside->clipPlane, glm::vec4(0, -0.5f, 0, 1)), 0.0f);
+    EXPECT_LT(glm::dot(inside->clipPlane, glm::vec4(0, 0.5f, 0, 1)), 0.0f);
+    // The bottom face is parallel to the surface: still the real eye, two interfaces.
+    const View* below = childThrough(tree, scene, *inside, {0, -1, 0});
+    ASSERT_NE(below, nullptr);
+    EXPECT_EQ(below->mode, RefractionMode::Vertex);
+    expectSameMatrix(below->view, root.view);
+    ASSERT_EQ(below->warp.count, 2);
+    EXPECT_NEAR(below->warp.offsets[1], 1.0f, 1e-5f);
+    EXPECT_EQ(below->warp.indices[2], 1.0f);
+    EXPECT_EQ(below->volume, -1);
+    // A side face is not parallel to the surface: `axis` from the approximate camera.
+    int fallbacks = 0;
+    for (const PortalDraw& draw : inside->portals)
+        if (draw.refraction >= 0 && std::abs(scene.portals[draw.portal].plane.normal.y) < 0.5f) {
+            const View& side = tree.views[draw.refraction];
+            EXPECT_EQ(side.mode, RefractionMode::Axis);
+            EXPECT_EQ(side.warp.count, 0);
+            EXPECT_GT(glm::distance(side.eye, root.eye), 0.1f);
+            ++fallbacks;
+        }
+    EXPECT_GT(fallbacks, 0);
+    // Reflections inside a warped view are made from the approximate camera too.
+    EXPECT_GT(glm::distance(inside->approxEye, root.eye), 0.1f);
+}
+
+TEST(ViewTree, VertexModeFromUnderWaterWarpsFromTheWaterIntoTheAir) {
+    const Scene scene = waterBox();
+    RenderSettings s = settings(1);
+    s.refraction = RefractionMode::Vertex;
+    s.fresnel = FresnelMode::None;
+    const ViewTree tree =
+        planViews(scene, lookingAt({0.0f, -0.5f, 0.5f}, {0.3f, 1.0f, -0.5f}, 60.0f), s);
+    ASSERT_EQ(tree.views[0].volume, 0);
+    const View* up = childThrough(tree, scene, tree.views[0], {0, 1, 0});
+    ASSERT_NE(up, nullptr);
+    ASSERT_EQ(up->warp.count, 1);
+    EXPECT_NEAR(up->warp.normal.y, -1.0f, 1e-6f); // towards the eye
+    EXPECT_EQ(up->warp.indices[0], 1.333f);
+    EXPECT_EQ(up->warp.indices[1], 1.0f);
+    EXPECT_EQ(up->eye, tree.views[0].eye);
+    EXPECT_EQ(up->volume, -1);
+}
+
+// The tessellation's remaining error, measured on the CPU with the level rule the control
+// shader uses: for every edge segment and every small triangle of a uniform grid at the inner
+// level (GL's inner pattern is rings of about that size), the distance in pixels between where
+// a point's exact warp lands and where the flat tessellated triangle draws it.
+TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePool) {
+    Result<Scene> loaded = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/water_pool.glb");
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    const Scene& scene = *loaded;
+    for (const char* name : {"above", "grazing", "under_water"}) {
+        RenderSettings s;
+        s.width = 1280;
+        s.height = 720;
+        s.maxDepth = 2;
+        s.refraction = RefractionMode::Vertex;
+        const ViewTree tree = planViews(scene, *scene.findCamera(name), s);
+        double worst = 0.0, sum = 0.0;
+        size_t samples = 0, views = 0, overAPixel = 0;
+        for (const View& view : tree.views) {
+            if (view.warp.count == 0)
+                continue;
+            ++views;
+            const glm::mat4 vp = view.projection * view.view;
+            const glm::vec2 half(0.5f * view.width, 0.5f * view.height);
+            auto warped = [&](glm::vec3 x) { return refractedPath(view.warp, view.eye, x).warped; };
+            auto pixel = [&](glm::vec3 w, bool& inside) {
+                const glm::vec4 c = vp * glm::vec4(w, 1.0f);
+                inside = c.w > 0.0f && std::abs(c.x) <= c.w && std::abs(c.y) <= c.w;
+                return half * glm::vec2(c) / c.w;
+            };
+            auto measure = [&](glm::vec3 x, glm::vec3 drawn) {
+                if (glm::dot(view.clipPlane, glm::vec4(x, 1.0f)) < 0.0f)
+                    return;
+                bool a = false, b = false;
+                const float error = glm::distance(pixel(warped(x), a), pixel(drawn, b));
+                if (!a || !b)
+                    return;
+                if (error > worst && std::getenv("VITRUM_TESS_DEBUG"))
+                    std::printf("    view %d: x (%.3f %.3f %.3f) %.3f px\n",
+                                static_cast<int>(&view - tree.views.data()), x.x, x.y, x.z, error);
+                worst = std::max(worst, static_cast<double>(error));
+                sum += error;
+                ++samples;
+                overAPixel += error >= 1.0f;
+            };
+            for (const Instance& instance : scene.instances)
+                for (const Primitive& primitive : scene.meshes[instance.mesh].primitives) {
+                    if (scene.materials[primitive.material].kind == MaterialKind::Glass)
+                        continue; // portals: as flat polygons they warp the same way
+                    for (size_t t = 0; t + 2 < primitive.indices.size(); t += 3) {
+                        glm::vec3 p[3];
+                        for (int k = 0; k < 3; ++k)
+                            p[k] = glm::vec3(
+                                instance.world *
+                                glm::vec4(primitive.vertices[primitive.indices[t + k]].position,
+                                          1));
+                        float inner = 1.0f;
+                        for (int e = 0; e < 3; ++e) {
+                            const glm::vec3 a = p[e], b = p[(e + 1) % 3];
+                            const int n = static_cast<int>(vertexTessellationLevel(
+                                view.warp, view.eye, vp, view.width, view.height, a, b));
+                            inner = std::max(inner, static_cast<float>(n));
+                            for (int k = 0; k < n; ++k) {
+                                const glm::vec3 s0 = a + (b - a) * (float(k) / n);
+                                const glm::vec3 s1 = a + (b - a) * (float(k + 1) / n);
+                                const glm::vec3 w0 = warped(s0), w1 = warped(s1);
+                                for (float f : {0.25f, 0.5f, 0.75f})
+                                    measure(s0 + (s1 - s0) * f, w0 + (w1 - w0) * f);
+                            }
+                        }
+                        const int n = static_cast<int>(inner);
+                        auto at = [&](int i, int j) {
+                            return p[0] + (p[1] - p[0]) * (float(i) / n) +
+                                   (p[2] - p[0]) * (float(j) / n);
+                        };
+                        for (int i = 0; i < n; ++i)
+                            for (int j = 0; i + j < n; ++j) {
+                                const glm::vec3 c0 = at(i, j), c1 = at(i + 1, j), c2 = at(i, j + 1);
+                                measure((c0 + c1 + c2) / 3.0f,
+                                        (warped(c0) + warped(c1) + warped(c2)) / 3.0f);
+                            }
+                    }
+                }
+        }
+        ASSERT_GT(views, 0u);
+        ASSERT_GT(samples, 1000u);
+        std::printf("  %s: %zu warped views, %zu samples: error mean %.4f px, max %.4f px, "
+                    "%zu samples at 1 px or more\n",
+                    name, views, samples, sum / samples, worst, overAPixel);
+        if (std::string(name) == "under_water") {
+            // Through the surface from below, the paved floor 10 cm above the water lies at
+            // the Snell window's edge, where the warp's derivative diverges: a thin band there
+            // stays above a pixel even at the maximum level. Elsewhere below a pixel.
+            EXPECT_LT(static_cast<double>(overAPixel), 0.002 * samples) << name;
+        } else {
+            EXPECT_LT(worst, 1.0) << name;
+        }
     }
 }
 
