@@ -232,7 +232,7 @@ private:
         const glm::vec4 farSide(-facing.normal, -facing.d - clipOffset_);
         // Children not made from the real eye: from the view's camera, or in a warped view
         // from the camera `axis` would have had (View::approxView).
-        const Base approx{view.approxView, view.approxEye, visible, shown, visible};
+        const Base approx{view.approxView, visible, shown, visible};
 
         if (portal.kind == PortalKind::Mirror) {
             const float weight = view.weight * maxComponent(tint);
@@ -289,7 +289,7 @@ private:
                              mode == RefractionMode::Vertex ? RefractionMode::Axis : mode);
         if (warp) {
             // Vertex mode: the parent's eye and view matrix, no camera transform.
-            const Base real{view.view, view.eye, shown, shown, visible};
+            const Base real{view.view, shown, shown, visible};
             draw.refraction = addView(parent, view, portal, ViewKind::Refraction, real,
                                       glm::mat4(1.0f), farSide, refractionWeight, warp->count);
         } else {
@@ -405,12 +405,11 @@ private:
         return {mode, glm::inverse(*t)};
     }
 
-    // What a child is made from: the camera its transform applies to, the portal's visible
+    // What a child is made from: the view matrix its transform applies to, the portal's visible
     // part as that camera sees it (`framed`, the child's frustum is narrowed to it), as the
     // parent draws it (`inParent`) and where it lies (`onPlane`, for the grid rectangle).
     struct Base {
         const glm::mat4& view;
-        const glm::vec3& eye;
         const std::vector<glm::vec3>& framed;
         const std::vector<glm::vec3>& inParent;
         const std::vector<glm::vec3>& onPlane;
