@@ -192,11 +192,15 @@ private:
         return out;
     }
 
-    // The direction in which the view's light path arrives at x (bent in a warped view).
-    static glm::vec3 arrivalDirection(const View& view, const glm::vec3& x) {
-        if (view.warp.count > 0)
-            return refractedPath(view.warp, view.eye, x).direction;
-        return glm::normalize(x - view.eye);
+    // The direction in which the light path seen at the drawn point `drawn` travels beyond
+    // the view's interfaces (bent at each one in a warped view): the eye's ray refracted.
+    static glm::vec3 bentDirection(const View& view, const glm::vec3& drawn) {
+        glm::vec3 v = glm::normalize(drawn - view.eye);
+        for (int i = 0; i < view.warp.count; ++i)
+            if (const std::optional<glm::vec3> r = refractDirection(
+                    v, view.warp.normal, view.warp.indices[i] / view.warp.indices[i + 1]))
+                v = *r;
+        return v;
     }
 
     // The grid rectangle of `child`: the bounding rectangle, in the portal's plane, of the
@@ -247,16 +251,16 @@ private:
             return;
         }
 
-        // Glass: the Fresnel range over the visible polygon decides which layers are worth
-        // rendering.
+        // Glass: the Fresnel range over the visible polygon (as the view draws it) decides
+        // which layers are worth rendering.
         float fMin = 1.0f, fMax = 0.0f;
-        std::vector<glm::vec3> samples = visible;
+        std::vector<glm::vec3> samples = shown;
         glm::vec3 middle(0.0f);
-        for (const glm::vec3& x : visible)
-            middle += x / static_cast<float>(visible.size());
+        for (const glm::vec3& x : shown)
+            middle += x / static_cast<float>(shown.size());
         samples.push_back(middle);
         for (const glm::vec3& x : samples) {
-            const float cosine = std::abs(glm::dot(arrivalDirection(view, x), facing.normal));
+            const float cosine = std::abs(glm::dot(bentDirection(view, x), facing.normal));
             const float f = fresnel(cosine, draw.nNear, draw.nFar);
             fMin = std::min(fMin, f);
             fMax = std::max(fMax, f);
