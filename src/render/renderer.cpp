@@ -85,11 +85,11 @@ constexpr const char* kWarpFunctions = R"(
 layout(location = 1) uniform mat4 viewProjection;
 layout(location = 18) uniform vec3 eyePosition;
 layout(location = 19) uniform vec4 clipPlane;
-layout(location = 22) uniform vec2 viewportSize;
-layout(location = 23) uniform int warpCount;
-layout(location = 24) uniform vec3 warpNormal;    // towards the eye
-layout(location = 25) uniform float warpOffsets[4]; // plane i: dot(warpNormal, x) + offset = 0
-layout(location = 29) uniform float warpIndices[5]; // [0] the eye's medium, [i + 1] beyond plane i
+layout(location = 23) uniform vec2 viewportSize;
+layout(location = 24) uniform int warpCount;
+layout(location = 25) uniform vec3 warpNormal;    // towards the eye
+layout(location = 26) uniform float warpOffsets[4]; // plane i: dot(warpNormal, x) + offset = 0
+layout(location = 30) uniform float warpIndices[5]; // [0] the eye's medium, [i + 1] beyond plane i
 
 void solvePath(vec3 x, out vec3 warped, out vec3 direction) {
     vec3 n = warpNormal;
@@ -332,7 +332,7 @@ layout(location = 18) uniform vec3 eyePosition;       // the view's (virtual) ey
 layout(location = 20) uniform int gridSize;           // 0: projective mapping
 // Bit 0 (reflection), bit 1 (refraction): the child sees from this view's eye through a warp
 // (vertex mode), so its image is sampled where this point is drawn, not where it is.
-layout(location = 21) uniform int warpedLookup;
+layout(location = 22) uniform int warpedLookup;
 // A warped view inside a (convex) volume draws only what lies inside it: what lies beyond its
 // faces is seen through them, in their children. Without this the warp's chords would let
 // surfaces a millimetre outside a face (a pool's tiles) poke through it. Planes outwards,
@@ -487,14 +487,15 @@ enum Location {
     kEyePosition = 18,
     kClipPlane = 19,
     kGridSize = 20,
-    kWarpedLookup = 21,
-    kViewportSize = 22,
-    kWarpCount = 23,
-    kWarpNormal = 24,
-    kWarpOffsets = 25,
-    kWarpIndices = 29,
+    // 21 is kept free: main's points output takes it.
+    kWarpedLookup = 22,
+    kViewportSize = 23,
+    kWarpCount = 24,
+    kWarpNormal = 25,
+    kWarpOffsets = 26, // 26 to 29
+    kWarpIndices = 30, // 30 to 34
     kVolumePlaneCount = 35,
-    kVolumePlanes = 36,
+    kVolumePlanes = 36, // 36 to 67
 };
 constexpr int kMaxVolumePlanes = 32;
 
