@@ -16,6 +16,10 @@ water_pool.glb    a tiled basin sunk into a paved floor, filled by a closed wate
                   "under_water" (the eye inside the water).
 facing_mirrors.glb two parallel mirrors 3 m apart with a ball on a column between them; camera
                   "corridor" looks at one mirror slightly off its axis.
+glass_slab.glb    a glass slab (1.2 m x 0.8 m x 0.1 m, n = 1.5) standing 1 m before a gridded
+                  backdrop on a checked floor, for the accuracy report (bench/accuracy.py);
+                  cameras "deg0", "deg30" and "deg60" look at its centre at those angles of
+                  incidence.
 
 The glass and water volumes keep 1 mm clear of everything else (SCENES.md: volumes do not nest
 or touch, and coplanar faces would fight in the depth buffer).
@@ -247,6 +251,18 @@ def stripes_png():
     return png_bytes(128, 128, pixel)
 
 
+def grid_png():
+    """Square cells of four colours in a checker order, each crossed by a thin dark line, so
+    that a shift or a bend shows anywhere on it."""
+    palette = [(220, 215, 200), (200, 80, 60), (70, 140, 200), (230, 190, 60)]
+
+    def pixel(x, y):
+        if x % 16 < 2 or y % 16 < 2:
+            return (35, 35, 40)
+        return palette[(x // 16 + 2 * (y // 16)) % 4]
+    return png_bytes(128, 128, pixel)
+
+
 def checker_png(light, dark, cells=2, size=64):
     step = size // cells
     return png_bytes(size, size, lambda x, y: dark if (x // step + y // step) % 2 else light)
@@ -447,6 +463,33 @@ def facing_mirrors():
     g.write("facing_mirrors.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
 
 
+def glass_slab():
+    g = Stage()
+    floor = g.lit("Floor", (1, 1, 1), g.texture("checker", checker_png(
+        (210, 205, 190), (70, 75, 90))))
+    backdrop = g.lit("Backdrop", (1, 1, 1), g.texture("grid", grid_png()))
+    # The backdrop: 8 m x 3 m at z = -1, cells of 25 cm (8 to a texture repeat of 2 m).
+    g.thing("Floor", floor_rect(-4.0, 4.0, -1.0, 4.0), floor)
+    g.thing("Backdrop", quad([-4.0, 0, -1.0], [8.0, 0, 0], [0, 3, 0], 0.5), backdrop)
+    # The slab stands on a stone plinth, 1 mm clear of it, its faces along x and y.
+    width, height, thickness = 1.2, 0.8, 0.1
+    plinth = 0.5
+    g.thing("Plinth", box(0.4, plinth, 0.3), g.lit("Stone", (0.6, 0.58, 0.55)),
+            translation=[0, plinth / 2, 0])
+    centre = [0, plinth + 0.001 + height / 2, 0]
+    g.thing("GlassSlab", box(width, height, thickness),
+            g.glass("Glass", (0.92, 0.97, 1.0), 1.5, thickness), translation=centre)
+    g.point_light("Lamp", [1.5, 3.0, 2.5], 14, (1, 0.95, 0.88))
+    g.sun("Sun", [-0.4, -1, -0.6], 0.5)
+    # Each camera 2.4 m from the slab's centre in its horizontal plane, at the angle of
+    # incidence (from the slab's normal, +Z) its name gives.
+    for degrees in (0, 30, 60):
+        a = math.radians(degrees)
+        g.camera("deg%d" % degrees,
+                 [2.4 * math.sin(a), centre[1], 2.4 * math.cos(a)], centre, 40)
+    g.write("glass_slab.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
+
+
 def blender_room():
     g = Gltf("Khronos glTF Blender I/O v3.6.27")
     g.doc["extensionsUsed"] = ["KHR_materials_transmission", "KHR_materials_volume",
@@ -558,3 +601,4 @@ if __name__ == "__main__":
     glass_cylinder()
     water_pool()
     facing_mirrors()
+    glass_slab()

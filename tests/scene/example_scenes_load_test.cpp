@@ -40,6 +40,7 @@ TEST(ExampleScenesLoad, EachHasItsPortalsCamerasAndLights) {
         {"glass_cylinder.glb", 0, 26, 1.5f, {"front"}},
         {"water_pool.glb", 0, 6, 1.333f, {"above", "grazing", "under_water"}},
         {"facing_mirrors.glb", 2, 0, 1.0f, {"corridor"}},
+        {"glass_slab.glb", 0, 6, 1.5f, {"deg0", "deg30", "deg60"}},
     };
     for (const ExampleScene& example : examples) {
         SCOPED_TRACE(example.file);

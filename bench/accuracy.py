@@ -1,0 +1,648 @@
+#!/usr/bin/env python3
+"""The accuracy report: every refraction mode and portal mapping against the ray-traced reference.
+
+    python3 bench/accuracy.py [--vitrum build/apps/vitrum/vitrum] [--size 480x270]
+                              [--out docs/accuracy] [--doc docs/ACCURACY.md] [--jobs 2]
+
+For each view below it traces the reference once (`vitrum trace`, 1 ray a pixel through its
+centre, the rasterizer's pixel centres), renders the rasterizer's image in every refraction
+mode x portal mapping, compares each with the reference over the reference's mirror and glass
+mask, with the geometric error of the world points, and writes docs/ACCURACY.md (fully
+regenerated) with the figures' PNGs under --out. It prints the summary on stdout and progress
+on stderr. Python 3 standard library only. Run from anywhere; paths are taken relative to the
+repository. Build first: cmake --build build --target vitrum.
+"""
+import argparse
+import concurrent.futures
+import datetime
+import json
+import os
+import platform
+import shlex
+import shutil
+import statistics
+import struct
+import subprocess
+import sys
+import time
+import zlib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# The refraction modes to measure, in table order; those the binary refuses are skipped.
+MODES = ["vertex", "paper", "paper-center", "axis", "apparent-depth", "none"]
+MAPPINGS = ["projective", "grid:1", "grid:2", "grid:4", "grid:10"]
+
+# The aims the default mode is held to (issue 4): on every view a mean geometric error within
+# AIM_GEOMETRY pixels and a masked PSNR above AIM_PSNR dB; views of mirrors only, AIM_PSNR_MIRROR.
+AIM_GEOMETRY = 1.0
+AIM_PSNR = 35.0
+AIM_PSNR_MIRROR = 40.0
+# Not an aim of the issue, but the mean geometric error only covers the points it could match:
+# more than this fraction of the reference's masked points missing or unmatched is a failure too.
+AIM_HOLES = 0.01
+
+# The eye of the pool views: DISTANCE metres from the middle of the water's surface, tilted
+# from the vertical towards +Z. Straight down is 0.2 degrees off, since the CLI keeps +Y up.
+POOL_SURFACE = (0.0, -0.1, 0.0)
+POOL_DISTANCE = 3.0
+
+
+def pool_view(degrees):
+    import math
+    a = math.radians(max(degrees, 0.2))
+    x, y, z = POOL_SURFACE
+    eye = (x, y + POOL_DISTANCE * math.cos(a), z + POOL_DISTANCE * math.sin(a))
+    return ["--camera", "above", "--eye", "%.4f,%.4f,%.4f" % eye,
+            "--target", "%.4f,%.4f,%.4f" % POOL_SURFACE]
+
+
+# (name, scene relative to the repository or None for the built-in one, camera options,
+#  kind: "glass" or "mirror" (the PSNR aim), what it shows)
+VIEWS = [
+    ("pool-0", "scenes/water_pool.glb", pool_view(0), "glass",
+     "the pool from straight above (0.2 deg from the vertical)"),
+    ("pool-30", "scenes/water_pool.glb", pool_view(30), "glass", "the pool at 30 deg"),
+    ("pool-60", "scenes/water_pool.glb", pool_view(60), "glass", "the pool at 60 deg"),
+    ("pool-80", "scenes/water_pool.glb", pool_view(80), "glass", "the pool at 80 deg (grazing)"),
+    ("pool-under", "scenes/water_pool.glb", ["--camera", "under_water"], "glass",
+     "the eye under water looking up at the surface (camera under_water)"),
+    ("slab-0", "scenes/glass_slab.glb", ["--camera", "deg0"], "glass",
+     "the glass slab head-on (camera deg0)"),
+    ("slab-30", "scenes/glass_slab.glb", ["--camera", "deg30"], "glass",
+     "the slab at 30 deg incidence (camera deg30)"),
+    ("slab-60", "scenes/glass_slab.glb", ["--camera", "deg60"], "glass",
+     "the slab at 60 deg incidence (camera deg60)"),
+    ("cube-front", "scenes/glass_cube.glb", ["--camera", "front"], "glass",
+     "glass_cube.glb, one face head-on (camera front)"),
+    ("cube-corner", "scenes/glass_cube.glb", ["--camera", "corner"], "glass",
+     "glass_cube.glb, three faces (camera corner)"),
+    ("default-cube", None, ["--camera", "cube"], "glass",
+     "the built-in scene's glass cube (camera cube)"),
+    ("cylinder", "scenes/glass_cylinder.glb", ["--camera", "front"], "glass",
+     "the 24-sided glass cylinder (camera front)"),
+    ("mirrors", "scenes/facing_mirrors.glb", ["--camera", "corridor"], "mirror",
+     "two facing mirrors (camera corridor)"),
+    ("default-mirror", None, ["--camera", "mirror"], "mirror",
+     "the built-in scene's wall mirror (camera mirror); the glass cube's corner is in the "
+     "frame at the lower left, and in the mask"),
+]
+
+READING = """\
+## Reading the numbers
+
+This section is fixed text in bench/accuracy.py, written after looking at the pictures and the
+numbers of a run on llvmpipe (480x270, depth 6, portal images 256^2, the modes paper,
+paper-center, axis, apparent-depth and none); the tables above and below are regenerated.
+
+**What is measured.** Each number compares the rasterizer's image with the ray-traced
+reference of the same camera, pixel centres, shading and depth bound, over the reference's
+mask (pixels whose centre ray first meets a mirror or glass face), so that the pixels outside
+the portals, which agree, do not dilute them. *Masked PSNR* and *SSIM* compare colours. The
+*geometric error* compares places: for each masked pixel, how many pixels from it the exact
+refraction shows the world point the rasterizer drew there; it is the number that isolates the
+method. PSNR also counts every edge of the patterned backdrops and tiles that moves by a pixel,
+so on these views a method has to be right to a fraction of a pixel to pass 35 dB: no mode
+does, and on the mirrors (exact by construction) the resolution of the portal images alone
+keeps PSNR under 40 dB at 256^2 (the table of portal resolutions above). *Unmatched* points are
+drawn points that the reference shows nowhere within the search radius; *missing* are masked
+pixels where the reference shows a surface and the rasterizer drew none (a path it stopped,
+drawn black). Both are left out of the mean, so look at them beside it.
+
+**paper** (Eq. 13: the camera turned rigidly about the portal point P, keeping the distance
+|P - O|) is exact only along the one ray through P, and it has no magnification at all: at
+normal incidence the rotation is the identity, so paper draws what `none` draws (pool-0,
+slab-0: the same geometric error as none). Looking into the pool from above, the bottom is
+drawn where it is, not where it appears, about 7 px off at this size; the error grows away
+from P and with the angle of incidence (the cube seen across its corner, the cylinder's
+oblique faces). One more failure is the per-portal decision: the mode's one ray decides total
+internal reflection for the whole portal. Under water (pool-under) the central ray is beyond
+the critical angle, so the whole surface becomes a mirror and Snell's window (the sky in the
+reference's upper third) is missing; in slab-60 the camera reflected in the slab's side face
+meets the back face's centre beyond the critical angle, so a strip of the slab along its
+left edge is black (the *missing* column) where the reference shows the backdrop. **paper-center**
+is the same rotation about the portal's centre: worse wherever the camera does not look at the
+centre (slab-60, cube-corner: 7 to 9 px). **axis** also moves the displaced camera along the
+refracted ray to n2/n1 of the distance, which is the paraxial apparent-depth eye: it gets the
+magnification at normal incidence right (slab-0, cube-front: a fifth to a third of a pixel,
+the same as apparent-depth) and stays the nearest to the truth on most views, but it is still
+one rigid camera a portal: wrong off its ray by an amount that grows with the field of view
+over the portal (the pool fills the view: 1.6 to 4 px) and with the same all-or-nothing total
+internal reflection (many holes under water). **apparent-depth** keeps the real eye and scales
+what lies behind the plane along its normal by n1/n2: right for rays along the normal and close
+to it near normal incidence (slab-0, cube-front), but the apparent depth of a point really
+depends on the angle of its ray, so the error grows with the angle of incidence at each pixel:
+from the pool at 60 and 80 degrees it is worse than no refraction at all (13 and 9 px). Inside
+a volume the scale moves the exit faces too, so near the silhouettes of the cube and the
+cylinder rays through the entry face find no exit face: black holes along their sides
+(thousands of missing pixels). **none** passes straight through: its error is the refraction
+itself, the baseline the others should beat, and it uses no portal image, so every mapping
+gives the same numbers. (Under water the planner still turns the faces whose central ray is
+beyond the critical angle into mirrors in this mode too, so `none` draws there nearly the
+picture apparent-depth draws, rather than passing straight through.) A volume seen through two faces (the cubes, the cylinder, the slab)
+compounds two approximations.
+
+**grid:N** replaces the per-pixel projective division by the paper's grid: texture
+coordinates at the (N + 1)^2 corners of a grid over the portal, interpolated linearly in
+screen space between them. The perspective mapping is linear in screen space only where
+the portal is parallel to the image plane: head-on portals lose little even at grid:1
+(slab-0 nothing measurable, cube-front a quarter of a pixel), while portals seen at an angle bend by a sizeable fraction of a cell:
+grid:1 is the paper's Figure 8 (slab-60 and the facing mirrors, about 12 to 13 px; the pool at
+80 degrees), and the error falls quickly with N (grid:4 about 1 to 2 px there, grid:10 within a
+few tenths of a pixel of projective). The grid applies at every level of recursion, so the
+portals seen obliquely inside a child view (the basin's walls through the water) add to it
+even when the first portal is head-on. Projective mapping adds nothing to the mode's own error.
+
+**Differences that are not the method.** (1) Portal image resolution: every portal image is
+256^2 and is magnified where a portal covers more pixels than that (the facing mirrors, the
+pool), which blurs it and shifts points by a fraction of a pixel; the mirrors, exact in method,
+stay under 40 dB at 256^2 (see the resolution table). (2) Texture filtering: the tracer samples
+textures bilinearly from level 0 (no mipmaps), the rasterizer with mipmaps, so distant and
+oblique textures (the pool's tiles seen from above, the paving and floors far off) alias in the
+reference and are filtered in the raster image: colours differ even where geometry agrees.
+(3) No anti-aliasing in either image (one ray, one sample a pixel): every edge that moves by a
+sub-pixel amount changes whole pixels. The mask confines the metrics to the mirror and glass
+pixels, and the geometric error compares world points, not colours, so neither (2) nor (3)
+enters it; they do lower masked PSNR and SSIM even for an exact method. (4) Recursion: the
+rasterizer stops where the tracer does not (portals under 4 pixels, the product of tints below
+1/255, at most --max-views portal views a frame); the budget of 128 portal views is reached on
+most of the glass views here (each view's heading says; the volumes' internal reflections
+multiply), which cuts the deepest views first; raising it to 2000 did not change slab-60's
+numbers.
+"""
+
+
+def run(command, check=True):
+    """Runs command; returns (rc, stdout, stderr)."""
+    p = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if check and p.returncode != 0:
+        sys.exit("accuracy: failed (%d): %s\n%s" % (p.returncode, shlex.join(command),
+                                                   p.stderr.strip()))
+    return p.returncode, p.stdout, p.stderr
+
+
+def read_png(path):
+    """(width, height, channels, rows of bytes) of an 8-bit PNG, unfiltered, with no library."""
+    with open(path, "rb") as f:
+        data = f.read()
+    pos, idat = 8, b""
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    if depth != 8 or colour not in (0, 2, 4, 6):
+        sys.exit("accuracy: %s: only 8-bit PNGs without a palette are read" % path)
+    channels = {0: 1, 2: 3, 4: 2, 6: 4}[colour]
+    raw = zlib.decompress(idat)
+    stride = width * channels
+    rows, previous = [], bytearray(stride)
+    for y in range(height):
+        kind = raw[y * (stride + 1)]
+        row = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        if kind == 1:
+            for i in range(channels, stride):
+                row[i] = (row[i] + row[i - channels]) & 255
+        elif kind == 2:
+            for i in range(stride):
+                row[i] = (row[i] + previous[i]) & 255
+        elif kind == 3:
+            for i in range(stride):
+                left = row[i - channels] if i >= channels else 0
+                row[i] = (row[i] + ((left + previous[i]) >> 1)) & 255
+        elif kind == 4:
+            for i in range(stride):
+                a = row[i - channels] if i >= channels else 0
+                b = previous[i]
+                c = previous[i - channels] if i >= channels else 0
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                row[i] = (row[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(row)
+        previous = row
+    return width, height, channels, rows
+
+
+def point_flags(path):
+    """Per pixel, top row first: whether the PFM of world points has a point there."""
+    with open(path, "rb") as f:
+        data = f.read()
+    header = data.split(b"\n", 3)
+    width, height = map(int, header[1].split())
+    scale = float(header[2])
+    values = struct.unpack(("<" if scale < 0 else ">") + "%df" % (width * height * 3),
+                           header[3][:width * height * 12])
+    flags = [values[3 * i] == values[3 * i] for i in range(width * height)]
+    # PFM rows run from the bottom of the image up.
+    return [flag for y in reversed(range(height)) for flag in flags[y * width:(y + 1) * width]]
+
+
+def mask_pixels(path):
+    """The indices (top row first) of the pixels whose red is >= 128, as compare's mask."""
+    width, height, channels, rows = read_png(path)
+    return [y * width + x for y in range(height) for x in range(width)
+            if rows[y][x * channels] >= 128]
+
+
+def scene_args(scene):
+    return [os.path.join(ROOT, scene)] if scene else []
+
+
+def finite(x):
+    return x is not None and x == x and x not in (float("inf"), float("-inf"))
+
+
+def fmt(x, decimals=2):
+    if x is None:
+        return "n/a"
+    if x == float("inf"):
+        return "inf"
+    return "%.*f" % (decimals, x)
+
+
+def psnr_of(r):
+    """The masked PSNR, inf for identical images (null in the JSON)."""
+    m = r["masked"]
+    if m["psnr"] is None:
+        return float("inf") if m["mse"] == 0 else None
+    return m["psnr"]
+
+
+def meets(r, kind):
+    return not failures(r, kind)
+
+
+def failures(r, kind):
+    """Which aims a result misses, in words: '' when it meets both."""
+    out = []
+    psnr = psnr_of(r)
+    aim = AIM_PSNR_MIRROR if kind == "mirror" else AIM_PSNR
+    if psnr is None or psnr <= aim:
+        out.append("PSNR")
+    geo = r["points"]["mean"]
+    if geo is not None and geo > AIM_GEOMETRY:
+        out.append("geometry")
+    p = r["points"]
+    if p["missing"] + p["unmatched"] > AIM_HOLES * p["truthPixels"]:
+        out.append("holes")
+    return ", ".join(out)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--vitrum", default="build/apps/vitrum/vitrum")
+    parser.add_argument("--size", default="480x270")
+    parser.add_argument("--out", default="docs/accuracy", help="the figures' folder")
+    parser.add_argument("--doc", default="docs/ACCURACY.md")
+    parser.add_argument("--work", default="build/accuracy",
+                        help="every image, mask, point file and JSON (not committed)")
+    parser.add_argument("--max-depth", type=int, default=6,
+                        help="for both the rasterizer and the tracer (the rasterizer's default)")
+    parser.add_argument("--search", type=int, default=16, help="compare --search, pixels")
+    parser.add_argument("--jobs", type=int, default=2, help="renders at once")
+    parser.add_argument("--check-res", type=int, default=512,
+                        help="also draw the default mode at this portal resolution (0: skip)")
+    parser.add_argument("--views", default="", help="comma-separated view names (default all)")
+    args = parser.parse_args()
+
+    started = time.time()
+    os.chdir(ROOT)
+    vitrum = os.path.abspath(args.vitrum)
+    if not os.access(vitrum, os.X_OK):
+        sys.exit("accuracy: no vitrum at %s (build it: cmake --build build --target vitrum)"
+                 % vitrum)
+    work = os.path.abspath(args.work)
+    os.makedirs(work, exist_ok=True)
+    views = VIEWS
+    if args.views:
+        wanted = args.views.split(",")
+        views = [v for v in VIEWS if v[0] in wanted]
+        if len(views) != len(wanted):
+            sys.exit("accuracy: --views: unknown view among %s" % args.views)
+
+    # The modes this binary accepts, and its default one.
+    probe = os.path.join(work, "probe.png")
+    modes = [m for m in MODES if run([vitrum, "render", "--refraction", m, "--size", "8x8",
+                                      "--frames", "1", "--out", probe], check=False)[0] == 0]
+    skipped = [m for m in MODES if m not in modes]
+    help_text = run([vitrum, "render", "--help"])[1]
+    default_mode = "paper"
+    for line in help_text.splitlines():
+        if "--refraction" in line and "=" in line:
+            default_mode = line.split("=", 1)[1].split()[0]
+    if default_mode not in modes:
+        sys.exit("accuracy: the default mode %s is not among %s" % (default_mode, modes))
+    gl = run([vitrum, "info", "--gl"])[1]
+    renderer = next((l.split(":", 1)[1].strip() for l in gl.splitlines()
+                     if l.startswith("renderer:")), "?")
+    version = next((l.split(":", 1)[1].strip() for l in gl.splitlines()
+                    if l.startswith("version:")), "?")
+    has_glass = {}
+    for name, scene, camera, kind, _ in views:
+        info = run([vitrum, "info"] + scene_args(scene))[1]
+        has_glass[name] = " 0 glass)" not in info
+    print("accuracy: %d views, modes %s (default %s)%s, mappings %s, %s, depth %d, on %s"
+          % (len(views), ", ".join(modes), default_mode,
+             "; not in this binary: " + ", ".join(skipped) if skipped else "",
+             ", ".join(MAPPINGS), args.size, args.max_depth, renderer), file=sys.stderr)
+
+    common = ["--size", args.size, "--max-depth", str(args.max_depth)]
+
+    def base(name):
+        return os.path.join(work, name)
+
+    # 1. The references.
+    truth_points = {}  # view name -> the masked pixels where the reference has a point
+
+    def trace(view):
+        name, scene, camera, _, _ = view
+        run([vitrum, "trace"] + scene_args(scene) + camera + common +
+            ["--spp", "1", "--threads", "1", "--out", base(name + "-trace.png"),
+             "--mask-out", base(name + "-trace-mask.png"),
+             "--points-out", base(name + "-trace.pfm")])
+        flags = point_flags(base(name + "-trace.pfm"))
+        truth_points[name] = [i for i in mask_pixels(base(name + "-trace-mask.png")) if flags[i]]
+        return name
+
+    # 2. Every mode x mapping, each compared as soon as it is drawn. Views without glass are
+    # drawn in the default mode only: the refraction mode cannot change them.
+    def render(job):
+        (name, scene, camera, _, _), mode, mapping, res = job
+        stem = base("%s-%s-%s%s" % (name, mode, mapping.replace(":", ""),
+                                    "-res%d" % res if res else ""))
+        drawn = run([vitrum, "render"] + scene_args(scene) + camera + common +
+                    (["--portal-res", str(res)] if res else []) +
+                    ["--refraction", mode, "--mapping", mapping, "--frames", "1",
+                     "--out", stem + ".png", "--mask-out", stem + "-mask.png",
+                     "--points-out", stem + ".pfm"])[1]
+        views_line = [l.split()[0] for l in drawn.splitlines() if l.strip().endswith(")")
+                      and " views (" in l]
+        out = run([vitrum, "compare", base(name + "-trace.png"), stem + ".png",
+                   "--mask", base(name + "-trace-mask.png"), "--diff", stem + "-diff.png",
+                   "--json", "--points", stem + ".pfm", base(name + "-trace.pfm"),
+                   "--search", str(args.search)])[1]
+        result = json.loads(out)
+        # compare measures the pixels where the drawn image has a point; count those where it
+        # has none but the reference has one (a path the rasterizer stopped: drawn black).
+        flags = point_flags(stem + ".pfm")
+        result["points"]["missing"] = sum(1 for i in truth_points[name] if not flags[i])
+        result["points"]["truthPixels"] = len(truth_points[name])
+        result["views"] = int(views_line[0]) if views_line else None
+        return job, result
+
+    # Last, the default mode with larger portal images, to tell the method's error from the
+    # resampling of the 256^2 portal images.
+    jobs = [(view, mode, mapping, 0) for view in views
+            for mode in (modes if has_glass[view[0]] else [default_mode])
+            for mapping in MAPPINGS]
+    if args.check_res:
+        jobs += [(view, default_mode, "projective", args.check_res) for view in views]
+    results = {}  # (view name, mode, mapping) -> compare JSON
+    res_results = {}  # view name -> compare JSON at --check-res
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        for done, name in enumerate(pool.map(trace, views), 1):
+            print("accuracy: [trace %d/%d] %s" % (done, len(views), name), file=sys.stderr)
+        futures = [pool.submit(render, job) for job in jobs]
+        for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
+            (view, mode, mapping, res), r = future.result()
+            if res:
+                res_results[view[0]] = r
+            else:
+                results[(view[0], mode, mapping)] = r
+            print("accuracy: [%d/%d] %-14s %-14s %-10s PSNR %6s dB  geometry %6s px  %.0f s"
+                  % (done, len(jobs), view[0], mode,
+                     mapping + (" %d^2" % res if res else ""), fmt(psnr_of(r)),
+                     fmt(r["points"]["mean"]), time.time() - started), file=sys.stderr)
+    for view in views:
+        if not has_glass[view[0]]:
+            for mode in modes:
+                for mapping in MAPPINGS:
+                    results[(view[0], mode, mapping)] = results[(view[0], default_mode, mapping)]
+    with open(base("results.json"), "w") as f:
+        json.dump({"results": {"%s|%s|%s" % k: v for k, v in sorted(results.items())},
+                   "check_res": res_results}, f, indent=1)
+
+    # 3. The figures: the reference, the default mode and its heat map, and the paper's mode
+    # (or, when the default is the paper's, the mode nearest the truth) with its heat map.
+    figures = os.path.abspath(args.out)
+    if os.path.isdir(figures):
+        shutil.rmtree(figures)
+    os.makedirs(figures)
+
+    def best_mode(name, among):
+        def key(mode):
+            r = results[(name, mode, "projective")]
+            geo = r["points"]["mean"]
+            psnr = psnr_of(r)
+            return (geo if geo is not None else float("inf"),
+                    -(psnr if psnr is not None else -1e9))
+        return min(among, key=key)
+
+    figure_files = {}
+    for name, scene, camera, kind, _ in views:
+        shown = [default_mode]
+        if has_glass[name]:
+            other = "paper" if default_mode != "paper" and "paper" in modes else \
+                best_mode(name, [m for m in modes if m != default_mode])
+            shown.append(other)
+        files = [("reference (trace)", name + "-trace.png")]
+        for mode in shown:
+            stem = "%s-%s-projective" % (name, mode)
+            files.append(("%s%s" % (mode, " (default)" if mode == default_mode else ""),
+                          stem + ".png"))
+            files.append(("%s heat map" % mode, stem + "-diff.png"))
+        for _, file in files:
+            shutil.copyfile(base(file), os.path.join(figures, file))
+        figure_files[name] = files
+    figure_bytes = sum(os.path.getsize(os.path.join(figures, f)) for f in os.listdir(figures))
+
+    # 4. The report.
+    elapsed = time.time() - started
+    doc_dir = os.path.dirname(os.path.abspath(args.doc))
+    rel = os.path.relpath(figures, doc_dir)
+    command = "python3 bench/accuracy.py" + "".join(
+        " %s %s" % (flag, shlex.quote(str(value))) for flag, value in
+        (("--vitrum", args.vitrum), ("--size", args.size), ("--out", args.out),
+         ("--max-depth", args.max_depth), ("--search", args.search), ("--jobs", args.jobs))
+        if value != parser.get_default(flag.lstrip("-").replace("-", "_")))
+    try:
+        commit = run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], check=False)[1].strip()
+    except OSError:
+        commit = ""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next((l.split(":", 1)[1].strip() for l in f if l.startswith("model name")), cpu)
+    except OSError:
+        pass
+
+    lines = []
+    w = lines.append
+    w("# Accuracy: every refraction mode and mapping against the ray-traced reference")
+    w("")
+    w("Written by `%s` (%s; do not edit by hand: rerun it)." % (command, "bench/accuracy.py"))
+    w("")
+    w("- date: %s; run time %.0f s with %d job(s)" % (
+        datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"), elapsed, args.jobs))
+    w("- machine: %s, %d cores, %s %s; vitrum %s" % (cpu, os.cpu_count() or 0, platform.system(),
+                                                      platform.release(), commit or "?"))
+    w("- GL renderer: %s (OpenGL %s)" % (renderer, version))
+    w("- images %s; reference `vitrum trace --spp 1` (one ray through each pixel's centre, "
+      "the rasterizer's pixel centres, so that neither image is anti-aliased and both sample "
+      "the same points; more rays a pixel would blur the reference's edges and texture where "
+      "the rasterizer's are sharp); `--max-depth %d` for both the tracer and the rasterizer "
+      "(the rasterizer's default; the tracer's own is 16): a path that stops sees black in "
+      "both, so with the same bound both stop the same paths and the comparison measures the "
+      "method, not the depth limit; portal images 256^2; `compare --search %d`."
+      % (args.size, args.max_depth, args.search))
+    w("- refraction modes: %s (default: **%s**)%s; mappings: %s."
+      % (", ".join(modes), default_mode,
+         "; not in this binary, skipped: " + ", ".join(skipped) if skipped else "",
+         ", ".join(MAPPINGS)))
+    w("- aims: the default mode within %.0f px mean geometric error and above %.0f dB masked "
+      "PSNR on every view; views of mirrors above %.0f dB. \"meets aim\" applies the same "
+      "test to every row, and one more: the mean geometric error covers only the points it "
+      "matched, so a row whose *missing* (masked pixels where the reference shows a surface "
+      "and the rasterizer drew none: a path it stopped, black) plus *unmatched* points exceed "
+      "%.0f%% of the reference's masked points fails on \"holes\"."
+      % (AIM_GEOMETRY, AIM_PSNR, AIM_PSNR_MIRROR, 100 * AIM_HOLES))
+    w("")
+
+    # The summary.
+    summary = []
+    s = summary.append
+    s("## Summary")
+    s("")
+    s("Each mode with projective mapping, across the %d views (worst and median):" % len(views))
+    s("")
+    s("| mode | PSNR worst | PSNR median | SSIM worst | geometry mean px, worst | "
+      "median | views meeting the aims |")
+    s("|---|---|---|---|---|---|---|")
+    for mode in modes:
+        rs = [(results[(v[0], mode, "projective")], v[3]) for v in views]
+        psnrs = [psnr_of(r) for r, _ in rs if psnr_of(r) is not None]
+        ssims = [r["masked"]["ssim"] for r, _ in rs if r["masked"]["ssim"] is not None]
+        geos = [r["points"]["mean"] for r, _ in rs if r["points"]["mean"] is not None]
+        ok = sum(meets(r, k) for r, k in rs)
+        s("| %s%s | %s | %s | %s | %s | %s | %d of %d |" % (
+            mode, " (default)" if mode == default_mode else "",
+            fmt(min(psnrs)) if psnrs else "n/a", fmt(statistics.median(psnrs)) if psnrs else "n/a",
+            fmt(min(ssims), 3) if ssims else "n/a",
+            fmt(max(geos)) if geos else "n/a", fmt(statistics.median(geos)) if geos else "n/a",
+            ok, len(rs)))
+    s("")
+    s("The default mode (%s) with each mapping:" % default_mode)
+    s("")
+    s("| mapping | PSNR worst | PSNR median | geometry mean px, worst | median | "
+      "views meeting the aims |")
+    s("|---|---|---|---|---|---|")
+    for mapping in MAPPINGS:
+        rs = [(results[(v[0], default_mode, mapping)], v[3]) for v in views]
+        psnrs = [psnr_of(r) for r, _ in rs if psnr_of(r) is not None]
+        geos = [r["points"]["mean"] for r, _ in rs if r["points"]["mean"] is not None]
+        s("| %s | %s | %s | %s | %s | %d of %d |" % (
+            mapping, fmt(min(psnrs)), fmt(statistics.median(psnrs)), fmt(max(geos)),
+            fmt(statistics.median(geos)), sum(meets(r, k) for r, k in rs), len(rs)))
+    s("")
+    s("Per view, projective mapping: the default mode against the aims, and the mode nearest "
+      "the truth (least mean geometric error):")
+    s("")
+    s("| view | %s PSNR | %s geometry px | %s meets aim | best mode | its PSNR | "
+      "its geometry px |" % (default_mode, default_mode, default_mode))
+    s("|---|---|---|---|---|---|---|")
+    for name, _, _, kind, _ in views:
+        r = results[(name, default_mode, "projective")]
+        best = best_mode(name, modes) if has_glass[name] else "(no glass: all equal)"
+        b = results[(name, best if has_glass[name] else default_mode, "projective")]
+        miss = failures(r, kind)
+        s("| %s | %s | %s | %s | %s | %s | %s |" % (
+            name, fmt(psnr_of(r)), fmt(r["points"]["mean"]),
+            "yes" if not miss else "**no** (%s)" % miss, best, fmt(psnr_of(b)),
+            fmt(b["points"]["mean"])))
+    s("")
+    if res_results:
+        s("The default mode, projective, with portal images of 256^2 (the default, as everywhere "
+          "else here) and %d^2: what the portal images' resolution costs, apart from the "
+          "method:" % args.check_res)
+        s("")
+        s("| view | PSNR 256^2 | PSNR %d^2 | geometry px 256^2 | geometry px %d^2 | "
+          "meets aim at %d^2 |" % (args.check_res, args.check_res, args.check_res))
+        s("|---|---|---|---|---|---|")
+        for name, _, _, kind, _ in views:
+            r = results[(name, default_mode, "projective")]
+            h = res_results[name]
+            miss = failures(h, kind)
+            s("| %s | %s | %s | %s | %s | %s |" % (
+                name, fmt(psnr_of(r)), fmt(psnr_of(h)), fmt(r["points"]["mean"]),
+                fmt(h["points"]["mean"]), "yes" if not miss else "no (%s)" % miss))
+        s("")
+    lines += summary
+
+    # Where each mode fails, from the numbers.
+    w("## Where each mode misses the aims (projective mapping)")
+    w("")
+    for mode in modes:
+        missed = []
+        for name, _, _, kind, _ in views:
+            r = results[(name, mode, "projective")]
+            miss = failures(r, kind)
+            if miss:
+                missed.append("%s (%s: %s dB, %s px)" % (name, miss, fmt(psnr_of(r)),
+                                                        fmt(r["points"]["mean"])))
+        w("- **%s**: %s." % (mode, "meets both aims on every view" if not missed else
+                             "misses on %d of %d views: %s" % (len(missed), len(views),
+                                                               "; ".join(missed))))
+    w("")
+    w(READING)
+
+    # Per view.
+    w("## Per view")
+    w("")
+    for name, scene, camera, kind, what in views:
+        w("### %s" % name)
+        w("")
+        views_drawn = results[(name, default_mode, "projective")].get("views")
+        w("%s: `vitrum render %s%s` (aim: %.0f dB; %s views a frame in the default mode%s%s)." % (
+            what[0].upper() + what[1:], (scene + " ") if scene else "", shlex.join(camera),
+            AIM_PSNR_MIRROR if kind == "mirror" else AIM_PSNR,
+            "?" if views_drawn is None else str(views_drawn),
+            ", the --max-views budget reached" if views_drawn and views_drawn > 128 else "",
+            "" if has_glass[name] else "; no glass, so it was drawn in the default mode only "
+            "and every mode's rows are that one's"))
+        w("")
+        files = figure_files[name]
+        w("| " + " | ".join(label for label, _ in files) + " |")
+        w("|" + "---|" * len(files))
+        w("| " + " | ".join("![%s %s](%s/%s)" % (name, label, rel, f) for label, f in files)
+          + " |")
+        w("")
+        w("| mode | mapping | PSNR dB | SSIM | geometry mean px | p95 | max | unmatched "
+          "| missing | meets aim |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
+        for mode in (modes if has_glass[name] else [default_mode]):
+            for mapping in MAPPINGS:
+                r = results[(name, mode, mapping)]
+                p = r["points"]
+                miss = failures(r, kind)
+                w("| %s | %s | %s | %s | %s | %s | %s | %d of %d | %d of %d | %s |" % (
+                    mode, mapping, fmt(psnr_of(r)), fmt(r["masked"]["ssim"], 3),
+                    fmt(p["mean"]), fmt(p["p95"]), fmt(p["max"], 1), p["unmatched"],
+                    p["measured"] + p["unmatched"], p["missing"], p["truthPixels"],
+                    "yes" if not miss else "no (%s)" % miss))
+        w("")
+    w("Figures: %d PNGs, %.1f MB, in `%s`." % (len(os.listdir(figures)), figure_bytes / 1e6,
+                                                os.path.relpath(figures, ROOT)))
+    w("")
+    os.makedirs(doc_dir, exist_ok=True)
+    with open(args.doc, "w") as f:
+        f.write("\n".join(lines))
+    print("\n".join(summary))
+    print("accuracy: %s and %d figures (%.1f MB) in %s written in %.0f s" % (
+        args.doc, len(os.listdir(figures)), figure_bytes / 1e6, os.path.relpath(figures, ROOT),
+        time.time() - started))
+
+
+if __name__ == "__main__":
+    main()
