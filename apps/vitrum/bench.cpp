@@ -132,8 +132,19 @@ void printMachine(const Machine& m) {
                 m.glVersion.c_str());
 }
 
-// Times one configuration: frames after a warm-up, each finished before it is timed; then the
-// cost model's parts (each view drawn alone) and one profiled frame.
+// One line of progress on a terminal, rewritten in place; nothing when stderr is a file. An
+// empty `what` clears the line.
+void showProgress(const std::string& what) {
+    if (!isatty(STDERR_FILENO))
+        return;
+    std::fprintf(stderr, "\r\033[Kbench %s", what.c_str());
+    if (what.empty())
+        std::fprintf(stderr, "\r");
+    std::fflush(stderr);
+}
+
+// One configuration: a scene, a camera and settings with their own renderer; its frame times,
+// the cost model's parts (each view drawn alone) and profiled frames.
 class Bench {
 public:
     Bench(const Scene& scene, const Camera& camera, const RenderSettings& settings)
@@ -147,42 +158,54 @@ public:
         return {};
     }
 
-    Result<Spread> timeFrames(int warmup, int frames) {
-        std::vector<double> ms;
-        for (int i = 0; i < warmup + frames; ++i) {
+    // Renders `count` frames, each finished before the next; records their times if `timed`.
+    Status renderFrames(int count, bool timed) {
+        for (int i = 0; i < count; ++i) {
             const auto start = Clock::now();
             Result<FrameStats> stats = renderer_->renderFrame(camera_, settings_);
             if (!stats)
                 return stats.error();
             renderer_->finish();
-            if (i >= warmup)
-                ms.push_back(millisecondsSince(start));
+            if (timed)
+                frameMs_.push_back(millisecondsSince(start));
             stats_ = *stats;
         }
-        return spreadOf(ms);
+        return {};
     }
 
-    // The time of each view drawn alone (the root first): the median over `repeats` batches
-    // of kBatch draws finished together, so that one glFinish's fixed cost is shared.
-    Result<std::vector<double>> timeViewsAlone(int repeats) {
+    // One sample of each view drawn alone (the root first): kBatch draws finished together,
+    // so that one glFinish's fixed cost is shared. The first call only warms the targets.
+    Status sampleViewsAlone() {
         constexpr int kBatch = 4;
-        std::vector<double> medians;
+        const bool warming = aloneMs_.empty();
+        aloneMs_.resize(stats_.views);
         for (size_t view = 0; view < stats_.views; ++view) {
-            std::vector<double> ms;
-            for (int i = 0; i < repeats + 1; ++i) { // the first batch warms the view's target
-                const auto start = Clock::now();
-                for (int j = 0; j < kBatch; ++j)
-                    if (Status drawn =
-                            renderer_->drawViewAlone(camera_, settings_, static_cast<int>(view));
-                        !drawn)
-                        return drawn.error();
-                renderer_->finish();
-                if (i > 0)
-                    ms.push_back(millisecondsSince(start) / kBatch);
-            }
-            medians.push_back(median(ms));
+            const auto start = Clock::now();
+            for (int j = 0; j < kBatch; ++j)
+                if (Status drawn =
+                        renderer_->drawViewAlone(camera_, settings_, static_cast<int>(view));
+                    !drawn)
+                    return drawn;
+            renderer_->finish();
+            if (!warming)
+                aloneMs_[view].push_back(millisecondsSince(start) / kBatch);
         }
+        return {};
+    }
+
+    Spread frameSpread() const { return spreadOf(frameMs_); }
+    // The median time of each view drawn alone.
+    std::vector<double> viewsAlone() const {
+        std::vector<double> medians;
+        for (const std::vector<double>& samples : aloneMs_)
+            medians.push_back(samples.empty() ? 0.0 : median(samples));
         return medians;
+    }
+    double idealMs() const {
+        double sum = 0.0;
+        for (double v : viewsAlone())
+            sum += v;
+        return sum;
     }
 
     // One frame with GPU timestamps and CPU timers; its events go to `trace` (if any), shifted
@@ -240,7 +263,37 @@ private:
     RenderSettings settings_;
     std::unique_ptr<Renderer> renderer_;
     FrameStats stats_;
+    std::vector<double> frameMs_;
+    std::vector<std::vector<double>> aloneMs_; // [view] samples
 };
+
+// Times every configuration in turn, a few frames a visit, until each has `frames` timed
+// frames after `warmup` untimed ones; then, when `costModel`, the views alone the same way.
+// Interleaved, a slow change in the machine's load falls on every configuration alike, so
+// that their ratios hold even when their absolute times drift.
+Status timeInterleaved(std::vector<std::unique_ptr<Bench>>& benches, int warmup, int frames,
+                       bool costModel, const std::string& what) {
+    constexpr int kFramesAVisit = 3;
+    for (auto& bench : benches)
+        if (Status done = bench->renderFrames(std::max(warmup, 1), false); !done)
+            return done;
+    for (int timed = 0; timed < frames; timed += kFramesAVisit) {
+        showProgress(what + ": frame " + std::to_string(timed) + " of " + std::to_string(frames));
+        for (auto& bench : benches)
+            if (Status done = bench->renderFrames(std::min(kFramesAVisit, frames - timed), true);
+                !done)
+                return done;
+    }
+    if (costModel)
+        for (int round = 0; round < 1 + std::max(3, frames / 4); ++round) {
+            showProgress(what + ": views alone, round " + std::to_string(round));
+            for (auto& bench : benches)
+                if (Status done = bench->sampleViewsAlone(); !done)
+                    return done;
+        }
+    showProgress("");
+    return {};
+}
 
 // A few profiled frames of `bench` into a trace file.
 Status writeTrace(Bench& bench, const std::string& path, int frames) {
@@ -263,17 +316,6 @@ void printBreakdown(const char* what, const Breakdown& b) {
     std::printf("GPU times are timestamps between views; within a view, the JSON and the trace "
                 "split clears, composition and geometry (on llvmpipe, which runs a view's "
                 "commands in bins, only the view's total is meaningful).\n");
-}
-
-// One line of progress on a terminal, rewritten in place; nothing when stderr is a file. An
-// empty `what` clears the line.
-void showProgress(const std::string& what) {
-    if (!isatty(STDERR_FILENO))
-        return;
-    std::fprintf(stderr, "\r\033[Kbench %s", what.c_str());
-    if (what.empty())
-        std::fprintf(stderr, "\r");
-    std::fflush(stderr);
 }
 
 Status writeJson(const std::string& path, const json& document) {
@@ -336,51 +378,52 @@ int runBenchTable1(const BenchOptions& options) {
     std::vector<Table1Row> rows;
     json configurations = json::array();
     Breakdown breakdown12;
-    for (int resolution : {256, 128}) {
-        double noPortalsMs = 0.0;
-        for (int portals : kTable1Portals) {
-            showProgress("table1: " + std::to_string(portals) + " panes at " +
-                         std::to_string(resolution) + "²");
-            const Scene scene = makePaneRoom(portals);
-            Bench bench(scene, *scene.findCamera("overview"),
-                        table1Settings(size->first, size->second, resolution));
-            if (Status created = bench.create(); !created)
+    std::vector<Scene> scenes;
+    for (int portals : kTable1Portals)
+        scenes.push_back(makePaneRoom(portals));
+    std::vector<std::unique_ptr<Bench>> benches; // 256² for each count, then 128²
+    for (int resolution : {256, 128})
+        for (const Scene& scene : scenes) {
+            benches.push_back(
+                std::make_unique<Bench>(scene, *scene.findCamera("overview"),
+                                        table1Settings(size->first, size->second, resolution)));
+            if (Status created = benches.back()->create(); !created)
                 return fail(created.error().message);
-            Result<Spread> ms = bench.timeFrames(options.warmup, options.frames);
-            if (!ms)
-                return fail(ms.error().message);
-            Result<std::vector<double>> alone =
-                bench.timeViewsAlone(std::max(3, options.frames / 4));
-            if (!alone)
-                return fail(alone.error().message);
-            if (portals == 0)
-                noPortalsMs = ms->median;
-            // The ideal: the frame without portals plus every portal's view drawn alone.
-            double ideal = noPortalsMs;
-            for (size_t v = 1; v < alone->size(); ++v)
-                ideal += (*alone)[v];
-            Result<Breakdown> breakdown = bench.profileFrame(nullptr, 0.0);
-            if (!breakdown)
-                return fail(breakdown.error().message);
-            if (portals == 12 && resolution == 256) {
-                breakdown12 = *breakdown;
-                if (!options.traceJson.empty())
-                    if (Status written = writeTrace(bench, options.traceJson, 3); !written)
-                        return fail(written.error().message);
-            }
-            rows.push_back({portals, resolution, *ms, bench.stats().views, ideal});
-            configurations.push_back({{"portals", portals},
-                                      {"portal_resolution", resolution},
-                                      {"views", bench.stats().views},
-                                      {"fps_median", 1000.0 / ms->median},
-                                      {"ms", toJson(*ms)},
-                                      {"ideal_ms", ideal},
-                                      {"measured_over_ideal", ms->median / ideal},
-                                      {"view_alone_ms", *alone},
-                                      {"breakdown", toJson(*breakdown)}});
         }
+    if (Status timed = timeInterleaved(benches, options.warmup, options.frames, true, "table1");
+        !timed)
+        return fail(timed.error().message);
+    const size_t counts = std::size(kTable1Portals);
+    for (size_t b = 0; b < benches.size(); ++b) {
+        Bench& bench = *benches[b];
+        const int portals = kTable1Portals[b % counts];
+        const int resolution = b < counts ? 256 : 128;
+        const Spread ms = bench.frameSpread();
+        // The ideal: the frame without portals plus every portal's view drawn alone.
+        const std::vector<double> alone = bench.viewsAlone();
+        double ideal = benches[b < counts ? 0 : counts]->frameSpread().median;
+        for (size_t v = 1; v < alone.size(); ++v)
+            ideal += alone[v];
+        Result<Breakdown> breakdown = bench.profileFrame(nullptr, 0.0);
+        if (!breakdown)
+            return fail(breakdown.error().message);
+        if (portals == 12 && resolution == 256) {
+            breakdown12 = *breakdown;
+            if (!options.traceJson.empty())
+                if (Status written = writeTrace(bench, options.traceJson, 3); !written)
+                    return fail(written.error().message);
+        }
+        rows.push_back({portals, resolution, ms, bench.stats().views, ideal});
+        configurations.push_back({{"portals", portals},
+                                  {"portal_resolution", resolution},
+                                  {"views", bench.stats().views},
+                                  {"fps_median", 1000.0 / ms.median},
+                                  {"ms", toJson(ms)},
+                                  {"ideal_ms", ideal},
+                                  {"measured_over_ideal", ms.median / ideal},
+                                  {"view_alone_ms", alone},
+                                  {"breakdown", toJson(*breakdown)}});
     }
-    showProgress("");
 
     std::printf("\n| refraction portals | 256²: fps | 256²: ms (p10-p90) | 256²: measured ÷ "
                 "ideal | 128²: fps | 128²: ms (p10-p90) | 128²: measured ÷ ideal | paper, 256²: "
@@ -442,18 +485,17 @@ int runBenchScene(const BenchOptions& options) {
         return fail(context.error().message);
     const Machine machine = describeMachine(**context);
 
-    Bench bench(*scene, *camera, *settings);
+    std::vector<std::unique_ptr<Bench>> benches;
+    benches.push_back(std::make_unique<Bench>(*scene, *camera, *settings));
+    Bench& bench = *benches.front();
     if (Status created = bench.create(); !created)
         return fail(created.error().message);
-    Result<Spread> ms = bench.timeFrames(options.warmup, options.frames);
-    if (!ms)
-        return fail(ms.error().message);
-    Result<std::vector<double>> alone = bench.timeViewsAlone(std::max(3, options.frames / 4));
-    if (!alone)
-        return fail(alone.error().message);
-    double ideal = 0.0;
-    for (double v : *alone)
-        ideal += v;
+    if (Status timed = timeInterleaved(benches, options.warmup, options.frames, true, "scene");
+        !timed)
+        return fail(timed.error().message);
+    const Spread ms = bench.frameSpread();
+    const std::vector<double> alone = bench.viewsAlone();
+    const double ideal = bench.idealMs();
     Result<Breakdown> breakdown = bench.profileFrame(nullptr, 0.0);
     if (!breakdown)
         return fail(breakdown.error().message);
@@ -469,8 +511,8 @@ int runBenchScene(const BenchOptions& options) {
     std::printf("\n| views | triangles drawn | fps | ms per frame (p10-p90, min-max) | ideal ms "
                 "| measured ÷ ideal |\n|---|---|---|---|---|---|\n"
                 "| %zu | %zu | %.1f | %.2f (%.2f-%.2f, %.2f-%.2f) | %.2f | %.2f |\n",
-                bench.stats().views, bench.stats().trianglesDrawn, 1000.0 / ms->median, ms->median,
-                ms->p10, ms->p90, ms->min, ms->max, ideal, ms->median / ideal);
+                bench.stats().views, bench.stats().trianglesDrawn, 1000.0 / ms.median, ms.median,
+                ms.p10, ms.p90, ms.min, ms.max, ideal, ms.median / ideal);
     std::printf("ideal = every view drawn alone at its resolution (the root with its portals "
                 "but no portal images)\n");
     printBreakdown("this scene", *breakdown);
@@ -486,11 +528,11 @@ int runBenchScene(const BenchOptions& options) {
                                {"warmup", options.warmup},
                                {"views", bench.stats().views},
                                {"triangles_drawn", bench.stats().trianglesDrawn},
-                               {"fps_median", 1000.0 / ms->median},
-                               {"ms", toJson(*ms)},
+                               {"fps_median", 1000.0 / ms.median},
+                               {"ms", toJson(ms)},
                                {"ideal_ms", ideal},
-                               {"measured_over_ideal", ms->median / ideal},
-                               {"view_alone_ms", *alone},
+                               {"measured_over_ideal", ms.median / ideal},
+                               {"view_alone_ms", alone},
                                {"breakdown", toJson(*breakdown)}};
         if (Status written = writeJson(options.json, document); !written)
             return fail(written.error().message);
@@ -560,25 +602,31 @@ int runBenchScaling(const BenchOptions& options) {
         double ms = 0.0, overIdeal = 0.0;
         size_t views = 0, triangles = 0;
     };
-    auto measure = [&](const Scene& scene, const Camera& camera, const RenderSettings& settings,
-                       bool costModel) -> Result<Point> {
-        Bench bench(scene, camera, settings);
-        if (Status created = bench.create(); !created)
-            return created.error();
-        Result<Spread> ms = bench.timeFrames(options.warmup, options.frames);
-        if (!ms)
-            return ms.error();
-        Point point{ms->median, 0.0, bench.stats().views, scene.triangleCount()};
-        if (costModel) {
-            Result<std::vector<double>> alone = bench.timeViewsAlone(3);
-            if (!alone)
-                return alone.error();
-            double ideal = 0.0;
-            for (double v : *alone)
-                ideal += v;
-            point.overIdeal = ms->median / ideal;
+    // Configurations of one series, timed interleaved; their scenes outlive their renderers.
+    struct Config {
+        const Scene* scene;
+        Camera camera;
+        RenderSettings settings;
+    };
+    auto measureAll = [&](const std::vector<Config>& configs, bool costModel,
+                          const std::string& what) -> Result<std::vector<Point>> {
+        std::vector<std::unique_ptr<Bench>> benches;
+        for (const Config& c : configs) {
+            benches.push_back(std::make_unique<Bench>(*c.scene, c.camera, c.settings));
+            if (Status created = benches.back()->create(); !created)
+                return created.error();
         }
-        return point;
+        if (Status timed = timeInterleaved(benches, options.warmup, options.frames, costModel,
+                                           "scaling: " + what);
+            !timed)
+            return timed.error();
+        std::vector<Point> points;
+        for (size_t i = 0; i < benches.size(); ++i) {
+            const double ms = benches[i]->frameSpread().median;
+            points.push_back({ms, costModel ? ms / benches[i]->idealMs() : 0.0,
+                              benches[i]->stats().views, configs[i].scene->triangleCount()});
+        }
+        return points;
     };
     auto wanted = [&](const char* axis) { return options.axis == "all" || options.axis == axis; };
     json document = {{"benchmark", "scaling"}, {"machine", toJson(machine)}};
@@ -586,93 +634,110 @@ int runBenchScaling(const BenchOptions& options) {
     const RenderSettings base = table1Settings(size->first, size->second, 256);
 
     if (wanted("triangles")) {
+        // For each count, the room without portals and with six panes.
+        std::vector<Scene> scenes;
+        for (int extra : {0, 10000, 100000, 1000000}) {
+            scenes.push_back(makePaneRoom(0, extra));
+            scenes.push_back(makePaneRoom(6, extra));
+        }
+        std::vector<Config> configs;
+        for (const Scene& scene : scenes)
+            configs.push_back({&scene, *scene.findCamera("overview"), base});
+        Result<std::vector<Point>> p = measureAll(configs, false, "triangles");
+        if (!p)
+            return fail(p.error().message);
         Series s{"triangles",
                  "Cost against scene triangles (a sphere behind the panes)",
                  "triangles 0-panes-ms 6-panes-ms",
                  {}};
-        for (int extra : {0, 10000, 100000, 1000000}) {
-            showProgress("scaling: triangles " + std::to_string(extra));
-            const Scene none = makePaneRoom(0, extra), six = makePaneRoom(6, extra);
-            Result<Point> a = measure(none, *none.findCamera("overview"), base, false);
-            Result<Point> b = a ? measure(six, *six.findCamera("overview"), base, false) : a;
-            if (!b)
-                return fail(b.error().message);
-            s.rows.push_back({static_cast<double>(six.triangleCount()), a->ms, b->ms});
-        }
+        for (size_t i = 0; i < p->size(); i += 2)
+            s.rows.push_back(
+                {static_cast<double>((*p)[i + 1].triangles), (*p)[i].ms, (*p)[i + 1].ms});
         done.push_back(s);
     }
     if (wanted("portals")) {
+        const std::vector<int> counts = {0, 1, 2, 4, 8, 16, 32, 64};
+        std::vector<Scene> scenes;
+        for (int panes : counts)
+            scenes.push_back(makePaneRoom(panes));
+        std::vector<Config> configs;
+        for (const Scene& scene : scenes)
+            configs.push_back({&scene, *scene.findCamera("overview"), base});
+        Result<std::vector<Point>> p = measureAll(configs, true, "portals");
+        if (!p)
+            return fail(p.error().message);
         Series s{"portals",
                  "Cost against portal count (panes at 256²)",
                  "portals views ms measured/ideal",
                  {}};
-        for (int panes : {0, 1, 2, 4, 8, 16, 32, 64}) {
-            showProgress("scaling: portals " + std::to_string(panes));
-            const Scene scene = makePaneRoom(panes);
-            Result<Point> p = measure(scene, *scene.findCamera("overview"), base, true);
-            if (!p)
-                return fail(p.error().message);
-            s.rows.push_back(
-                {static_cast<double>(panes), static_cast<double>(p->views), p->ms, p->overIdeal});
-        }
+        for (size_t i = 0; i < counts.size(); ++i)
+            s.rows.push_back({static_cast<double>(counts[i]), static_cast<double>((*p)[i].views),
+                              (*p)[i].ms, (*p)[i].overIdeal});
         done.push_back(s);
     }
     if (wanted("depth")) {
+        const Scene scene = makeFacingMirrorsRoom();
+        std::vector<Config> configs;
+        for (int depth = 0; depth <= 8; ++depth) {
+            RenderSettings settings = base;
+            settings.fresnel.reset();
+            settings.maxDepth = depth;
+            configs.push_back({&scene, facingMirrorsCamera(), settings});
+        }
+        Result<std::vector<Point>> p = measureAll(configs, false, "depth");
+        if (!p)
+            return fail(p.error().message);
         Series s{"depth",
                  "Cost against recursion depth (two facing mirrors, 256² views)",
                  "depth views ms",
                  {}};
-        const Scene scene = makeFacingMirrorsRoom();
-        RenderSettings settings = base;
-        settings.fresnel.reset();
-        for (int depth = 0; depth <= 8; ++depth) {
-            showProgress("scaling: depth " + std::to_string(depth));
-            settings.maxDepth = depth;
-            Result<Point> p = measure(scene, facingMirrorsCamera(), settings, false);
-            if (!p)
-                return fail(p.error().message);
-            s.rows.push_back({static_cast<double>(depth), static_cast<double>(p->views), p->ms});
-        }
+        for (size_t depth = 0; depth < p->size(); ++depth)
+            s.rows.push_back({static_cast<double>(depth), static_cast<double>((*p)[depth].views),
+                              (*p)[depth].ms});
         done.push_back(s);
     }
     if (wanted("resolution")) {
+        const std::vector<int> resolutions = {32, 64, 128, 256, 512, 1024};
+        const Scene scene = makePaneRoom(12);
+        std::vector<Config> configs;
+        for (int resolution : resolutions) {
+            RenderSettings settings = base;
+            settings.portalResolution = resolution;
+            configs.push_back({&scene, *scene.findCamera("overview"), settings});
+        }
+        Result<std::vector<Point>> p = measureAll(configs, true, "resolution");
+        if (!p)
+            return fail(p.error().message);
         Series s{"resolution",
                  "Cost against portal resolution (12 panes)",
                  "resolution ms measured/ideal",
                  {}};
-        const Scene scene = makePaneRoom(12);
-        for (int resolution : {32, 64, 128, 256, 512, 1024}) {
-            showProgress("scaling: resolution " + std::to_string(resolution));
-            RenderSettings settings = base;
-            settings.portalResolution = resolution;
-            Result<Point> p = measure(scene, *scene.findCamera("overview"), settings, true);
-            if (!p)
-                return fail(p.error().message);
-            s.rows.push_back({static_cast<double>(resolution), p->ms, p->overIdeal});
-        }
+        for (size_t i = 0; i < resolutions.size(); ++i)
+            s.rows.push_back({static_cast<double>(resolutions[i]), (*p)[i].ms, (*p)[i].overIdeal});
         done.push_back(s);
     }
     if (wanted("size")) {
+        const std::vector<int> heights = {180, 360, 720, 1080, 1440};
+        const Scene none = makePaneRoom(0), twelve = makePaneRoom(12);
+        std::vector<Config> configs;
+        for (int height : heights) {
+            RenderSettings settings = base;
+            settings.width = height * 16 / 9;
+            settings.height = height;
+            configs.push_back({&none, *none.findCamera("overview"), settings});
+            configs.push_back({&twelve, *twelve.findCamera("overview"), settings});
+        }
+        Result<std::vector<Point>> p = measureAll(configs, false, "size");
+        if (!p)
+            return fail(p.error().message);
         Series s{"size",
                  "Cost against frame size (0 and 12 panes at 256²)",
                  "height 0-panes-ms 12-panes-ms",
                  {}};
-        const Scene none = makePaneRoom(0), twelve = makePaneRoom(12);
-        for (int height : {180, 360, 720, 1080, 1440}) {
-            showProgress("scaling: size " + std::to_string(height));
-            RenderSettings settings = base;
-            settings.width = height * 16 / 9;
-            settings.height = height;
-            Result<Point> a = measure(none, *none.findCamera("overview"), settings, false);
-            Result<Point> b =
-                a ? measure(twelve, *twelve.findCamera("overview"), settings, false) : a;
-            if (!b)
-                return fail(b.error().message);
-            s.rows.push_back({static_cast<double>(height), a->ms, b->ms});
-        }
+        for (size_t i = 0; i < heights.size(); ++i)
+            s.rows.push_back({static_cast<double>(heights[i]), (*p)[2 * i].ms, (*p)[2 * i + 1].ms});
         done.push_back(s);
     }
-    showProgress("");
     for (const Series& s : done) {
         if (Status written = writeSeries(s, options.outDir); !written)
             return fail(written.error().message);

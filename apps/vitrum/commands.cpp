@@ -557,7 +557,8 @@ int runCompare(const CompareOptions& options) {
             out["points"] = {
                 {"drawn", options.points[0]},        {"truth", options.points[1]},
                 {"searchRadius", options.search},    {"measured", geometric->measured},
-                {"unmatched", geometric->unmatched}, {"mean", jsonNumber(geometric->mean)},
+                {"unmatched", geometric->unmatched}, {"missing", geometric->missing},
+                {"mean", jsonNumber(geometric->mean)},
                 {"p95", jsonNumber(geometric->p95)}, {"max", jsonNumber(geometric->max)}};
         std::printf("%s\n", out.dump(2).c_str());
         return 0;
@@ -574,9 +575,9 @@ int runCompare(const CompareOptions& options) {
     if (geometric)
         std::printf(
             "geometric error of %s against %s (search %d px): %zu measured, %zu "
-            "unmatched\n  mean %s px, p95 %s px, max %s px\n",
+            "unmatched, %zu missing\n  mean %s px, p95 %s px, max %s px\n",
             options.points[0].c_str(), options.points[1].c_str(), options.search,
-            geometric->measured, geometric->unmatched, formatMetric(geometric->mean, 3).c_str(),
+            geometric->measured, geometric->unmatched, geometric->missing, formatMetric(geometric->mean, 3).c_str(),
             formatMetric(geometric->p95, 3).c_str(), formatMetric(geometric->max, 3).c_str());
     if (!options.diff.empty())
         std::printf("wrote the difference heat map to %s (black 0 to pale yellow %d codes)\n",

@@ -166,8 +166,8 @@ int main(int argc, char** argv) {
     compareCommand->footer(
         "JSON keys: a, b, width, height; whole and (with --mask) masked: pixels, mse, psnr,\n"
         "ssim, ssimPixels, meanAbsError, maxAbsError (8-bit codes); mask, diff (file names);\n"
-        "points (with --points): drawn, truth, searchRadius, measured, unmatched, mean, p95,\n"
-        "max (pixels). Undefined values (an infinite PSNR, nothing to measure) are null.\n");
+        "points (with --points): drawn, truth, searchRadius, measured, unmatched, missing, mean,\n"
+        "p95, max (pixels). Undefined values (an infinite PSNR, nothing to measure) are null.\n");
 
     CLI11_PARSE(app, argc, argv);
     if (table1Command->parsed())

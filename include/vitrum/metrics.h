@@ -59,6 +59,7 @@ Result<Image8> diffHeatMap(const Image8& a, const Image8& b, const Image8* mask 
 struct GeometricError {
     size_t measured = 0;  // drawn pixels whose point was found in the truth image
     size_t unmatched = 0; // drawn pixels whose point is not visible near them in the truth
+    size_t missing = 0;   // pixels where the truth shows a point and nothing was drawn
     double mean = 0;      // pixels
     double p95 = 0;       // pixels, nearest-rank 95th percentile
     double max = 0;       // pixels

@@ -339,6 +339,10 @@ Result<GeometricError> geometricError(const PointImage& drawn, const PointImage&
         worker.join();
 
     GeometricError result;
+    for (int y = 0; y < drawn.height; ++y)
+        for (int x = 0; x < drawn.width; ++x)
+            result.missing += inMask(mask, x, y) && std::isnan(drawn.pixel(x, y)[0]) &&
+                              !std::isnan(truth.pixel(x, y)[0]);
     std::vector<double> errors;
     for (const PixelOutcome& outcome : outcomes) {
         if (outcome.state == PixelOutcome::State::Unmatched)

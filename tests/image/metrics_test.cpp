@@ -265,6 +265,8 @@ TEST(GeometricError, SkipsPixelsWithoutPointsAndOutsideTheMask) {
     ASSERT_TRUE(e) << e.error().message;
     EXPECT_EQ(e->measured, 10u * 19u);
     EXPECT_EQ(e->unmatched, 0u);
+    // The top row's masked pixels show a point in the truth and none drawn: missing.
+    EXPECT_EQ(e->missing, 10u);
     EXPECT_NEAR(e->mean, 1.0, 1e-6);
 }
 
