@@ -79,7 +79,7 @@ The paper's argument, measured: the reference tracer (Embree, exact rays, all co
 the rasterizer for the same frame of the built-in scene at 1280x720, one sample a pixel.
 EOF
 step "tracer"
-run "$vitrum" trace --camera overview --size 1280x720 --spp 1 --out "$results/trace.png"
+run "$vitrum" trace --camera overview --size 1280x720 --spp 1 --out out/bench-trace.png
 run "$vitrum" bench scene --camera overview --frames 5 --warmup 1
 
 if "$vitrum" render --refraction vertex --size 8x8 --frames 1 --out "$results/probe.png" \
