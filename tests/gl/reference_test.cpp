@@ -123,5 +123,37 @@ TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
     EXPECT_GT(blue, 100);
 }
 
+// The pool's floor and boxes seen through its surface from 40° off the vertical, the walls out
+// of view: with the `vertex` mode each point is drawn within a pixel of where the tracer's
+// exact refraction shows it, on average; the paper's rotation misses by several pixels.
+TEST(Reference, VertexModeDrawsThePoolFloorWithinAPixelOfTheTruth) {
+    Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/water_pool.glb");
+    ASSERT_TRUE(scene) << scene.error().message;
+    const Camera camera = lookingAt({0.0f, 1.8f, 2.1f}, {0.0f, -1.2f, 0.0f}, 22.0f);
+    TraceSettings trace;
+    trace.width = 160;
+    trace.height = 120;
+    trace.maxDepth = 6;
+    Result<TraceResult> truth = traceFrame(*scene, camera, trace);
+    ASSERT_TRUE(truth) << truth.error().message;
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
+    ASSERT_TRUE(renderer) << renderer.error().message;
+    auto errorOf = [&](RefractionMode mode) {
+        RenderSettings settings = test::sized(trace.width, trace.height);
+        settings.refraction = mode;
+        settings.writePoints = true;
+        EXPECT_TRUE((*renderer)->renderFrame(camera, settings));
+        Result<FramePoints> drawn = (*renderer)->readPoints();
+        EXPECT_TRUE(drawn);
+        Result<GeometricError> e = geometricError(drawn->points, truth->points, &truth->mask, 16);
+        EXPECT_TRUE(e) << e.error().message;
+        return *e;
+    };
+    const GeometricError vertex = errorOf(RefractionMode::Vertex);
+    EXPECT_GT(vertex.measured, 10000u); // the surface fills most of the view
+    EXPECT_LT(vertex.mean, 1.0);
+    EXPECT_GT(errorOf(RefractionMode::Paper).mean, 2.0);
+}
+
 } // namespace
 } // namespace vitrum
