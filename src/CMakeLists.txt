@@ -28,6 +28,6 @@ vitrum_room(render SOURCES render/renderer.cpp render/gpu_scene.cpp
 
 # The reference ray tracer (Embree), beside the renderer: the same scene by the same rules.
 find_package(embree 3 REQUIRED)
-vitrum_room(trace SOURCES trace/tracer.cpp
+vitrum_room(trace SOURCES trace/tracer.cpp trace/texture_filter.cpp
     DEPS vitrum::scene vitrum::math vitrum::image
     PRIVATE_DEPS embree Threads::Threads)

@@ -1,7 +1,8 @@
 // The reference ray tracer (Embree): the scene by SCENES.md's rules with exact per-pixel mirror
 // and Snell rays, so that the rasterizer's portal approximations can be measured against it.
 // It follows the rasterizer's bookkeeping (camera, pixel centres, shading formulas, culling,
-// Fresnel, the depth limit), so that differences between the two are of method only.
+// Fresnel, the depth limit, mipmapped textures: glGenerateMipmap's pyramid, GL's filters, a
+// level of detail from a ray cone), so that differences between the two are of method only.
 #pragma once
 
 #include "vitrum/error.h"

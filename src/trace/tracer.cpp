@@ -5,6 +5,7 @@
 
 #include "math/camera_math.h"
 #include "scene/media.h"
+#include "trace/texture_filter.h"
 
 #include <embree3/rtcore.h>
 
@@ -27,11 +28,6 @@ constexpr float kCutWeight = 1e-4f;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-// glTF sampler codes (GL enums).
-constexpr int kNearest = 9728;
-constexpr int kClampToEdge = 33071;
-constexpr int kMirroredRepeat = 33648;
-
 // One primitive of one instance, in world space, as Embree geometry number `index`.
 struct Geometry {
     const Primitive* primitive = nullptr;
@@ -39,6 +35,16 @@ struct Geometry {
     glm::mat3 normalMatrix{1.0f};
     std::vector<glm::vec3> frontNormals; // unit, world space, per triangle: the front by winding
     std::vector<int> portals;            // per triangle: index into Scene::portals, or -1
+    // Per triangle of a textured material: 0.5 log2(UV area / world area), the paper's Δ
+    // without the texture's size (which sampling adds, 0.5 log2(w h)).
+    std::vector<float> uvDensityLog2;
+};
+
+// A ray cone (Ray Tracing Gems ch. 20): its width (m) where the ray starts and its spread
+// angle (radians), the width growing by spread × distance along the ray.
+struct Cone {
+    float width = 0.0f;
+    float spread = 0.0f;
 };
 
 // Back faces of single-sided opaque meshes are culled by the rasterizer: rays pass them.
@@ -54,39 +60,6 @@ void cullBackFaces(const RTCFilterFunctionNArguments* args) {
         if (glm::dot(dir, geometry->frontNormals[triangle]) >= 0.0f)
             args->valid[i] = 0;
     }
-}
-
-// A texture decoded to linear RGBA (colour from sRGB, alpha linear) with its sampler.
-struct LinearTexture {
-    int width = 0, height = 0;
-    const std::vector<glm::vec4>* texels = nullptr; // row 0 at the top (glTF's v = 0)
-    Sampler sampler;
-};
-
-int wrap(int i, int n, int mode) {
-    if (mode == kClampToEdge)
-        return std::clamp(i, 0, n - 1);
-    if (mode == kMirroredRepeat) {
-        const int m = ((i % (2 * n)) + 2 * n) % (2 * n);
-        return m < n ? m : 2 * n - 1 - m;
-    }
-    return ((i % n) + n) % n;
-}
-
-// Level 0 only, bilinear (or nearest where magFilter says so), after sRGB decoding.
-glm::vec4 sample(const LinearTexture& t, glm::vec2 uv) {
-    auto texel = [&](int x, int y) {
-        return (*t.texels)[static_cast<size_t>(wrap(y, t.height, t.sampler.wrapT)) * t.width +
-                           wrap(x, t.width, t.sampler.wrapS)];
-    };
-    const float x = uv.x * t.width, y = uv.y * t.height;
-    if (t.sampler.magFilter == kNearest)
-        return texel(static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y)));
-    const float fx0 = std::floor(x - 0.5f), fy0 = std::floor(y - 0.5f);
-    const float fx = x - 0.5f - fx0, fy = y - 0.5f - fy0;
-    const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
-    return glm::mix(glm::mix(texel(x0, y0), texel(x0 + 1, y0), fx),
-                    glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), fx), fy);
 }
 
 float maxComponent(const glm::vec3& v) { return std::max({v.x, v.y, v.z}); }
@@ -115,6 +88,7 @@ struct Hit {
     const Geometry* geometry = nullptr;
     unsigned triangle = 0;
     glm::vec3 point{0.0f};
+    float distance = 0.0f;    // m, from the ray's origin
     float u = 0.0f, v = 0.0f; // Embree's barycentrics of corners 1 and 2
 };
 
@@ -134,15 +108,18 @@ struct Crossing {
 class Tracer {
 public:
     Tracer(const Scene& scene, const TraceSettings& settings, RTCScene rtc,
-           const std::vector<Geometry>& geometries, const std::vector<LinearTexture>& textures)
+           const std::vector<Geometry>& geometries, const std::vector<MipTexture>& textures)
         : scene_(scene), settings_(settings), rtc_(rtc), geometries_(geometries),
           textures_(textures), fresnel_(settings.fresnel.value_or(scene.settings.fresnel)),
           offset_(std::max(1e-5f * scene.bounds().extent(), 1e-5f)) {}
 
     // What the ray from `origin` along `dir` sees between `tnear` and `tfar` (in units of
-    // |dir|), at bounce `depth`, with `weight` its share of the sample, travelling in `medium`.
+    // |dir|), at bounce `depth`, with `weight` its share of the sample, travelling in `medium`,
+    // its footprint the ray cone `cone` (which sets the level of detail of the textures it
+    // meets).
     glm::vec3 radiance(const glm::vec3& origin, const glm::vec3& dir, float tnear, float tfar,
-                       int depth, float weight, float medium, std::uint64_t& rays) const {
+                       int depth, float weight, float medium, Cone cone,
+                       std::uint64_t& rays) const {
         if (depth > settings_.maxDepth)
             return glm::vec3(0.0f);
         ++rays;
@@ -151,15 +128,18 @@ public:
             return scene_.settings.background;
         const Material& material = *hit.geometry->material;
         const glm::vec3 d = glm::normalize(dir);
+        // The cone's width here; beyond a flat mirror or flat glass it goes on from this width.
+        cone.width += cone.spread * hit.distance;
         switch (material.kind) {
-        case MaterialKind::Unlit: return glm::vec3(baseColour(hit, interpolated(hit)));
+        case MaterialKind::Unlit:
+            return glm::vec3(baseColour(hit, interpolated(hit), d, cone.width));
         case MaterialKind::Lit: {
             const Vertex v = interpolated(hit);
             glm::vec3 n = glm::normalize(hit.geometry->normalMatrix * v.normal);
             if (material.doubleSided &&
                 glm::dot(d, hit.geometry->frontNormals[hit.triangle]) >= 0.0f)
                 n = -n;
-            return glm::vec3(baseColour(hit, v)) *
+            return glm::vec3(baseColour(hit, v, d, cone.width)) *
                    (scene_.settings.ambient + irradiance(hit.point, n));
         }
         case MaterialKind::Mirror: {
@@ -170,8 +150,9 @@ public:
             const float w = weight * maxComponent(tint);
             if (w < kCutWeight)
                 return glm::vec3(0.0f);
+            // A flat mirror keeps the spread.
             return tint * radiance(hit.point + offset_ * c.facing, c.reflected, 0.0f, kInfinity,
-                                   depth + 1, w, medium, rays);
+                                   depth + 1, w, medium, cone, rays);
         }
         case MaterialKind::Glass: {
             const Crossing c = crossing(hit, d, medium);
@@ -179,19 +160,26 @@ public:
             const float f = fresnel(c.cos1, c.n1, c.n2, fresnel_);
             glm::vec3 colour(0.0f);
             if (t < 1.0f)
-                colour += (1.0f - t) * glm::vec3(baseColour(hit, interpolated(hit))) *
+                colour += (1.0f - t) *
+                          glm::vec3(baseColour(hit, interpolated(hit), d, cone.width)) *
                           (scene_.settings.ambient + irradiance(hit.point, c.facing));
             const float reflectedWeight = weight * t * f;
             if (reflectedWeight >= kCutWeight)
                 colour += t * f *
                           radiance(hit.point + offset_ * c.facing, c.reflected, 0.0f, kInfinity,
-                                   depth + 1, reflectedWeight, medium, rays);
+                                   depth + 1, reflectedWeight, medium, cone, rays);
             const glm::vec3 tint(material.baseColorFactor);
             const float refractedWeight = weight * t * (1.0f - f) * maxComponent(tint);
+            // Flat refraction scales the spread by n1 / n2 to first order (exactly across the
+            // plane of incidence; the cone then seems to come from the axis mode's virtual eye,
+            // n2 / n1 times as far); thin glass passes it straight through.
+            Cone refracted = cone;
+            if (material.isVolume())
+                refracted.spread *= c.n1 / c.n2;
             if (!c.totalInternalReflection && refractedWeight >= kCutWeight)
                 colour += t * (1.0f - f) * tint *
                           radiance(hit.point - offset_ * c.facing, c.refracted, 0.0f, kInfinity,
-                                   depth + 1, refractedWeight, c.mediumAfter, rays);
+                                   depth + 1, refractedWeight, c.mediumAfter, refracted, rays);
             return colour;
         }
         }
@@ -257,6 +245,7 @@ private:
         hit.u = rayHit.hit.u;
         hit.v = rayHit.hit.v;
         hit.point = origin + rayHit.ray.tfar * dir;
+        hit.distance = rayHit.ray.tfar * glm::length(dir);
         return true;
     }
 
@@ -277,12 +266,22 @@ private:
         return v;
     }
 
-    // B = baseColorFactor × COLOR_0 × baseColorTexture, `v` interpolated at the hit.
-    glm::vec4 baseColour(const Hit& hit, const Vertex& v) const {
+    // B = baseColorFactor × COLOR_0 × baseColorTexture, `v` interpolated at the hit, the
+    // texture filtered over the footprint of a cone of width `coneWidth` arriving along `d`.
+    glm::vec4 baseColour(const Hit& hit, const Vertex& v, const glm::vec3& d,
+                         float coneWidth) const {
         const Material& material = *hit.geometry->material;
         glm::vec4 base = material.baseColorFactor * v.color;
-        if (material.baseColorTexture >= 0)
-            base *= sample(textures_[material.baseColorTexture], v.uv);
+        if (material.baseColorTexture >= 0) {
+            const MipTexture& texture = textures_[material.baseColorTexture];
+            const MipLevel& level0 = texture.levels.front();
+            const float density =
+                hit.geometry->uvDensityLog2[hit.triangle] +
+                0.5f * std::log2(static_cast<float>(level0.width) * level0.height);
+            const float lod =
+                coneLod(density, coneWidth, glm::dot(d, hit.geometry->frontNormals[hit.triangle]));
+            base *= sampleTexture(texture, v.uv, lod);
+        }
         return base;
     }
 
@@ -354,7 +353,7 @@ private:
     const TraceSettings& settings_;
     RTCScene rtc_;
     const std::vector<Geometry>& geometries_;
-    const std::vector<LinearTexture>& textures_;
+    const std::vector<MipTexture>& textures_;
     FresnelMode fresnel_;
     float offset_; // m: secondary rays start this far off the portal's plane, on their side
 };
@@ -489,6 +488,15 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
                 const float length = glm::length(n);
                 g.frontNormals[t] =
                     length > 0.0f ? (mirrors ? -n : n) / length : glm::vec3(0.0f, 0.0f, 1.0f);
+                if (g.material->baseColorTexture >= 0) {
+                    // Twice the areas on both sides: the factor cancels. A triangle without UV
+                    // area gets −∞ (sampled as magnified, as GL's zero derivatives are).
+                    const glm::vec2 ta = primitive.vertices[a].uv, tb = primitive.vertices[b].uv,
+                                    tc = primitive.vertices[c].uv;
+                    const glm::vec2 e1 = tb - ta, e2 = tc - ta;
+                    const float uvArea = std::abs(e1.x * e2.y - e1.y * e2.x);
+                    g.uvDensityLog2.push_back(0.5f * std::log2(uvArea / length));
+                }
             }
             const Material& material = *g.material;
             const bool culled = !material.doubleSided && (material.kind == MaterialKind::Lit ||
@@ -512,21 +520,10 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
     if (rtcGetDeviceError(device.get()) != RTC_ERROR_NONE || !errors.first.empty())
         return Error{"the ray tracer could not build its scene: " + errors.first};
 
-    // Textures decoded from sRGB once; filtering happens after decoding.
-    std::vector<std::vector<glm::vec4>> images(scene.images.size());
-    for (size_t i = 0; i < scene.images.size(); ++i) {
-        const TextureImage& image = scene.images[i];
-        images[i].resize(static_cast<size_t>(image.width) * image.height);
-        for (size_t k = 0; k < images[i].size(); ++k)
-            images[i][k] =
-                glm::vec4(decodeSrgb8(image.rgba[4 * k]), decodeSrgb8(image.rgba[4 * k + 1]),
-                          decodeSrgb8(image.rgba[4 * k + 2]), image.rgba[4 * k + 3] / 255.0f);
-    }
-    std::vector<LinearTexture> textures;
-    for (const Texture& texture : scene.textures) {
-        const TextureImage& image = scene.images[texture.image];
-        textures.push_back({image.width, image.height, &images[texture.image], texture.sampler});
-    }
+    // Each texture's mip pyramid, once a frame: decoded from sRGB, filtered after decoding.
+    std::vector<MipTexture> textures;
+    for (const Texture& texture : scene.textures)
+        textures.push_back(buildMipTexture(scene.images[texture.image], texture.sampler));
 
     const Tracer tracer(scene, settings, rtc.get(), geometries, textures);
     const int width = settings.width, height = settings.height;
@@ -549,6 +546,17 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
         return axes * glm::vec3((2.0f * x / width - 1.0f) * aspect * tanHalf,
                                 (1.0f - 2.0f * y / height) * tanHalf, -1.0f);
     };
+    // Primary ray cones start at the eye with the angle of one pixel, γ = atan(2 tan(yfov/2) /
+    // height), at φ off the view axis times cos^1.5 φ (the rays have unit eye depth: cos φ =
+    // 1 / |dir|): a pixel there subtends γ cos φ across the radius and γ cos² φ along it, a
+    // solid angle of γ² cos³ φ, which the isotropic cone matches (tried against the rasterizer:
+    // spread γ, γ cos φ, γ cos^1.5 φ and γ cos² φ; this one agrees best on textured floors).
+    // Every sample of a pixel gets the pixel's cone, as every MSAA sample gets the pixel's LOD.
+    const float pixelAngle = std::atan(2.0f * tanHalf / static_cast<float>(height));
+    auto cone = [&](const glm::vec3& dir) {
+        const float cosPhi = 1.0f / glm::length(dir);
+        return Cone{0.0f, pixelAngle * cosPhi * std::sqrt(cosPhi)};
+    };
     const int spp = settings.samplesPerPixel;
     const int grid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(spp))));
     const bool square = grid * grid == spp;
@@ -563,8 +571,9 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
             for (int x = 0; x < width; ++x) {
                 glm::vec3 sum(0.0f);
                 if (spp == 1) {
-                    sum = tracer.radiance(eye, primary(x + 0.5f, y + 0.5f), znear, zfar, 0, 1.0f,
-                                          eyeMedium, ownRays);
+                    const glm::vec3 dir = primary(x + 0.5f, y + 0.5f);
+                    sum = tracer.radiance(eye, dir, znear, zfar, 0, 1.0f, eyeMedium, cone(dir),
+                                          ownRays);
                 } else {
                     PixelRandom random(x, y);
                     for (int s = 0; s < spp; ++s) {
@@ -576,8 +585,9 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
                             sx = random.next();
                             sy = (s + random.next()) / spp;
                         }
-                        sum += tracer.radiance(eye, primary(x + sx, y + sy), znear, zfar, 0, 1.0f,
-                                               eyeMedium, ownRays);
+                        const glm::vec3 dir = primary(x + sx, y + sy);
+                        sum += tracer.radiance(eye, dir, znear, zfar, 0, 1.0f, eyeMedium, cone(dir),
+                                               ownRays);
                     }
                     sum /= static_cast<float>(spp);
                 }
