@@ -76,7 +76,7 @@ glm::mat4 apparentDepthMatrix(const Plane& plane, float factor) {
 namespace {
 
 // The path to x, with x taken as lying at least a hair behind the last plane.
-RefractedPath solvePath(const ParallelInterfaces& w, const glm::dvec3& eye, const glm::dvec3& x) {
+RefractedPath solvePath(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3& x) {
     const glm::dvec3 n(w.normal);
     const glm::vec3 xF(x);
     RefractedPath path;
@@ -168,31 +168,189 @@ RefractedPath solvePath(const ParallelInterfaces& w, const glm::dvec3& eye, cons
 
 } // namespace
 
-RefractedPath refractedPath(const ParallelInterfaces& w, const glm::vec3& eyeF,
-                            const glm::vec3& xF) {
-    const glm::dvec3 eye(eyeF), x(xF), n(w.normal);
-    const double front = w.count > 0 ? glm::dot(n, x) + w.offsets[w.count - 1] : -1.0;
+bool traceChain(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3& p1,
+                glm::dvec3& exit, glm::dvec3& direction) {
+    glm::dvec3 d = glm::normalize(p1 - eye);
+    glm::dvec3 p = p1;
+    for (int k = 0; k < w.count; ++k) {
+        const glm::dvec3 n(w.planeNormal(k));
+        const double cos1 = -glm::dot(n, d);
+        if (!(cos1 > 1e-12))
+            return false; // parallel to the plane, or leaving it: not crossing it inwards
+        if (k > 0) {
+            const double t = (glm::dot(n, p) + w.offsets[k]) / cos1;
+            if (t < 0.0)
+                return false; // already beyond this plane: it misses its half-space
+            p += t * d;
+        }
+        const double eta = static_cast<double>(w.indices[k]) / w.indices[k + 1];
+        const double s = 1.0 - eta * eta * (1.0 - cos1 * cos1);
+        if (s < 0.0)
+            return false; // total internal reflection
+        d = glm::normalize(eta * d + (eta * cos1 - std::sqrt(s)) * n);
+    }
+    exit = p;
+    direction = d;
+    return true;
+}
+
+namespace {
+
+// refractedPath's treatment of points in front of the last plane (see the header), around a
+// solver of points behind it.
+template <typename Solve>
+RefractedPath continuedPath(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3& x,
+                            Solve solve) {
+    const glm::dvec3 nLast(w.planeNormal(w.count - 1)), n0(w.normal);
+    const double front = glm::dot(nLast, x) + w.offsets[w.count - 1];
     if (front <= 0.0)
-        return solvePath(w, eye, x);
+        return solve(x);
     // In front of the last plane (a clipped vertex): the warp continued linearly from its foot
     // on the plane, by its rate of change with depth there, so that a segment crossing the
     // plane stays nearly straight under the warp and clipping it lands where it should. Where
     // that rate explodes (leaving a denser medium outside the Snell window's footprint, where
     // everything just beyond the plane is seen at the critical angle) the point is taken as
     // lying a hair behind the plane instead, which keeps the map continuous.
-    const glm::dvec3 foot = x - n * front;
+    const glm::dvec3 foot = x - nLast * front;
     const glm::dvec3 v = foot - eye;
     const double scale =
-        1e-3 * (glm::dot(n, eye) + w.offsets[0] + glm::length(v - n * glm::dot(n, v))) + 1e-9;
-    RefractedPath inner = solvePath(w, eye, foot - n * scale);
+        1e-3 * (glm::dot(n0, eye) + w.offsets[0] + glm::length(v - n0 * glm::dot(n0, v))) + 1e-9;
+    RefractedPath inner = solve(foot - nLast * scale);
     const glm::dvec3 slope = (foot - glm::dvec3(inner.warped)) / scale;
     if (glm::length(slope) > kMaxWarpSlope)
-        return solvePath(w, eye, x);
+        return solve(x);
     inner.warped = glm::vec3(foot + front * slope);
     return inner;
 }
 
-float vertexTessellationLevel(const ParallelInterfaces& interfaces, const glm::vec3& eye,
+} // namespace
+
+RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const glm::vec3& xF) {
+    // The first-interface solution: the start, and the answer where there is no path.
+    WarpInterfaces first = w;
+    first.count = std::min(w.count, 1);
+    first.parallel = true;
+    RefractedPath fallback = refractedPath(first, eyeF, xF);
+    if (w.count <= 1)
+        return fallback;
+    fallback.exact = false;
+    const glm::dvec3 eye(eyeF), x(xF), n0(w.normal);
+    const double h0 = glm::dot(n0, eye) + w.offsets[0];
+    if (h0 <= 0.0)
+        return fallback;
+    const glm::dvec3 foot = eye - n0 * h0;
+    const glm::dvec3 axisU = glm::normalize(
+        std::abs(n0.x) < 0.9 ? glm::cross(n0, glm::dvec3(1, 0, 0)) : glm::cross(n0, {0, 1, 0}));
+    const glm::dvec3 axisV = glm::cross(n0, axisU);
+    const double scale = h0 + glm::length(x - eye);
+    struct Trace {
+        glm::dvec3 exit, direction, residual;
+        double error = 0.0;
+    };
+    auto trace = [&](const glm::dvec2& q, Trace& t) {
+        if (!traceChain(w, eye, foot + q.x * axisU + q.y * axisV, t.exit, t.direction))
+            return false;
+        const glm::dvec3 to = x - t.exit;
+        const double ahead = glm::dot(to, t.direction);
+        if (ahead <= 0.0)
+            return false; // x lies behind the final ray's start
+        t.residual = to - t.direction * ahead;
+        t.error = glm::length(t.residual);
+        return true;
+    };
+    auto coordinates = [&](const glm::dvec3& p) {
+        return glm::dvec2(glm::dot(p - foot, axisU), glm::dot(p - foot, axisV));
+    };
+    glm::dvec2 q = coordinates(glm::dvec3(fallback.entry));
+    Trace current;
+    if (!trace(q, current)) {
+        // The straight line from the eye to x, where it meets the first plane.
+        const double along = glm::dot(n0, x - eye);
+        if (along >= 0.0)
+            return fallback;
+        q = coordinates(eye + (x - eye) * (h0 / -along));
+        if (!trace(q, current))
+            return fallback;
+    }
+    for (int iteration = 0; iteration < 24 && current.error > 1e-13 * scale; ++iteration) {
+        const double h = 1e-7 * scale;
+        glm::dvec3 column[2];
+        bool jacobian = true;
+        for (int j = 0; j < 2 && jacobian; ++j) {
+            glm::dvec2 step(0.0);
+            step[j] = h;
+            Trace t;
+            if (trace(q + step, t))
+                column[j] = (t.residual - current.residual) / h;
+            else if (trace(q - step, t))
+                column[j] = (current.residual - t.residual) / h;
+            else
+                jacobian = false;
+        }
+        if (!jacobian)
+            break;
+        // Gauss-Newton: (JᵀJ) δ = -Jᵀ r.
+        const double a11 = glm::dot(column[0], column[0]), a12 = glm::dot(column[0], column[1]),
+                     a22 = glm::dot(column[1], column[1]);
+        const double b1 = -glm::dot(column[0], current.residual),
+                     b2 = -glm::dot(column[1], current.residual);
+        const double det = a11 * a22 - a12 * a12;
+        if (!(det > 1e-24 * a11 * a22))
+            break;
+        glm::dvec2 delta((b1 * a22 - b2 * a12) / det, (a11 * b2 - a12 * b1) / det);
+        bool accepted = false;
+        for (int halving = 0; halving < 10 && !accepted; ++halving, delta *= 0.5) {
+            Trace t;
+            if (trace(q + delta, t) && t.error < current.error) {
+                q += delta;
+                current = t;
+                accepted = true;
+            }
+        }
+        if (!accepted)
+            break;
+    }
+    if (current.error > kChainTolerance * scale)
+        return fallback;
+    // The path's points again, for its length.
+    RefractedPath path;
+    glm::dvec3 p = foot + q.x * axisU + q.y * axisV;
+    glm::dvec3 d = glm::normalize(p - eye);
+    const glm::dvec3 firstDirection = d;
+    double length = glm::distance(eye, p);
+    for (int k = 1; k < w.count; ++k) {
+        // Refract at plane k - 1, then on to plane k (traceChain's steps).
+        const glm::dvec3 n(w.planeNormal(k - 1)), m(w.planeNormal(k));
+        const double eta = static_cast<double>(w.indices[k - 1]) / w.indices[k];
+        const double cos1 = -glm::dot(n, d);
+        d = glm::normalize(
+            eta * d +
+            (eta * cos1 - std::sqrt(std::max(1.0 - eta * eta * (1.0 - cos1 * cos1), 0.0))) * n);
+        const double t = (glm::dot(m, p) + w.offsets[k]) / -glm::dot(m, d);
+        p += t * d;
+        length += t;
+    }
+    length += glm::distance(p, x);
+    path.warped = glm::vec3(eye + length * firstDirection);
+    path.entry = glm::vec3(foot + q.x * axisU + q.y * axisV);
+    path.direction = glm::vec3(current.direction);
+    path.crossed = w.count;
+    path.length = length;
+    path.exact = true;
+    return path;
+}
+
+RefractedPath refractedPath(const WarpInterfaces& w, const glm::vec3& eyeF, const glm::vec3& xF) {
+    const glm::dvec3 eye(eyeF), x(xF);
+    if (w.count == 0)
+        return solvePath(w, eye, x);
+    if (w.parallel)
+        return continuedPath(w, eye, x, [&](const glm::dvec3& p) { return solvePath(w, eye, p); });
+    return continuedPath(w, eye, x,
+                         [&](const glm::dvec3& p) { return chainPath(w, eyeF, glm::vec3(p)); });
+}
+
+float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3& eye,
                               const glm::mat4& viewProjection, int width, int height,
                               const glm::vec3& a, const glm::vec3& b) {
     const glm::vec4 ca = viewProjection * glm::vec4(refractedPath(interfaces, eye, a).warped, 1.0f);

@@ -37,43 +37,76 @@ std::optional<glm::mat4> refractionTransform(const glm::vec3& eye, const glm::ve
 // the plane's normal, about the plane.
 glm::mat4 apparentDepthMatrix(const Plane& plane, float factor);
 
-// Exact refraction through parallel flat interfaces, for RefractionMode::Vertex. The planes
-// share the unit `normal`, which points towards the eye; plane i is dot(normal, x) +
-// offsets[i] = 0, the eye lies on the positive side of every plane and the planes are listed
-// away from it. indices[0] is the eye's medium, indices[i + 1] the medium beyond plane i.
+// Exact refraction through a chain of flat interfaces, for RefractionMode::Vertex. Plane i is
+// dot(planeNormal(i), x) + offsets[i] = 0, its unit normal pointing back towards where the
+// light comes from (the eye's side); the eye lies on the positive side of plane 0 and light
+// crosses the planes in the order listed. indices[0] is the eye's medium, indices[i + 1] the
+// medium beyond plane i. `parallel` (all planes share `normal`, listed away from the eye: a
+// slab, a pool's surface and floor) is solved exactly as one 1-D problem; otherwise each
+// plane has its own normal in `normals` (normals[0] == normal: the first plane's), as when
+// light enters a box's top and leaves through a side face, and the path is found by
+// Gauss-Newton on two parameters (chainPath).
 constexpr int kMaxWarpInterfaces = 4;
-struct ParallelInterfaces {
+struct WarpInterfaces {
     int count = 0; // 0: no interface, nothing bends
     glm::vec3 normal{0.0f, 0.0f, 1.0f};
     float offsets[kMaxWarpInterfaces] = {};
     float indices[kMaxWarpInterfaces + 1] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+    bool parallel = true;
+    glm::vec3 normals[kMaxWarpInterfaces] = {}; // used where !parallel
+    glm::vec3 planeNormal(int i) const { return parallel ? normal : normals[i]; }
 };
 
-// The light path from `eye` to `x` that obeys Snell's law at every plane that `x` lies
-// behind. All of it lies in the plane of incidence (eye, x and the normal), where it is a 1-D
+// The light path from `eye` to `x` that obeys Snell's law at every plane. Parallel planes:
+// all of it lies in the plane of incidence (eye, x and the normal), where it is a 1-D
 // problem in the invariant p = n sin θ: the horizontal distance D between the feet of the eye
 // and of x is the sum of h_i tan θ_i over the layers crossed (h_i their heights along the
 // normal), increasing in p; it is solved by safeguarded Newton steps on q = tan θ in the
 // layer of least index (so that D(q) has no pole) with a bisection fallback. Every x has a
-// solution (TIR limits the eye's side only). `warped` is where the vertex is drawn: on the
-// incident ray from the eye at the path's length, so that depth stays ordered along each ray.
-// A point in front of the last plane (clipped, but the clipper interpolates towards it) gets
-// the warp continued linearly from its foot on the plane, so that a segment crossing the plane
-// stays nearly straight; where that rate of change exceeds kMaxWarpSlope (leaving a denser
-// medium outside the Snell window's footprint, where everything just beyond the plane is seen
-// at the critical angle) it is taken as lying a hair behind the plane (1e-5 of the path's
-// scale), which keeps the map continuous there.
+// solution (TIR limits the eye's side only). Other chains: chainPath. `warped` is where the
+// vertex is drawn: on the incident ray from the eye at the path's length, so that depth stays
+// ordered along each ray. A point in front of the last plane (clipped, but the clipper
+// interpolates towards it) gets the warp continued linearly from its foot on the plane, so
+// that a segment crossing the plane stays nearly straight; where that rate of change exceeds
+// kMaxWarpSlope (leaving a denser medium outside the Snell window's footprint, where
+// everything just beyond the plane is seen at the critical angle) it is taken as lying a hair
+// behind the plane (1e-5 of the path's scale), which keeps the map continuous there.
 constexpr double kMaxWarpSlope = 8.0;
 struct RefractedPath {
     glm::vec3 warped{0.0f};    // eye + length × (direction of the first segment)
     glm::vec3 entry{0.0f};     // where the path meets the first plane (x when it crosses none)
     glm::vec3 direction{0.0f}; // unit direction of the last segment, arriving at x
     int crossed = 0;           // planes the path crosses (all of them, see above)
-    double invariant = 0.0;    // p = n sin θ, the same in every layer
+    double invariant = 0.0;    // p = n sin θ, the same in every layer (parallel planes only)
     double length = 0.0;       // the path's geometric length
+    // False where a non-parallel chain has no path to x (see chainPath): the path is then the
+    // one through the first plane alone.
+    bool exact = true;
 };
-RefractedPath refractedPath(const ParallelInterfaces& interfaces, const glm::vec3& eye,
+RefractedPath refractedPath(const WarpInterfaces& interfaces, const glm::vec3& eye,
                             const glm::vec3& x);
+
+// The path from `eye` to `x` through every plane of the chain in turn, for planes in any
+// orientation (refractedPath uses it where !parallel; it also solves parallel stacks, which
+// the tests compare with the 1-D solver). The unknown is P1, the path's point on the first
+// plane, in 2-D coordinates of that plane: the ray from the eye through P1 is traced through
+// the chain (intersect the next plane, refract by Snell; it must meet each plane from its
+// positive side, going in, and not be totally reflected) and the residual is x's offset
+// from the final ray, perpendicular to it. Gauss-Newton on the 2x2 normal equations with a
+// forward-difference Jacobian and step halving (the best iterate is kept), from the
+// first-interface solution (refractedPath through plane 0 alone), or where that cannot be
+// traced the straight line to x. When no iterate traces or the best residual stays above
+// kChainTolerance of the path's scale (no such path: x is not seen through this chain, e.g.
+// above a pool's water line behind its side face), the result is the first-interface solution
+// with `exact` false. The shader's chainPath (src/render/renderer.cpp) is the same in float.
+constexpr double kChainTolerance = 1e-4;
+RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, const glm::vec3& x);
+
+// The ray from `eye` through `p1` (on the first plane) traced through the chain: false under
+// total internal reflection or where it misses a plane's half-space; else `exit`, the point
+// on the last plane, and `direction`, the unit direction beyond it.
+bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const glm::dvec3& p1,
+                glm::dvec3& exit, glm::dvec3& direction);
 
 // Vertex mode's tessellation level for an edge from a to b (world space) drawn by a view with
 // these interfaces and `viewProjection` into a width × height image: one segment per
@@ -85,7 +118,7 @@ RefractedPath refractedPath(const ParallelInterfaces& interfaces, const glm::vec
 constexpr float kTessellationSegmentPixels = 8.0f;
 constexpr float kTessellationDeviationPixels = 0.25f;
 constexpr float kMaxTessellationLevel = 64.0f;
-float vertexTessellationLevel(const ParallelInterfaces& interfaces, const glm::vec3& eye,
+float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3& eye,
                               const glm::mat4& viewProjection, int width, int height,
                               const glm::vec3& a, const glm::vec3& b);
 

@@ -181,7 +181,7 @@ private:
         glm::vec3 v = glm::normalize(drawn - view.eye);
         for (int i = 0; i < view.warp.count; ++i)
             if (const std::optional<glm::vec3> r = refractDirection(
-                    v, view.warp.normal, view.warp.indices[i] / view.warp.indices[i + 1]))
+                    v, view.warp.planeNormal(i), view.warp.indices[i] / view.warp.indices[i + 1]))
                 v = *r;
         return v;
     }
@@ -263,11 +263,11 @@ private:
             return;
         }
         RefractionMode mode = refractionMode(portal);
-        std::optional<ParallelInterfaces> warp;
+        std::optional<WarpInterfaces> warp;
         if (mode == RefractionMode::Vertex) {
             warp = vertexWarp(view, facing, draw);
             if (!warp)
-                mode = RefractionMode::Axis; // not one 1-D problem: `axis`, see vertexWarp
+                mode = RefractionMode::Axis; // too many planes: `axis`, see vertexWarp
         }
         // The `axis` motion from the approximate camera: the fallback's camera, and a warped
         // child's approxView.
@@ -325,27 +325,37 @@ private:
     }
 
     // Vertex mode's interfaces for a child of `view` through the plane `facing`: the first
-    // one below an unwarped view, one more when the plane is parallel to the view's own (the
-    // far face of a slab: E -> P1 -> P2 -> X is again one 1-D problem). Empty where the path
-    // is not one 1-D problem (a face not parallel to the view's planes: the sides of a box
-    // seen through its top, a cylinder's sides, or too many planes): the child falls back to
-    // `axis` from the view's approxView.
-    std::optional<ParallelInterfaces> vertexWarp(const View& view, const Plane& facing,
-                                                 const PortalDraw& draw) const {
-        ParallelInterfaces w = view.warp;
+    // one below an unwarped view, one more below a warped one: still one 1-D problem when the
+    // plane is parallel to the view's own (the far face of a slab: E -> P1 -> P2 -> X), else
+    // a chain of planes of their own (the sides of a box or a cylinder seen through its top,
+    // solved by chainPath). Empty with too many planes, or a plane that cannot follow the
+    // others (a parallel one not beyond the last, a medium that does not match): the child
+    // falls back to `axis` from the view's approxView.
+    std::optional<WarpInterfaces> vertexWarp(const View& view, const Plane& facing,
+                                             const PortalDraw& draw) const {
+        WarpInterfaces w = view.warp;
         if (w.count == 0) {
             w.normal = facing.normal;
             w.indices[0] = draw.nNear;
         } else if (w.count >= kMaxWarpInterfaces ||
-                   glm::dot(w.normal, facing.normal) < 1.0f - 1e-5f ||
                    std::abs(w.indices[w.count] - draw.nNear) > 1e-6f) {
             return std::nullopt;
         }
-        // The plane through the portal with the common normal, beyond the last one.
-        const float offset = facing.d * glm::dot(w.normal, facing.normal);
-        if (w.count > 0 && offset <= w.offsets[w.count - 1])
-            return std::nullopt;
-        w.offsets[w.count] = offset;
+        const bool parallel = w.parallel && glm::dot(w.normal, facing.normal) >= 1.0f - 1e-5f;
+        if (parallel) {
+            // The plane through the portal with the common normal, beyond the last one.
+            const float offset = facing.d * glm::dot(w.normal, facing.normal);
+            if (w.count > 0 && offset <= w.offsets[w.count - 1])
+                return std::nullopt;
+            w.offsets[w.count] = offset;
+        } else {
+            if (w.parallel)
+                for (int i = 0; i < w.count; ++i)
+                    w.normals[i] = w.normal;
+            w.parallel = false;
+            w.normals[w.count] = facing.normal;
+            w.offsets[w.count] = facing.d;
+        }
         w.indices[w.count + 1] = draw.nFar;
         ++w.count;
         return w;

@@ -77,7 +77,7 @@ struct View {
     // interfaces is drawn where exact refraction shows it (refractedPath). count 0: no warp.
     // A parent samples a warped child's image at the warped position of its own surface points
     // (the same eye sees both, so the mapping is exact).
-    ParallelInterfaces warp;
+    WarpInterfaces warp;
     // The camera an `axis` view would have in this place of the tree; in a warped view, the
     // children that cannot be made from the real eye (reflections; refractions through faces
     // not parallel to the warp's planes, or in other modes) are made from it, as `axis` would.

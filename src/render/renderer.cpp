@@ -79,9 +79,10 @@ void main() {
 )";
 
 // refractedPath() of src/math/portal_math.cpp in single precision: the path from the eye to x
-// through the parallel planes x lies behind, solved for q = tan θ in the layer of least index
-// by safeguarded Newton steps (bisection when a step leaves the bracket). Called with
-// warpCount >= 1 only (the program draws warped views only).
+// through parallel planes, solved for q = tan θ in the layer of least index by safeguarded
+// Newton steps (bisection when a step leaves the bracket); through a chain of planes of their
+// own (warpParallel false), chainPath's Gauss-Newton on the path's point on the first plane.
+// Called with warpCount >= 1 only (the program draws warped views only).
 constexpr const char* kWarpFunctions = R"(
 layout(location = 1) uniform mat4 viewProjection;
 layout(location = 18) uniform vec3 eyePosition;
@@ -91,10 +92,12 @@ layout(location = 24) uniform int warpCount;
 layout(location = 25) uniform vec3 warpNormal;    // towards the eye
 layout(location = 26) uniform float warpOffsets[4]; // plane i: dot(warpNormal, x) + offset = 0
 layout(location = 30) uniform float warpIndices[5]; // [0] the eye's medium, [i + 1] beyond plane i
+layout(location = 68) uniform bool warpParallel;      // false: plane i's normal is warpNormals[i]
+layout(location = 69) uniform vec3 warpNormals[4];
 
-void solvePath(vec3 x, out vec3 warped, out vec3 direction) {
+// The parallel solver through the first `crossed` planes; `entry` on the first one.
+void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec3 entry) {
     vec3 n = warpNormal;
-    int crossed = warpCount;
     vec3 v = x - eyePosition;
     vec3 horizontal = v - n * dot(n, v);
     float distance = length(horizontal);
@@ -158,14 +161,64 @@ void solvePath(vec3 x, out vec3 warped, out vec3 direction) {
         pathLength += h[i] * sqrt(1.0 + t[i] * t[i]);
     warped = eyePosition + pathLength * (u * t[0] - n) * inversesqrt(1.0 + t[0] * t[0]);
     direction = u * t[crossed] - n;
+    entry = eyePosition + h[0] * (u * t[0] - n);
 }
 
-// In front of the last plane: continued linearly from the foot (kMaxWarpSlope = 8).
-void refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
+vec3 planeNormal(int k) { return warpParallel ? warpNormal : warpNormals[k]; }
+
+// traceChain(): the ray from the eye through p1 on the first plane, through every plane; false
+// under total internal reflection or where it misses a plane's half-space. `pathLength` up to
+// the last plane.
+bool traceChain(vec3 p1, out vec3 exitPoint, out vec3 direction, out float pathLength) {
+    vec3 d = normalize(p1 - eyePosition);
+    vec3 p = p1;
+    pathLength = length(p1 - eyePosition);
+    for (int k = 0; k < warpCount; ++k) {
+        vec3 n = planeNormal(k);
+        float cos1 = -dot(n, d);
+        if (!(cos1 > 1e-7))
+            return false;
+        if (k > 0) {
+            float t = (dot(n, p) + warpOffsets[k]) / cos1;
+            if (t < 0.0)
+                return false;
+            p += t * d;
+            pathLength += t;
+        }
+        float eta = warpIndices[k] / warpIndices[k + 1];
+        float s = 1.0 - eta * eta * (1.0 - cos1 * cos1);
+        if (s < 0.0)
+            return false;
+        d = normalize(eta * d + (eta * cos1 - sqrt(s)) * n);
+    }
+    exitPoint = p;
+    direction = d;
+    return true;
+}
+
+// chainPath() in float: Gauss-Newton on P1's coordinates in the first plane, residual x's
+// offset perpendicular to the traced final ray; the first-interface solution where no path is
+// found (residual above kChainTolerance = 1e-4 of the path's scale).
+bool chainResidual(vec3 x, vec3 foot, vec3 axisU, vec3 axisV, vec2 q, out vec3 residual,
+                   out vec3 direction, out float pathLength) {
+    vec3 exitPoint;
+    if (!traceChain(foot + q.x * axisU + q.y * axisV, exitPoint, direction, pathLength))
+        return false;
+    vec3 to = x - exitPoint;
+    float ahead = dot(to, direction);
+    if (ahead <= 0.0)
+        return false;
+    residual = to - direction * ahead;
+    pathLength += length(to);
+    return true;
+}
+
+// refractedPath() through the first plane alone (with its continuation in front of it).
+void firstInterface(vec3 x, out vec3 warped, out vec3 direction, out vec3 entry) {
     vec3 n = warpNormal;
-    float front = dot(n, x) + warpOffsets[warpCount - 1];
+    float front = dot(n, x) + warpOffsets[0];
     if (front <= 0.0) {
-        solvePath(x, warped, direction);
+        solvePath(x, 1, warped, direction, entry);
         return;
     }
     vec3 foot = x - n * front;
@@ -173,17 +226,117 @@ void refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
     float scale =
         1e-3 * (dot(n, eyePosition) + warpOffsets[0] + length(v - n * dot(n, v))) + 1e-9;
     vec3 inner;
-    solvePath(foot - n * scale, inner, direction);
+    solvePath(foot - n * scale, 1, inner, direction, entry);
     vec3 slope = (foot - inner) / scale;
     if (length(slope) > 8.0)
-        solvePath(x, warped, direction);
+        solvePath(x, 1, warped, direction, entry);
     else
         warped = foot + front * slope;
 }
 
+bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
+    vec3 entry;
+    firstInterface(x, warped, direction, entry); // the start, and the answer without a path
+    vec3 n0 = warpNormal;
+    float h0 = dot(n0, eyePosition) + warpOffsets[0];
+    if (h0 <= 0.0)
+        return false;
+    vec3 foot = eyePosition - n0 * h0;
+    vec3 axisU = normalize(abs(n0.x) < 0.9 ? cross(n0, vec3(1.0, 0.0, 0.0))
+                                           : cross(n0, vec3(0.0, 1.0, 0.0)));
+    vec3 axisV = cross(n0, axisU);
+    float scale = h0 + length(x - eyePosition);
+    vec2 q = vec2(dot(entry - foot, axisU), dot(entry - foot, axisV));
+    vec3 r, d;
+    float len;
+    if (!chainResidual(x, foot, axisU, axisV, q, r, d, len)) {
+        float along = dot(n0, x - eyePosition);
+        if (along >= 0.0)
+            return false;
+        vec3 p = eyePosition + (x - eyePosition) * (h0 / -along);
+        q = vec2(dot(p - foot, axisU), dot(p - foot, axisV));
+        if (!chainResidual(x, foot, axisU, axisV, q, r, d, len))
+            return false;
+    }
+    float error = length(r);
+    for (int iteration = 0; iteration < 10 && error > 1e-7 * scale; ++iteration) {
+        float h = 3e-4 * scale;
+        vec3 c0, c1, rs, ds;
+        float ls;
+        if (chainResidual(x, foot, axisU, axisV, q + vec2(h, 0.0), rs, ds, ls))
+            c0 = (rs - r) / h;
+        else if (chainResidual(x, foot, axisU, axisV, q - vec2(h, 0.0), rs, ds, ls))
+            c0 = (r - rs) / h;
+        else
+            break;
+        if (chainResidual(x, foot, axisU, axisV, q + vec2(0.0, h), rs, ds, ls))
+            c1 = (rs - r) / h;
+        else if (chainResidual(x, foot, axisU, axisV, q - vec2(0.0, h), rs, ds, ls))
+            c1 = (r - rs) / h;
+        else
+            break;
+        float a11 = dot(c0, c0), a12 = dot(c0, c1), a22 = dot(c1, c1);
+        float b1 = -dot(c0, r), b2 = -dot(c1, r);
+        float det = a11 * a22 - a12 * a12;
+        if (!(det > 1e-10 * a11 * a22))
+            break;
+        vec2 delta = vec2(b1 * a22 - b2 * a12, a11 * b2 - a12 * b1) / det;
+        bool accepted = false;
+        for (int halving = 0; halving < 8 && !accepted; ++halving) {
+            if (chainResidual(x, foot, axisU, axisV, q + delta, rs, ds, ls) &&
+                length(rs) < error) {
+                q += delta;
+                r = rs;
+                d = ds;
+                len = ls;
+                error = length(rs);
+                accepted = true;
+            }
+            delta *= 0.5;
+        }
+        if (!accepted)
+            break;
+    }
+    if (error > 1e-4 * scale)
+        return false;
+    vec3 p1 = foot + q.x * axisU + q.y * axisV;
+    warped = eyePosition + len * normalize(p1 - eyePosition);
+    direction = d;
+    return true;
+}
+
+bool solveAny(vec3 x, out vec3 warped, out vec3 direction) {
+    if (!warpParallel)
+        return chainPath(x, warped, direction);
+    vec3 entry;
+    solvePath(x, warpCount, warped, direction, entry);
+    return true;
+}
+
+// In front of the last plane: continued linearly from the foot (kMaxWarpSlope = 8). False
+// where a chain has no path (RefractedPath::exact).
+bool refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
+    vec3 n0 = warpNormal;
+    vec3 n = planeNormal(warpCount - 1);
+    float front = dot(n, x) + warpOffsets[warpCount - 1];
+    if (front <= 0.0)
+        return solveAny(x, warped, direction);
+    vec3 foot = x - n * front;
+    vec3 v = foot - eyePosition;
+    float scale =
+        1e-3 * (dot(n0, eyePosition) + warpOffsets[0] + length(v - n0 * dot(n0, v))) + 1e-9;
+    vec3 inner;
+    bool exact = solveAny(foot - n * scale, inner, direction);
+    vec3 slope = (foot - inner) / scale;
+    if (length(slope) > 8.0)
+        return solveAny(x, warped, direction);
+    warped = foot + front * slope;
+    return exact;
+}
+
 vec3 warp(vec3 x) {
     vec3 warped, direction;
-    refractedPath(x, warped, direction);
+    bool unused = refractedPath(x, warped, direction);
     return warped;
 }
 )";
@@ -288,8 +441,11 @@ void main() {
     worldNormal = b.x * tcNormal[0] + b.y * tcNormal[1] + b.z * tcNormal[2];
     texCoord = b.x * tcUv[0] + b.y * tcUv[1] + b.z * tcUv[2];
     vertexColor = b.x * tcColor[0] + b.y * tcColor[1] + b.z * tcColor[2];
-    refractedPath(x, warpedPosition, incidentDirection);
+    bool exact = refractedPath(x, warpedPosition, incidentDirection);
     gl_ClipDistance[0] = dot(clipPlane, vec4(x, 1.0));
+    // A vertex with no path through the chain is clipped away (its triangles up to the middle
+    // of their edges towards vertices with one): drawn anywhere, it could hide what is seen.
+    gl_ClipDistance[1] = exact ? 1.0 : -1.0;
     gl_Position = viewProjection * vec4(warpedPosition, 1.0);
 }
 )";
@@ -527,6 +683,8 @@ enum Location {
     kWarpIndices = 30, // 30 to 34
     kVolumePlaneCount = 35,
     kVolumePlanes = 36, // 36 to 67
+    kWarpParallel = 68,
+    kWarpNormals = 69, // 69 to 72
 };
 constexpr int kMaxVolumePlanes = 32;
 
@@ -870,9 +1028,11 @@ struct Renderer::Impl {
     // interfaces set), the forward one otherwise. True for the warp program.
     bool useProgramFor(const View& view) {
         if (view.warp.count == 0) {
+            glDisable(GL_CLIP_DISTANCE1);
             glUseProgram(forward.id());
             return false;
         }
+        glEnable(GL_CLIP_DISTANCE1); // the evaluation stage's: vertices without a path
         glUseProgram(warp.id());
         glPatchParameteri(GL_PATCH_VERTICES, 3);
         glUniform2f(kViewportSize, static_cast<float>(view.width), static_cast<float>(view.height));
@@ -880,6 +1040,8 @@ struct Renderer::Impl {
         glUniform3fv(kWarpNormal, 1, glm::value_ptr(view.warp.normal));
         glUniform1fv(kWarpOffsets, kMaxWarpInterfaces, view.warp.offsets);
         glUniform1fv(kWarpIndices, kMaxWarpInterfaces + 1, view.warp.indices);
+        glUniform1i(kWarpParallel, view.warp.parallel ? 1 : 0);
+        glUniform3fv(kWarpNormals, kMaxWarpInterfaces, glm::value_ptr(view.warp.normals[0]));
         std::vector<glm::vec4> planes;
         if (view.volume >= 0)
             for (const Portal& portal : scene.portals)
@@ -900,8 +1062,12 @@ struct Renderer::Impl {
     // ray from the eye through its path's entry point P1, and P1 lies on the first plane
     // between the eye's foot and X's projection onto it: where both are outside a side plane,
     // so is P1, and X is not seen.
+    // Parallel planes only: through a chain of planes of their own, P1 need not lie there, and
+    // only the clip plane culls.
     static std::vector<glm::vec4> warpCullingPlanes(const View& view,
                                                     const std::vector<glm::vec4>& frustum) {
+        if (!view.warp.parallel)
+            return {};
         const glm::vec3 n = view.warp.normal;
         const glm::vec3 foot = view.eye - n * (glm::dot(n, view.eye) + view.warp.offsets[0]);
         std::vector<glm::vec4> sides;

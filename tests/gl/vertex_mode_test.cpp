@@ -67,8 +67,8 @@ Scene pool() {
     return scene;
 }
 
-ParallelInterfaces poolSurface(float eyeSide) {
-    ParallelInterfaces w;
+WarpInterfaces poolSurface(float eyeSide) {
+    WarpInterfaces w;
     w.count = 1;
     w.normal = {0.0f, eyeSide, 0.0f};
     w.indices[0] = eyeSide > 0.0f ? 1.0f : 1.333f;
@@ -129,7 +129,7 @@ TEST(VertexMode, MarkerBelowAGlassSlabIsShiftedAsTheSlabFormulaSays) {
     (void)finalizeScene(scene);
     const glm::vec3 eye(0.0f, 1.0f, 1.2f);
     const Camera camera = lookingAt(eye, {0.2f, -0.5f, -0.4f}, 60.0f);
-    ParallelInterfaces slab = poolSurface(1.0f);
+    WarpInterfaces slab = poolSurface(1.0f);
     slab.count = 2;
     slab.offsets[1] = 0.3f;
     slab.indices[1] = 1.5f;

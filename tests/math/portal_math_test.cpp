@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 namespace vitrum {
 namespace {
@@ -235,8 +236,8 @@ namespace vitrum {
 namespace {
 
 // One interface y = 0 with the eye on the side `eyeSide` (+1 above, -1 below) in n1, n2 beyond.
-ParallelInterfaces surface(float n1, float n2, float eyeSide = 1.0f) {
-    ParallelInterfaces w;
+WarpInterfaces surface(float n1, float n2, float eyeSide = 1.0f) {
+    WarpInterfaces w;
     w.count = 1;
     w.normal = {0.0f, eyeSide, 0.0f};
     w.offsets[0] = 0.0f;
@@ -294,7 +295,7 @@ TEST(RefractedPath, SingleInterfaceMatchesABruteForceSolveOfTheBriefsEquation) {
 TEST(RefractedPath, SlabShiftsTheRayByTheSlabFormula) {
     // A slab of glass (n = 1.5) between y = 0 and y = -t, air on both sides; x below it.
     const float t = 0.3f;
-    ParallelInterfaces w = surface(1.0f, 1.5f);
+    WarpInterfaces w = surface(1.0f, 1.5f);
     w.count = 2;
     w.offsets[1] = t;
     w.indices[2] = 1.0f;
@@ -319,7 +320,7 @@ TEST(RefractedPath, SlabShiftsTheRayByTheSlabFormula) {
 TEST(RefractedPath, PointsInFrontOfThePlaneAreContinuousWithThoseJustBehindIt) {
     // From under water, a point just above the surface far outside the Snell window's
     // footprint is seen at the critical angle; one just below it, where it is.
-    const ParallelInterfaces w = surface(1.333f, 1.0f, -1.0f);
+    const WarpInterfaces w = surface(1.333f, 1.0f, -1.0f);
     const glm::vec3 eye(0.0f, -1.0f, 0.0f);
     const glm::vec3 above = refractedPath(w, eye, {5.0f, 1e-6f, 0.0f}).warped;
     const glm::vec3 below = refractedPath(w, eye, {5.0f, -1e-6f, 0.0f}).warped;
@@ -327,11 +328,11 @@ TEST(RefractedPath, PointsInFrontOfThePlaneAreContinuousWithThoseJustBehindIt) {
     const glm::vec3 direction = glm::normalize(above - eye);
     EXPECT_NEAR(std::asin(direction.x), std::asin(1.0f / 1.333f), 2e-2f);
     // No interface: nothing moves.
-    expectNear(refractedPath(ParallelInterfaces{}, eye, {1.0f, 2.0f, 3.0f}).warped, {1, 2, 3});
+    expectNear(refractedPath(WarpInterfaces{}, eye, {1.0f, 2.0f, 3.0f}).warped, {1, 2, 3});
 }
 
 TEST(VertexTessellation, LevelGrowsWithTheWarpedEdgesLengthOnScreenAndStaysInRange) {
-    const ParallelInterfaces w = surface(1.0f, 1.333f);
+    const WarpInterfaces w = surface(1.0f, 1.333f);
     const glm::vec3 eye(0.0f, 2.0f, 2.0f);
     const glm::mat4 viewProjection =
         glm::perspective(1.0f, 1.0f, 0.1f, 100.0f) *
@@ -345,6 +346,162 @@ TEST(VertexTessellation, LevelGrowsWithTheWarpedEdgesLengthOnScreenAndStaysInRan
     EXPECT_EQ(tiny, 1.0f);
     EXPECT_GT(longEdge, shortEdge);
     EXPECT_LE(longEdge, kMaxTessellationLevel);
+}
+
+// A water box's top (y = 0, entered from above) and its side face x = 1 (left towards +x),
+// indices 1 -> n -> 1: the chain of two perpendicular planes vertex mode warps by when a child
+// is seen through the top and then a side face.
+WarpInterfaces topAndSide(float n) {
+    WarpInterfaces w;
+    w.count = 2;
+    w.parallel = false;
+    w.normal = w.normals[0] = {0.0f, 1.0f, 0.0f};
+    w.normals[1] = {-1.0f, 0.0f, 0.0f}; // towards the light arriving from inside
+    w.offsets[0] = 0.0f;
+    w.offsets[1] = 1.0f;
+    w.indices[0] = 1.0f;
+    w.indices[1] = n;
+    w.indices[2] = 1.0f;
+    return w;
+}
+
+// x's distance from the ray from the eye through p1 traced through the chain (the test's own
+// tracer: intersect, then Snell by refractDirection's formula in double); -1 where it fails.
+double missDistance(const WarpInterfaces& w, glm::dvec3 eye, glm::dvec3 p1, glm::dvec3 x) {
+    glm::dvec3 d = glm::normalize(p1 - eye), p = p1;
+    for (int k = 0; k < w.count; ++k) {
+        const glm::dvec3 n(w.planeNormal(k));
+        if (k > 0) {
+            const double t = -(glm::dot(n, p) + w.offsets[k]) / glm::dot(n, d);
+            if (!(t >= 0.0))
+                return -1.0;
+            p += t * d;
+        }
+        const double eta = double(w.indices[k]) / w.indices[k + 1], c = -glm::dot(n, d);
+        const double s = 1.0 - eta * eta * (1.0 - c * c);
+        if (s < 0.0)
+            return -1.0;
+        d = glm::normalize(eta * d + (eta * c - std::sqrt(s)) * n);
+    }
+    const glm::dvec3 to = x - p;
+    return glm::length(to - d * glm::dot(to, d));
+}
+
+// P1 on the first plane (y = 0) by brute force: a 41 x 41 grid search, zoomed in 30 times.
+glm::dvec3 bruteForceEntry(const WarpInterfaces& w, glm::dvec3 eye, glm::dvec3 x) {
+    glm::dvec2 centre(0.5 * (eye.x + x.x), 0.5 * (eye.z + x.z));
+    double radius = 4.0, best = 1e30;
+    for (int zoom = 0; zoom < 30; ++zoom) {
+        glm::dvec2 next = centre;
+        for (int i = -20; i <= 20; ++i)
+            for (int j = -20; j <= 20; ++j) {
+                const glm::dvec2 q = centre + radius / 20.0 * glm::dvec2(i, j);
+                const double miss = missDistance(w, eye, {q.x, 0.0, q.y}, x);
+                if (miss >= 0.0 && miss < best) {
+                    best = miss;
+                    next = q;
+                }
+            }
+        centre = next;
+        radius *= 0.3;
+    }
+    return {centre.x, 0.0, centre.y};
+}
+
+TEST(ChainPath, TopAndPerpendicularSideMatchABruteForceSearch) {
+    const struct {
+        float n;
+        glm::vec3 eye, x;
+    } cases[] = {
+        {1.333f, {-2.0f, 0.4f, 0.1f}, {1.2f, -0.9f, -0.2f}},  // pool water, low eye
+        {1.2f, {-1.0f, 0.8f, -0.3f}, {1.5f, -1.2f, 0.4f}},    // a lighter glass
+        {1.333f, {-2.0f, 0.4f, 0.1f}, {1.001f, -0.3f, 0.5f}}, // 1 mm behind the side face
+    };
+    for (const auto& c : cases) {
+        const WarpInterfaces w = topAndSide(c.n);
+        const RefractedPath path = refractedPath(w, c.eye, c.x);
+        ASSERT_TRUE(path.exact) << c.n;
+        const glm::dvec3 expected = bruteForceEntry(w, c.eye, c.x);
+        EXPECT_LT(glm::distance(glm::dvec3(path.entry), expected), 1e-4) << c.n;
+        EXPECT_LT(missDistance(w, c.eye, path.entry, c.x), 1e-5) << c.n;
+        // Snell at both planes, and the drawn point on the incident ray at the path's length.
+        const glm::vec3 in = glm::normalize(path.entry - c.eye);
+        const std::optional<glm::vec3> inside = refractDirection(in, w.normals[0], 1.0f / c.n);
+        ASSERT_TRUE(inside);
+        const float t = (1.0f - path.entry.x) / inside->x;
+        const glm::vec3 exit = path.entry + t * *inside;
+        const std::optional<glm::vec3> out = refractDirection(*inside, w.normals[1], c.n);
+        ASSERT_TRUE(out);
+        expectNear(path.direction, *out, 1e-4f);
+        expectNear(glm::normalize(c.x - exit), *out, 1e-4f);
+        const float length = glm::distance(c.eye, path.entry) + t + glm::distance(exit, c.x);
+        expectNear(path.warped, c.eye + in * length, 1e-4f * (1.0f + length));
+    }
+}
+
+TEST(ChainPath, ParallelPlanesGiveThe1DSolversPath) {
+    // A slab, and three parallel planes of different media, as general chains.
+    WarpInterfaces stack = surface(1.0f, 1.5f);
+    stack.count = 3;
+    stack.offsets[1] = 0.3f;
+    stack.offsets[2] = 0.5f;
+    stack.indices[2] = 1.333f;
+    stack.indices[3] = 1.0f;
+    const glm::vec3 eye(0.2f, 1.3f, -0.4f);
+    for (int count : {2, 3})
+        for (const glm::vec3 x : {glm::vec3(1.5f, -0.8f, 0.3f), glm::vec3(-0.2f, -0.6f, 0.1f),
+                                  glm::vec3(6.0f, -0.9f, -2.0f), glm::vec3(0.2f, -1.0f, -0.4f)}) {
+            WarpInterfaces parallel = stack;
+            parallel.count = count;
+            WarpInterfaces chain = parallel;
+            chain.parallel = false;
+            for (int i = 0; i < count; ++i)
+                chain.normals[i] = chain.normal;
+            const RefractedPath exact = refractedPath(parallel, eye, x);
+            const RefractedPath general = chainPath(chain, eye, x);
+            ASSERT_TRUE(general.exact) << count << " " << x.x;
+            expectNear(general.entry, exact.entry, 1e-5f);
+            expectNear(general.warped, exact.warped, 1e-5f);
+            expectNear(general.direction, exact.direction, 1e-5f);
+            EXPECT_NEAR(general.length, exact.length, 1e-5);
+        }
+}
+
+TEST(ChainPath, SlabAsAGeneralChainShiftsTheRayByTheSlabFormula) {
+    const float t = 0.3f;
+    WarpInterfaces w = surface(1.0f, 1.5f);
+    w.count = 2;
+    w.parallel = false;
+    w.normals[0] = w.normals[1] = w.normal;
+    w.offsets[1] = t;
+    w.indices[2] = 1.0f;
+    const glm::vec3 eye(0.0f, 1.0f, 0.0f);
+    for (const glm::vec3 x : {glm::vec3(1.5f, -0.8f, 0.3f), glm::vec3(-0.2f, -0.5f, 0.1f)}) {
+        const RefractedPath path = refractedPath(w, eye, x);
+        ASSERT_TRUE(path.exact);
+        const glm::vec3 first = glm::normalize(path.entry - eye);
+        expectNear(path.direction, first, 1e-4f);
+        const float theta1 = std::acos(-first.y);
+        const float theta2 = std::asin(std::sin(theta1) / 1.5f);
+        const float shift = t * std::sin(theta1 - theta2) / std::cos(theta2);
+        const glm::vec3 along = x - eye;
+        EXPECT_NEAR(glm::length(along - first * glm::dot(along, first)), shift, 1e-4f);
+    }
+}
+
+TEST(ChainPath, WithoutAPathFallsBackToTheFirstInterface) {
+    // Above the water line behind the side face: light from the top goes down, never up
+    // there; and beyond the critical angle at the side face (n = 1.5 after a top entry).
+    for (const auto& [w, x] : {std::pair{topAndSide(1.333f), glm::vec3(1.2f, 0.5f, 0.0f)},
+                               std::pair{topAndSide(1.5f), glm::vec3(1.2f, -0.5f, 0.0f)}}) {
+        const glm::vec3 eye(-1.0f, 1.0f, 0.0f);
+        const RefractedPath path = refractedPath(w, eye, x);
+        EXPECT_FALSE(path.exact);
+        WarpInterfaces first = w;
+        first.count = 1;
+        first.parallel = true;
+        expectNear(path.warped, refractedPath(first, eye, x).warped, 1e-6f);
+    }
 }
 
 } // namespace
