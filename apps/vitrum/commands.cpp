@@ -92,6 +92,7 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         return Error{"--portal-res " + std::to_string(options.portalResolution) +
                      ": must be 1 to 16384"};
     settings.portalResolution = options.portalResolution;
+    settings.warpReflections = options.warpReflections;
     if (options.maxDepth < 0 || options.maxDepth > 64)
         return Error{"--max-depth " + std::to_string(options.maxDepth) + ": must be 0 to 64"};
     settings.maxDepth = options.maxDepth;

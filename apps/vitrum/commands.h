@@ -21,6 +21,7 @@ struct PortalOptions {
     int maxDepth = 6;
     int maxViews = 128;
     std::string fresnel; // empty: the scene's
+    bool warpReflections = false;
 };
 
 // The camera as typed: a scene camera by name, optionally moved to --eye looking at --target.

@@ -26,6 +26,8 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
         ->capture_default_str();
     command->add_option("--fresnel", options.fresnel,
                         "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");
+    command->add_flag("--warp-reflections", options.warpReflections,
+                      "Vertex mode: warp reflections inside warped views exactly too (not axis)");
 }
 
 void addCameraOptions(CLI::App* command, vitrum::app::CameraOptions& options) {

@@ -27,7 +27,13 @@ struct RenderSettings {
     int maxDepth = 6;                   // portal views along one path, at most
     int maxViews = 128;                 // portal views in one frame, at most (breadth first)
     std::optional<FresnelMode> fresnel; // overrides the scene's extras.vitrum.fresnel
-    bool keepViewImages = false;        // read back every portal view (slow; for debugging)
+    // Vertex mode: reflections seen inside a warped view (total internal reflection at a
+    // volume's face, a mirror) warped exactly too, as one more (reflecting) plane of the view's
+    // chain, instead of `axis` from the approximate camera. Off by default: exact where the
+    // chain has a path, but a face the reflection shows only a sliver of loses that sliver
+    // (its vertices have no path and are clipped; see README "Portals").
+    bool warpReflections = false;
+    bool keepViewImages = false; // read back every portal view (slow; for debugging)
     // Also draw, for each pixel, the world point its primary path ends on and whether it came
     // through a portal (Renderer::readPoints; for the geometric error metric). Needs MSAA off.
     bool writePoints = false;

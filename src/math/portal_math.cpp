@@ -169,9 +169,10 @@ RefractedPath solvePath(const WarpInterfaces& w, const glm::dvec3& eye, const gl
 } // namespace
 
 bool traceChain(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3& p1,
-                glm::dvec3& exit, glm::dvec3& direction) {
+                glm::dvec3& exit, glm::dvec3& direction, double& length) {
     glm::dvec3 d = glm::normalize(p1 - eye);
     glm::dvec3 p = p1;
+    length = glm::distance(eye, p1);
     for (int k = 0; k < w.count; ++k) {
         const glm::dvec3 n(w.planeNormal(k));
         const double cos1 = -glm::dot(n, d);
@@ -182,6 +183,11 @@ bool traceChain(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3
             if (t < 0.0)
                 return false; // already beyond this plane: it misses its half-space
             p += t * d;
+            length += t;
+        }
+        if (w.reflects(k)) {
+            d = glm::normalize(d + 2.0 * cos1 * n);
+            continue;
         }
         const double eta = static_cast<double>(w.indices[k]) / w.indices[k + 1];
         const double s = 1.0 - eta * eta * (1.0 - cos1 * cos1);
@@ -201,8 +207,11 @@ namespace {
 template <typename Solve>
 RefractedPath continuedPath(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3& x,
                             Solve solve) {
-    const glm::dvec3 nLast(w.planeNormal(w.count - 1)), n0(w.normal);
-    const double front = glm::dot(nLast, x) + w.offsets[w.count - 1];
+    // The last plane's normal turned away from what it shows: a reflecting plane shows what
+    // lies on its positive side.
+    const double turn = w.reflects(w.count - 1) ? -1.0 : 1.0;
+    const glm::dvec3 nLast = turn * glm::dvec3(w.planeNormal(w.count - 1)), n0(w.normal);
+    const double front = glm::dot(nLast, x) + turn * w.offsets[w.count - 1];
     if (front <= 0.0)
         return solve(x);
     // In front of the last plane (a clipped vertex): the warp continued linearly from its foot
@@ -230,6 +239,7 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
     WarpInterfaces first = w;
     first.count = std::min(w.count, 1);
     first.parallel = true;
+    first.reflections = 0;
     RefractedPath fallback = refractedPath(first, eyeF, xF);
     if (w.count <= 1)
         return fallback;
@@ -245,10 +255,10 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
     const double scale = h0 + glm::length(x - eye);
     struct Trace {
         glm::dvec3 exit, direction, residual;
-        double error = 0.0;
+        double error = 0.0, length = 0.0;
     };
     auto trace = [&](const glm::dvec2& q, Trace& t) {
-        if (!traceChain(w, eye, foot + q.x * axisU + q.y * axisV, t.exit, t.direction))
+        if (!traceChain(w, eye, foot + q.x * axisU + q.y * axisV, t.exit, t.direction, t.length))
             return false;
         const glm::dvec3 to = x - t.exit;
         const double ahead = glm::dot(to, t.direction);
@@ -261,7 +271,18 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
     auto coordinates = [&](const glm::dvec3& p) {
         return glm::dvec2(glm::dot(p - foot, axisU), glm::dot(p - foot, axisV));
     };
-    glm::dvec2 q = coordinates(glm::dvec3(fallback.entry));
+    // The start: the first-interface solution to x mirrored back across the chain's reflecting
+    // planes (last first), the path with its reflections unfolded (exact when the chain only
+    // refracts at its first plane).
+    glm::dvec3 unfolded = x;
+    for (int k = w.count - 1; k >= 1; --k)
+        if (w.reflects(k)) {
+            const glm::dvec3 n(w.planeNormal(k));
+            unfolded -= 2.0 * (glm::dot(n, unfolded) + w.offsets[k]) * n;
+        }
+    const glm::vec3 start =
+        unfolded == x ? fallback.entry : refractedPath(first, eyeF, glm::vec3(unfolded)).entry;
+    glm::dvec2 q = coordinates(glm::dvec3(start));
     Trace current;
     if (!trace(q, current)) {
         // The straight line from the eye to x, where it meets the first plane.
@@ -312,27 +333,12 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
     }
     if (current.error > kChainTolerance * scale)
         return fallback;
-    // The path's points again, for its length.
     RefractedPath path;
-    glm::dvec3 p = foot + q.x * axisU + q.y * axisV;
-    glm::dvec3 d = glm::normalize(p - eye);
-    const glm::dvec3 firstDirection = d;
-    double length = glm::distance(eye, p);
-    for (int k = 1; k < w.count; ++k) {
-        // Refract at plane k - 1, then on to plane k (traceChain's steps).
-        const glm::dvec3 n(w.planeNormal(k - 1)), m(w.planeNormal(k));
-        const double eta = static_cast<double>(w.indices[k - 1]) / w.indices[k];
-        const double cos1 = -glm::dot(n, d);
-        d = glm::normalize(
-            eta * d +
-            (eta * cos1 - std::sqrt(std::max(1.0 - eta * eta * (1.0 - cos1 * cos1), 0.0))) * n);
-        const double t = (glm::dot(m, p) + w.offsets[k]) / -glm::dot(m, d);
-        p += t * d;
-        length += t;
-    }
-    length += glm::distance(p, x);
+    const glm::dvec3 p1 = foot + q.x * axisU + q.y * axisV;
+    const double length = current.length + glm::distance(current.exit, x);
+    const glm::dvec3 firstDirection = glm::normalize(p1 - eye);
     path.warped = glm::vec3(eye + length * firstDirection);
-    path.entry = glm::vec3(foot + q.x * axisU + q.y * axisV);
+    path.entry = glm::vec3(p1);
     path.direction = glm::vec3(current.direction);
     path.crossed = w.count;
     path.length = length;

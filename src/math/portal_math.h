@@ -45,7 +45,10 @@ glm::mat4 apparentDepthMatrix(const Plane& plane, float factor);
 // slab, a pool's surface and floor) is solved exactly as one 1-D problem; otherwise each
 // plane has its own normal in `normals` (normals[0] == normal: the first plane's), as when
 // light enters a box's top and leaves through a side face, and the path is found by
-// Gauss-Newton on two parameters (chainPath).
+// Gauss-Newton on two parameters (chainPath). A chain may also reflect at a plane (bit k of
+// `reflections`: a mirror, or a face of a volume seen by total internal reflection from inside
+// a warped view): the light turns back there and stays in its medium (indices[k + 1] ==
+// indices[k]); such chains are never `parallel`.
 constexpr int kMaxWarpInterfaces = 4;
 struct WarpInterfaces {
     int count = 0; // 0: no interface, nothing bends
@@ -54,7 +57,9 @@ struct WarpInterfaces {
     float indices[kMaxWarpInterfaces + 1] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
     bool parallel = true;
     glm::vec3 normals[kMaxWarpInterfaces] = {}; // used where !parallel
+    int reflections = 0;                        // bit k: plane k reflects (never `parallel`)
     glm::vec3 planeNormal(int i) const { return parallel ? normal : normals[i]; }
+    bool reflects(int i) const { return ((reflections >> i) & 1) != 0; }
 };
 
 // The light path from `eye` to `x` that obeys Snell's law at every plane. Parallel planes:
@@ -80,7 +85,7 @@ struct RefractedPath {
     double invariant = 0.0;    // p = n sin θ, the same in every layer (parallel planes only)
     double length = 0.0;       // the path's geometric length
     // False where a non-parallel chain has no path to x (see chainPath): the path is then the
-    // one through the first plane alone.
+    // one through the first plane alone, and the renderer clips the vertex away.
     bool exact = true;
 };
 RefractedPath refractedPath(const WarpInterfaces& interfaces, const glm::vec3& eye,
@@ -90,23 +95,26 @@ RefractedPath refractedPath(const WarpInterfaces& interfaces, const glm::vec3& e
 // orientation (refractedPath uses it where !parallel; it also solves parallel stacks, which
 // the tests compare with the 1-D solver). The unknown is P1, the path's point on the first
 // plane, in 2-D coordinates of that plane: the ray from the eye through P1 is traced through
-// the chain (intersect the next plane, refract by Snell; it must meet each plane from its
-// positive side, going in, and not be totally reflected) and the residual is x's offset
-// from the final ray, perpendicular to it. Gauss-Newton on the 2x2 normal equations with a
-// forward-difference Jacobian and step halving (the best iterate is kept), from the
-// first-interface solution (refractedPath through plane 0 alone), or where that cannot be
-// traced the straight line to x. When no iterate traces or the best residual stays above
-// kChainTolerance of the path's scale (no such path: x is not seen through this chain, e.g.
-// above a pool's water line behind its side face), the result is the first-interface solution
-// with `exact` false. The shader's chainPath (src/render/renderer.cpp) is the same in float.
+// the chain (intersect the next plane, refract by Snell or reflect; it must meet each plane
+// from its positive side, going in, and not be totally reflected where it refracts) and the
+// residual is x's offset from the final ray, perpendicular to it. Gauss-Newton on the 2x2 normal
+// equations with a forward-difference Jacobian and step halving (the best iterate is kept), from
+// the first-interface solution (refractedPath through plane 0 alone) to x mirrored back across the
+// chain's reflecting planes, or where that cannot be traced the straight line to x. When no iterate
+// traces or the best residual stays above kChainTolerance of the path's scale (no such path: x is
+// not seen through this chain, e.g. above a pool's water line behind its side face), the result is
+// the first-interface solution with `exact` false; the renderer clips such vertices away (drawn
+// anywhere, they could hide what the chain does show). The shader's chainPath
+// (src/render/renderer.cpp) is the same in float.
 constexpr double kChainTolerance = 1e-4;
 RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, const glm::vec3& x);
 
 // The ray from `eye` through `p1` (on the first plane) traced through the chain: false under
 // total internal reflection or where it misses a plane's half-space; else `exit`, the point
-// on the last plane, and `direction`, the unit direction beyond it.
+// on the last plane, `direction`, the unit direction beyond it, and `length`, the path's
+// length from the eye to `exit`.
 bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const glm::dvec3& p1,
-                glm::dvec3& exit, glm::dvec3& direction);
+                glm::dvec3& exit, glm::dvec3& direction, double& length);
 
 // Vertex mode's tessellation level for an edge from a to b (world space) drawn by a view with
 // these interfaces and `viewProjection` into a width × height image: one segment per

@@ -159,17 +159,47 @@ private:
     }
 
     // The outline of a (clipped) portal polygon as a warped view draws it: each edge split in
-    // kOutlineSteps and every point moved by the view's warp (edges bend under it).
+    // kOutlineSteps and every point moved by the view's warp (edges bend under it), leaving out
+    // points a chain has no path to (RefractedPath::exact; the polygon shrinks to about the
+    // part of it the chain shows).
     static std::vector<glm::vec3> warpOutline(const View& view,
                                               const std::vector<glm::vec3>& polygon) {
-        constexpr int kOutlineSteps = 8;
-        std::vector<glm::vec3> out;
+        // A chain may show a thin sliver of a face (a box's back face in the total internal
+        // reflection of a side face, seen through the front): sampled finer.
+        const int kOutlineSteps = view.warp.parallel ? 8 : 32;
+        constexpr int kBoundarySteps = 12; // bisections for where a chain's path starts or ends
+        std::vector<glm::vec3> points;
         for (size_t i = 0; i < polygon.size(); ++i) {
             const glm::vec3& a = polygon[i];
             const glm::vec3& b = polygon[(i + 1) % polygon.size()];
-            for (int k = 0; k < kOutlineSteps; ++k) {
-                const float t = static_cast<float>(k) / kOutlineSteps;
-                out.push_back(refractedPath(view.warp, view.eye, a + t * (b - a)).warped);
+            for (int k = 0; k < kOutlineSteps; ++k)
+                points.push_back(a + (static_cast<float>(k) / kOutlineSteps) * (b - a));
+        }
+        std::vector<glm::vec3> out;
+        for (size_t i = 0; i < points.size(); ++i) {
+            const glm::vec3& a = points[i];
+            const glm::vec3& b = points[(i + 1) % points.size()];
+            const RefractedPath path = refractedPath(view.warp, view.eye, a);
+            if (path.exact)
+                out.push_back(path.warped);
+            // Where the chain's path starts or ends between two samples: the last point with
+            // one, by bisection.
+            const bool next = refractedPath(view.warp, view.eye, b).exact;
+            if (next != path.exact) {
+                glm::vec3 with = path.exact ? a : b, without = path.exact ? b : a;
+                glm::vec3 warped(0.0f);
+                for (int step = 0; step < kBoundarySteps; ++step) {
+                    const glm::vec3 middle = 0.5f * (with + without);
+                    const RefractedPath m = refractedPath(view.warp, view.eye, middle);
+                    if (m.exact) {
+                        with = middle;
+                        warped = m.warped;
+                    } else {
+                        without = middle;
+                    }
+                }
+                if (warped != glm::vec3(0.0f))
+                    out.push_back(warped);
             }
         }
         return out;
@@ -180,8 +210,11 @@ private:
     static glm::vec3 bentDirection(const View& view, const glm::vec3& drawn) {
         glm::vec3 v = glm::normalize(drawn - view.eye);
         for (int i = 0; i < view.warp.count; ++i)
-            if (const std::optional<glm::vec3> r = refractDirection(
-                    v, view.warp.planeNormal(i), view.warp.indices[i] / view.warp.indices[i + 1]))
+            if (view.warp.reflects(i))
+                v = glm::reflect(v, view.warp.planeNormal(i));
+            else if (const std::optional<glm::vec3> r =
+                         refractDirection(v, view.warp.planeNormal(i),
+                                          view.warp.indices[i] / view.warp.indices[i + 1]))
                 v = *r;
         return v;
     }
@@ -220,6 +253,7 @@ private:
         // Children not made from the real eye: from the view's camera, or in a warped view
         // from the camera `axis` would have had (View::approxView).
         const Base approx{view.approxView, visible, shown, visible};
+        const Base real{view.view, shown, shown, visible};
 
         if (portal.kind == PortalKind::Mirror) {
             const float weight = view.weight * maxComponent(tint);
@@ -227,8 +261,8 @@ private:
                 draw.stop = StopReason::Faint;
                 return;
             }
-            draw.reflection = addView(parent, view, portal, ViewKind::Reflection, approx,
-                                      mirrorMatrix(portal.plane), nearSide, weight);
+            draw.reflection =
+                addReflection(parent, view, portal, facing, approx, real, nearSide, weight);
             if (draw.reflection < 0)
                 draw.stop = stopOfLastAttempt_;
             return;
@@ -252,8 +286,8 @@ private:
         const float reflectionWeight = view.weight * t * fMax;
         const float refractionWeight = view.weight * t * (1.0f - fMin) * maxComponent(tint);
         if (reflectionWeight >= kFaintWeight)
-            draw.reflection = addView(parent, view, portal, ViewKind::Reflection, approx,
-                                      mirrorMatrix(portal.plane), nearSide, reflectionWeight);
+            draw.reflection = addReflection(parent, view, portal, facing, approx, real, nearSide,
+                                            reflectionWeight);
         if (fMin >= 1.0f) {
             draw.stop = StopReason::TotalInternalReflection;
             return;
@@ -276,7 +310,6 @@ private:
                              mode == RefractionMode::Vertex ? RefractionMode::Axis : mode);
         if (warp) {
             // Vertex mode: the parent's eye and view matrix, no camera transform.
-            const Base real{view.view, shown, shown, visible};
             draw.refraction = addView(parent, view, portal, ViewKind::Refraction, real,
                                       glm::mat4(1.0f), farSide, refractionWeight, warp->count);
         } else {
@@ -411,6 +444,43 @@ private:
         const std::vector<glm::vec3>& inParent;
         const std::vector<glm::vec3>& onPlane;
     };
+
+    // A reflection child of `view` in `portal` (the plane `facing`, towards the eye). In a
+    // warped view, with RenderSettings::warpReflections, the reflection is one more plane of
+    // the view's chain (reflecting), seen from the real eye, as exact as the chain; elsewhere,
+    // or with the chain full, the mirrored camera (from the approximate one in a warped view,
+    // as `axis` would). Not by default: where the reflection shows only a sliver of a face
+    // (a glass cube's back face in the total internal reflection of a side face), all of that
+    // face's vertices lack a path and are clipped, and the sliver shows the background.
+    int addReflection(int parent, const View& view, const Portal& portal, const Plane& facing,
+                      const Base& approx, const Base& real, const glm::vec4& nearSide,
+                      float weight) {
+        if (!settings_.warpReflections || view.warp.count == 0 ||
+            view.warp.count >= kMaxWarpInterfaces)
+            return addView(parent, view, portal, ViewKind::Reflection, approx,
+                           mirrorMatrix(portal.plane), nearSide, weight);
+        WarpInterfaces w = view.warp;
+        if (w.parallel)
+            for (int i = 0; i < w.count; ++i)
+                w.normals[i] = w.normal;
+        w.parallel = false;
+        w.normals[w.count] = facing.normal;
+        w.offsets[w.count] = facing.d;
+        w.indices[w.count + 1] = w.indices[w.count];
+        w.reflections |= 1 << w.count;
+        ++w.count;
+        const int index = addView(parent, view, portal, ViewKind::Reflection, real, glm::mat4(1.0f),
+                                  nearSide, weight, w.count);
+        if (index < 0)
+            return index;
+        View& child = tree_.views[index];
+        child.warp = w;
+        child.eye = view.eye;
+        child.mirrored = !view.mirrored; // the warp mirrors what it draws
+        child.approxView = view.approxView * mirrorMatrix(portal.plane);
+        child.approxEye = glm::vec3(glm::inverse(child.approxView)[3]);
+        return index;
+    }
 
     // Adds a child view seen through `portal`, with the frustum narrowed to the visible part
     // of the portal; -1 (with stopOfLastAttempt_ set) when it cannot be made. `warpPlanes`:

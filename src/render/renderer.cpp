@@ -94,6 +94,7 @@ layout(location = 26) uniform float warpOffsets[4]; // plane i: dot(warpNormal, 
 layout(location = 30) uniform float warpIndices[5]; // [0] the eye's medium, [i + 1] beyond plane i
 layout(location = 68) uniform bool warpParallel;      // false: plane i's normal is warpNormals[i]
 layout(location = 69) uniform vec3 warpNormals[4];
+layout(location = 73) uniform int warpReflections;   // bit k: plane k reflects
 
 // The parallel solver through the first `crossed` planes; `entry` on the first one.
 void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec3 entry) {
@@ -185,6 +186,10 @@ bool traceChain(vec3 p1, out vec3 exitPoint, out vec3 direction, out float pathL
             p += t * d;
             pathLength += t;
         }
+        if (((warpReflections >> k) & 1) != 0) {
+            d = normalize(d + 2.0 * cos1 * n);
+            continue;
+        }
         float eta = warpIndices[k] / warpIndices[k + 1];
         float s = 1.0 - eta * eta * (1.0 - cos1 * cos1);
         if (s < 0.0)
@@ -246,6 +251,15 @@ bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
                                            : cross(n0, vec3(0.0, 1.0, 0.0)));
     vec3 axisV = cross(n0, axisU);
     float scale = h0 + length(x - eyePosition);
+    // The start: x mirrored back across the reflecting planes, through the first plane.
+    vec3 unfolded = x;
+    for (int k = warpCount - 1; k >= 1; --k)
+        if (((warpReflections >> k) & 1) != 0)
+            unfolded -= 2.0 * (dot(warpNormals[k], unfolded) + warpOffsets[k]) * warpNormals[k];
+    if (unfolded != x) {
+        vec3 w, dir;
+        firstInterface(unfolded, w, dir, entry);
+    }
     vec2 q = vec2(dot(entry - foot, axisU), dot(entry - foot, axisV));
     vec3 r, d;
     float len;
@@ -317,8 +331,10 @@ bool solveAny(vec3 x, out vec3 warped, out vec3 direction) {
 // where a chain has no path (RefractedPath::exact).
 bool refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
     vec3 n0 = warpNormal;
-    vec3 n = planeNormal(warpCount - 1);
-    float front = dot(n, x) + warpOffsets[warpCount - 1];
+    // Turned away from what the last plane shows (a reflecting one shows its positive side).
+    float turn = ((warpReflections >> (warpCount - 1)) & 1) != 0 ? -1.0 : 1.0;
+    vec3 n = turn * planeNormal(warpCount - 1);
+    float front = dot(n, x) + turn * warpOffsets[warpCount - 1];
     if (front <= 0.0)
         return solveAny(x, warped, direction);
     vec3 foot = x - n * front;
@@ -685,6 +701,7 @@ enum Location {
     kVolumePlanes = 36, // 36 to 67
     kWarpParallel = 68,
     kWarpNormals = 69, // 69 to 72
+    kWarpReflections = 73,
 };
 constexpr int kMaxVolumePlanes = 32;
 
@@ -1042,6 +1059,7 @@ struct Renderer::Impl {
         glUniform1fv(kWarpIndices, kMaxWarpInterfaces + 1, view.warp.indices);
         glUniform1i(kWarpParallel, view.warp.parallel ? 1 : 0);
         glUniform3fv(kWarpNormals, kMaxWarpInterfaces, glm::value_ptr(view.warp.normals[0]));
+        glUniform1i(kWarpReflections, view.warp.reflections);
         std::vector<glm::vec4> planes;
         if (view.volume >= 0)
             for (const Portal& portal : scene.portals)
