@@ -145,5 +145,73 @@ TEST(VertexMode, MarkerBelowAGlassSlabIsShiftedAsTheSlabFormulaSays) {
     EXPECT_GT(glm::distance(exact, straight), 5.0f);
 }
 
+// Where the pixels of a small square (centre, half-size `half`, spanned by unit u and v) land
+// under the CPU's warp: the area centroid, in pixels, of its warped image, from a grid of
+// cells (the warp bends the square, so its centre's image is not quite its centroid).
+glm::vec2 warpedCentroid(const Scene& scene, const Camera& camera, const WarpInterfaces& w,
+                         glm::vec3 eye, glm::vec3 centre, glm::vec3 u, glm::vec3 v, float half) {
+    constexpr int kCells = 16;
+    auto at = [&](int i, int j) {
+        const glm::vec3 x =
+            centre + half * ((2.0f * i / kCells - 1.0f) * u + (2.0f * j / kCells - 1.0f) * v);
+        const RefractedPath path = refractedPath(w, eye, x);
+        EXPECT_TRUE(path.exact);
+        return pixelOf(scene, camera, path.warped);
+    };
+    glm::vec2 sum(0.0f);
+    float area = 0.0f;
+    for (int i = 0; i < kCells; ++i)
+        for (int j = 0; j < kCells; ++j) {
+            const glm::vec2 a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+            const float cell =
+                0.5f * std::abs((c.x - a.x) * (d.y - b.y) - (d.x - b.x) * (c.y - a.y));
+            sum += cell * 0.25f * (a + b + c + d);
+            area += cell;
+        }
+    return sum / area;
+}
+
+TEST(VertexMode, MarkerBehindASideFaceSeenThroughTheTopLandsWhereTheChainSolverPutsIt) {
+    // A 2 x 1 x 2 m box of water (top y = 0, side x = 1), a low eye outside it: light enters
+    // the top and leaves through the perpendicular side x = 1 (a two-plane chain, Gauss-Newton);
+    // the marker stands 30 cm behind that side, facing it.
+    Scene scene;
+    scene.source = "box";
+    place(scene, "water", makeBox({2.0f, 1.0f, 2.0f}, 0), test::glassVolume(1.333f),
+          translation({0.0f, -0.5f, 0.0f}));
+    const glm::vec3 centre(1.3f, -0.95f, 0.1f);
+    const float half = 0.02f;
+    place(scene, "marker", makeQuad(2.0f * half, 2.0f * half, 0), test::unlitMaterial({1, 0, 0}),
+          glm::rotate(translation(centre), glm::radians(-90.0f), glm::vec3(0, 1, 0)));
+    (void)finalizeScene(scene);
+    const glm::vec3 eye(-1.5f, 0.5f, 0.3f);
+    WarpInterfaces chain;
+    chain.count = 2;
+    chain.parallel = false;
+    chain.normal = chain.normals[0] = {0.0f, 1.0f, 0.0f};
+    chain.normals[1] = {-1.0f, 0.0f, 0.0f};
+    chain.offsets[1] = 1.0f;
+    chain.indices[1] = 1.333f;
+    const RefractedPath path = refractedPath(chain, eye, centre);
+    ASSERT_TRUE(path.exact);
+    // Looking past the marker (off the view's axis, where `axis` is off too).
+    const Camera camera =
+        lookingAt(eye, glm::normalize(path.warped - eye) + glm::vec3(0.0f, 0.05f, 0.15f), 40.0f);
+    const glm::vec2 exact =
+        warpedCentroid(scene, camera, chain, eye, centre, {0, 1, 0}, {0, 0, 1}, half);
+    expectAt(render(scene, camera, RefractionMode::Vertex), exact, 0.5f, "vertex");
+    // The solver's path is a real one: Snell at both planes (the unit tests), and here the
+    // marker is far from where the first interface alone or `axis` put it.
+    WarpInterfaces first = chain;
+    first.count = 1;
+    first.parallel = true;
+    const glm::vec2 firstOnly = pixelOf(scene, camera, refractedPath(first, eye, centre).warped);
+    std::printf("  through the top alone: %.2f px off\n", glm::distance(firstOnly, exact));
+    EXPECT_GT(glm::distance(firstOnly, exact), 10.0f);
+    const glm::vec2 axis = redCentroid(render(scene, camera, RefractionMode::Axis));
+    std::printf("  axis: %.2f px off\n", glm::distance(axis, exact));
+    EXPECT_GT(glm::distance(axis, exact), 2.0f);
+}
+
 } // namespace
 } // namespace vitrum

@@ -329,7 +329,7 @@ void expectSameMatrix(const glm::mat4& a, const glm::mat4& b) {
             EXPECT_NEAR(a[c][r], b[c][r], 1e-6f);
 }
 
-TEST(ViewTree, VertexModeChildrenKeepTheParentsEyeAndViewAndStackParallelFaces) {
+TEST(ViewTree, VertexModeChildrenKeepTheParentsEyeAndViewAndChainTheirFaces) {
     const Scene scene = waterBox();
     RenderSettings s = settings(3);
     s.refraction = RefractionMode::Vertex;
@@ -359,19 +359,49 @@ TEST(ViewTree, VertexModeChildrenKeepTheParentsEyeAndViewAndStackParallelFaces) 
     EXPECT_NEAR(below->warp.offsets[1], 1.0f, 1e-5f);
     EXPECT_EQ(below->warp.indices[2], 1.0f);
     EXPECT_EQ(below->volume, -1);
-    // A side face is not parallel to the surface: `axis` from the approximate camera.
-    int fallbacks = 0;
+    // A side face is not parallel to the surface: still the real eye, a chain of two planes
+    // of their own (the side's normal towards the light arriving from inside).
+    int chains = 0;
     for (const PortalDraw& draw : inside->portals)
         if (draw.refraction >= 0 && std::abs(scene.portals[draw.portal].plane.normal.y) < 0.5f) {
             const View& side = tree.views[draw.refraction];
-            EXPECT_EQ(side.mode, RefractionMode::Axis);
-            EXPECT_EQ(side.warp.count, 0);
-            EXPECT_GT(glm::distance(side.eye, root.eye), 0.1f);
-            ++fallbacks;
+            const Portal& face = scene.portals[draw.portal];
+            EXPECT_EQ(side.mode, RefractionMode::Vertex);
+            ASSERT_EQ(side.warp.count, 2);
+            EXPECT_FALSE(side.warp.parallel);
+            EXPECT_NEAR(side.warp.normals[0].y, 1.0f, 1e-6f);
+            EXPECT_NEAR(glm::dot(side.warp.normals[1], face.plane.normal), -1.0f, 1e-6f);
+            EXPECT_EQ(side.warp.indices[1], 1.333f);
+            EXPECT_EQ(side.warp.indices[2], 1.0f);
+            EXPECT_EQ(side.eye, root.eye);
+            expectSameMatrix(side.view, root.view);
+            EXPECT_EQ(side.volume, -1);
+            ++chains;
         }
-    EXPECT_GT(fallbacks, 0);
-    // Reflections inside a warped view are made from the approximate camera too.
+    EXPECT_GT(chains, 0);
+    // Reflections inside a warped view are made from the approximate camera (`axis`), unless
+    // RenderSettings::warpReflections.
     EXPECT_GT(glm::distance(inside->approxEye, root.eye), 0.1f);
+    for (const PortalDraw& draw : inside->portals) {
+        if (draw.reflection >= 0) {
+            EXPECT_EQ(tree.views[draw.reflection].warp.count, 0);
+        }
+    }
+    s.warpReflections = true;
+    const ViewTree exact = planViews(scene, lookingAt({0.5f, 2.0f, 2.5f}, {0, -1, 0}, 60.0f), s);
+    const View* inWater = childThrough(exact, scene, exact.views[0], {0, 1, 0});
+    ASSERT_NE(inWater, nullptr);
+    int reflections = 0;
+    for (const PortalDraw& draw : inWater->portals)
+        if (draw.reflection >= 0) {
+            const View& r = exact.views[draw.reflection];
+            ASSERT_EQ(r.warp.count, 2);
+            EXPECT_TRUE(r.warp.reflects(1));
+            EXPECT_EQ(r.eye, root.eye);
+            EXPECT_NE(r.mirrored, inWater->mirrored);
+            ++reflections;
+        }
+    EXPECT_GT(reflections, 0);
 }
 
 TEST(ViewTree, VertexModeFromUnderWaterWarpsFromTheWaterIntoTheAir) {
@@ -421,8 +451,11 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
                 inside = c.w > 0.0f && std::abs(c.x) <= c.w && std::abs(c.y) <= c.w;
                 return half * glm::vec2(c) / c.w;
             };
+            // Points a chain of planes has no path to are clipped where drawn, and so are the
+            // parts of segments and triangles towards them: not measured.
+            auto hasPath = [&](glm::vec3 x) { return refractedPath(view.warp, view.eye, x).exact; };
             auto measure = [&](glm::vec3 x, glm::vec3 drawn) {
-                if (glm::dot(view.clipPlane, glm::vec4(x, 1.0f)) < 0.0f)
+                if (glm::dot(view.clipPlane, glm::vec4(x, 1.0f)) < 0.0f || !hasPath(x))
                     return;
                 bool a = false, b = false;
                 const float error = glm::distance(pixel(warped(x), a), pixel(drawn, b));
@@ -457,6 +490,8 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
                                 const glm::vec3 s0 = a + (b - a) * (float(k) / n);
                                 const glm::vec3 s1 = a + (b - a) * (float(k + 1) / n);
                                 const glm::vec3 w0 = warped(s0), w1 = warped(s1);
+                                if (!hasPath(s0) || !hasPath(s1))
+                                    continue;
                                 for (float f : {0.25f, 0.5f, 0.75f})
                                     measure(s0 + (s1 - s0) * f, w0 + (w1 - w0) * f);
                             }
@@ -469,6 +504,8 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
                         for (int i = 0; i < n; ++i)
                             for (int j = 0; i + j < n; ++j) {
                                 const glm::vec3 c0 = at(i, j), c1 = at(i + 1, j), c2 = at(i, j + 1);
+                                if (!hasPath(c0) || !hasPath(c1) || !hasPath(c2))
+                                    continue;
                                 measure((c0 + c1 + c2) / 3.0f,
                                         (warped(c0) + warped(c1) + warped(c2)) / 3.0f);
                             }
