@@ -72,15 +72,17 @@ struct View {
     glm::vec3 gridOrigin{0.0f};
     glm::vec3 gridU{0.0f};
     glm::vec3 gridV{0.0f};
-    // Vertex mode (RefractionMode::Vertex): the parallel interfaces between this view's eye and
-    // what it draws. The view keeps its parent's eye and view matrix; each vertex behind the
-    // interfaces is drawn where exact refraction shows it (refractedPath). count 0: no warp.
-    // A parent samples a warped child's image at the warped position of its own surface points
+    // Vertex mode (RefractionMode::Vertex): the interfaces between this view's eye and what it
+    // draws, parallel or a chain of planes of their own (a box's top, then a side face; with
+    // RenderSettings::warpReflections also reflecting planes). The view keeps its parent's eye
+    // and view matrix; each vertex behind the interfaces is drawn where exact refraction shows
+    // it (refractedPath), or clipped where a chain has no path to it. count 0: no warp. A
+    // parent samples a warped child's image at the warped position of its own surface points
     // (the same eye sees both, so the mapping is exact).
     WarpInterfaces warp;
     // The camera an `axis` view would have in this place of the tree; in a warped view, the
-    // children that cannot be made from the real eye (reflections; refractions through faces
-    // not parallel to the warp's planes, or in other modes) are made from it, as `axis` would.
+    // children that cannot be made from the real eye (reflections unless warpReflections;
+    // refractions past 4 planes or in other modes) are made from it, as `axis` would.
     // Elsewhere the view's own camera.
     glm::mat4 approxView{1.0f};
     glm::vec3 approxEye{0.0f};

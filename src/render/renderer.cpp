@@ -165,6 +165,9 @@ void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec
     entry = eyePosition + h[0] * (u * t[0] - n);
 }
 
+// The chain solver: only in the program for chains (CHAIN_WARP), so that views through
+// parallel planes run the 1-D solver alone.
+#ifdef CHAIN_WARP
 vec3 planeNormal(int k) { return warpParallel ? warpNormal : warpNormals[k]; }
 
 // traceChain(): the ray from the eye through p1 on the first plane, through every plane; false
@@ -273,7 +276,8 @@ bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
             return false;
     }
     float error = length(r);
-    for (int iteration = 0; iteration < 10 && error > 1e-7 * scale; ++iteration) {
+    // Converged at 1e-6 of the path's scale (micrometres: float's resolution is about 1e-7).
+    for (int iteration = 0; iteration < 10 && error > 1e-6 * scale; ++iteration) {
         float h = 3e-4 * scale;
         vec3 c0, c1, rs, ds;
         float ls;
@@ -296,7 +300,7 @@ bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
             break;
         vec2 delta = vec2(b1 * a22 - b2 * a12, a11 * b2 - a12 * b1) / det;
         bool accepted = false;
-        for (int halving = 0; halving < 8 && !accepted; ++halving) {
+        for (int halving = 0; halving < 4 && !accepted; ++halving) {
             if (chainResidual(x, foot, axisU, axisV, q + delta, rs, ds, ls) &&
                 length(rs) < error) {
                 q += delta;
@@ -319,9 +323,13 @@ bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
     return true;
 }
 
+#endif
+
 bool solveAny(vec3 x, out vec3 warped, out vec3 direction) {
+#ifdef CHAIN_WARP
     if (!warpParallel)
         return chainPath(x, warped, direction);
+#endif
     vec3 entry;
     solvePath(x, warpCount, warped, direction, entry);
     return true;
@@ -331,9 +339,14 @@ bool solveAny(vec3 x, out vec3 warped, out vec3 direction) {
 // where a chain has no path (RefractedPath::exact).
 bool refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
     vec3 n0 = warpNormal;
+#ifdef CHAIN_WARP
     // Turned away from what the last plane shows (a reflecting one shows its positive side).
     float turn = ((warpReflections >> (warpCount - 1)) & 1) != 0 ? -1.0 : 1.0;
     vec3 n = turn * planeNormal(warpCount - 1);
+#else
+    float turn = 1.0;
+    vec3 n = warpNormal;
+#endif
     float front = dot(n, x) + turn * warpOffsets[warpCount - 1];
     if (front <= 0.0)
         return solveAny(x, warped, direction);
@@ -459,9 +472,11 @@ void main() {
     vertexColor = b.x * tcColor[0] + b.y * tcColor[1] + b.z * tcColor[2];
     bool exact = refractedPath(x, warpedPosition, incidentDirection);
     gl_ClipDistance[0] = dot(clipPlane, vec4(x, 1.0));
+#ifdef CHAIN_WARP
     // A vertex with no path through the chain is clipped away (its triangles up to the middle
     // of their edges towards vertices with one): drawn anywhere, it could hide what is seen.
     gl_ClipDistance[1] = exact ? 1.0 : -1.0;
+#endif
     gl_Position = viewProjection * vec4(warpedPosition, 1.0);
 }
 )";
@@ -852,7 +867,8 @@ struct Renderer::Impl {
     const Scene& scene;
     GpuScene gpu;
     gl::Program forward;
-    gl::Program warp; // vertex-mode views (View::warp): tessellated and warped
+    gl::Program warp;  // vertex-mode views (View::warp): tessellated and warped
+    gl::Program chain; // the same for chains of non-parallel planes (CHAIN_WARP)
     // The program of the view being drawn, and the primitives its draws take.
     bool warped = false;
     GLenum primitives = GL_TRIANGLES;
@@ -875,8 +891,9 @@ struct Renderer::Impl {
     int maxSize = 0;
     int maxTextureSize = 0;
 
-    Impl(const Scene& s, GpuScene g, gl::Program p, gl::Program w)
-        : scene(s), gpu(std::move(g)), forward(std::move(p)), warp(std::move(w)) {}
+    Impl(const Scene& s, GpuScene g, gl::Program p, gl::Program w, gl::Program c)
+        : scene(s), gpu(std::move(g)), forward(std::move(p)), warp(std::move(w)),
+          chain(std::move(c)) {}
 
     // The paper's grid for every portal drawn this frame, in one buffer made for the frame:
     // for each draw, the grid rectangles of its reflection and refraction views and the
@@ -1049,8 +1066,13 @@ struct Renderer::Impl {
             glUseProgram(forward.id());
             return false;
         }
-        glEnable(GL_CLIP_DISTANCE1); // the evaluation stage's: vertices without a path
-        glUseProgram(warp.id());
+        if (view.warp.parallel) {
+            glDisable(GL_CLIP_DISTANCE1);
+            glUseProgram(warp.id());
+        } else {
+            glEnable(GL_CLIP_DISTANCE1); // the evaluation stage's: vertices without a path
+            glUseProgram(chain.id());
+        }
         glPatchParameteri(GL_PATCH_VERTICES, 3);
         glUniform2f(kViewportSize, static_cast<float>(view.width), static_cast<float>(view.height));
         glUniform1i(kWarpCount, view.warp.count);
@@ -1282,7 +1304,7 @@ struct Renderer::Impl {
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         glEnable(GL_CLIP_DISTANCE0);
-        for (const gl::Program* program : {&forward, &warp}) {
+        for (const gl::Program* program : {&forward, &warp, &chain}) {
             glProgramUniform3fv(program->id(), kAmbient, 1, glm::value_ptr(scene.settings.ambient));
             glProgramUniform1i(program->id(), kLightCount, gpu.lightCount);
             glProgramUniform1i(program->id(), kWritePoints, settings.writePoints ? 1 : 0);
@@ -1335,11 +1357,19 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
                                                header + "#define WARPED_VIEW\n" + kFragmentShader);
     if (!warp)
         return warp.error();
+    const std::string chainHeader = header + "#define CHAIN_WARP\n";
+    Result<gl::Program> chain =
+        gl::linkProgram("chain vertex-mode shader", kWarpVertexShader,
+                        chainHeader + kWarpFunctions + kWarpControlShader,
+                        chainHeader + kWarpFunctions + kWarpEvaluationShader,
+                        header + "#define WARPED_VIEW\n" + kFragmentShader);
+    if (!chain)
+        return chain.error();
     Result<GpuScene> gpu = uploadScene(scene);
     if (!gpu)
         return gpu.error();
     auto impl = std::make_unique<Impl>(scene, std::move(gpu).value(), std::move(program).value(),
-                                       std::move(warp).value());
+                                       std::move(warp).value(), std::move(chain).value());
     glGetIntegerv(GL_MAX_SAMPLES, &impl->maxSamples);
     GLint renderbuffer = 0, viewport[2] = {0, 0};
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
