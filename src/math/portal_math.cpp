@@ -294,6 +294,9 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
             return fallback;
     }
     for (int iteration = 0; iteration < 24 && current.error > 1e-13 * scale; ++iteration) {
+        // Given up after 4 iterations still 1e-2 of the scale off: no path, as the shader.
+        if (iteration >= 4 && current.error > 1e-2 * scale)
+            break;
         const double h = 1e-7 * scale;
         glm::dvec3 column[2];
         bool jacobian = true;

@@ -277,7 +277,11 @@ bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
     }
     float error = length(r);
     // Converged at 1e-6 of the path's scale (micrometres: float's resolution is about 1e-7).
+    // Given up after 4 iterations still 1e-2 of the scale off (no path: most of what a chain
+    // view draws), as chainPath does.
     for (int iteration = 0; iteration < 10 && error > 1e-6 * scale; ++iteration) {
+        if (iteration >= 4 && error > 1e-2 * scale)
+            break;
         float h = 3e-4 * scale;
         vec3 c0, c1, rs, ds;
         float ls;
