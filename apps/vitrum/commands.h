@@ -15,7 +15,7 @@ namespace vitrum::app {
 
 // Portal settings as typed on the command line, checked when parsed into RenderSettings.
 struct PortalOptions {
-    std::string refraction = "paper";
+    std::string refraction = "vertex";
     std::string mapping = "projective";
     int portalResolution = 256;
     int maxDepth = 6;

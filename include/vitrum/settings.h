@@ -21,7 +21,7 @@ struct RenderSettings {
     int height = 720;
     int msaaSamples = 0; // 0: one sample a pixel, at its centre (SCENES.md's convention)
 
-    RefractionMode refraction = RefractionMode::Paper;
+    RefractionMode refraction = RefractionMode::Vertex; // exact; see README "Portals"
     Mapping mapping;
     int portalResolution = 256;         // N for the N × N image of each portal view
     int maxDepth = 6;                   // portal views along one path, at most
