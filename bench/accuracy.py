@@ -92,8 +92,8 @@ READING = """\
 ## Reading the numbers
 
 This section is fixed text in bench/accuracy.py, written after looking at the pictures and the
-numbers of a run on llvmpipe (480x270, depth 6, portal images 256^2, the modes paper,
-paper-center, axis, apparent-depth and none); the tables above and below are regenerated.
+numbers of a run on llvmpipe (480x270, depth 6, portal images 256^2, every mode); the tables
+above and below are regenerated.
 
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's
@@ -108,6 +108,22 @@ keeps PSNR under 40 dB at 256^2 (the table of portal resolutions above). *Unmatc
 drawn points that the reference shows nowhere within the search radius; *missing* are masked
 pixels where the reference shows a surface and the rasterizer drew none (a path it stopped,
 drawn black). Both are left out of the mean, so look at them beside it.
+
+**vertex** (the default) draws from the real eye with every vertex moved to where exact
+refraction shows it, through chains of up to four flat interfaces: it is the nearest to the
+truth on 8 of the 13 views with glass and its median geometric error is under a pixel, a fifth of
+a pixel through the cube's front face and the pool floor seen past its walls (the GL test
+`Reference.VertexModeDrawsThePoolFloorWithinAPixelOfTheTruth`: 0.19 px). Where it misses the
+aim it is because a path leaves what the warp can follow: the reflections seen inside a
+warped view (the pool's walls, which the water's side faces reflect totally from inside; the
+cube's internal reflections) are drawn from the `axis` camera of that point in the tree, so
+pool-0 to pool-60 keep 1.2 to 1.8 px, mostly along the basin's edges, default-cube 1.0 px and
+cube-corner 3.75 px (worse than axis on both: paths entering the top face and meeting a side face beyond the
+critical angle are clipped in the warped view and shown by the approximate reflection
+instead). Its SSIM is the best by far (worst 0.64, against 0.06 to 0.18 for the others): the
+tiles and backdrops stay in register. On the slabs it is within a tenth of a pixel of `axis`
+(0.33 to 0.48 px against 0.29 to 0.40), and at 512^2 portal images slab-0 halves to 0.17 px:
+the portal image's resolution, not the method, is what is left there.
 
 **paper** (Eq. 13: the camera turned rigidly about the portal point P, keeping the distance
 |P - O|) is exact only along the one ray through P, and it has no magnification at all: at
@@ -156,10 +172,11 @@ even when the first portal is head-on. Projective mapping adds nothing to the mo
 **Differences that are not the method.** (1) Portal image resolution: every portal image is
 256^2 and is magnified where a portal covers more pixels than that (the facing mirrors, the
 pool), which blurs it and shifts points by a fraction of a pixel; the mirrors, exact in method,
-stay under 40 dB at 256^2 (see the resolution table). (2) Texture filtering: the tracer samples
-textures bilinearly from level 0 (no mipmaps), the rasterizer with mipmaps, so distant and
-oblique textures (the pool's tiles seen from above, the paving and floors far off) alias in the
-reference and are filtered in the raster image: colours differ even where geometry agrees.
+stay under 40 dB at 256^2 (see the resolution table). (2) Texture filtering: the tracer picks
+its mip level from a ray cone, isotropic, carried through mirrors and glass; the rasterizer's
+level comes from screen derivatives, and inside a portal from the portal image's own pixels,
+which are then resampled: the tiles and grid lines seen through the water differ by a few
+codes even where the geometry agrees.
 (3) No anti-aliasing in either image (one ray, one sample a pixel): every edge that moves by a
 sub-pixel amount changes whole pixels. The mask confines the metrics to the mirror and glass
 pixels, and the geometric error compares world points, not colours, so neither (2) nor (3)
