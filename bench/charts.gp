@@ -21,10 +21,12 @@ set ylabel "ms per frame (median)"
 set y2label "measured ÷ ideal"
 set y2tics
 set y2range [0:*]
+set key bottom right
 plot data.'/portals.dat' using 1:3 title "ms per frame" lw 2, \
      '' using 1:4 axes x1y2 title "measured ÷ ideal (right)" lw 2 dt 2
 unset y2label
 unset y2tics
+set key top left
 
 set output out.'/depth.png'
 set title "Frame time against recursion depth (two facing mirrors)"
