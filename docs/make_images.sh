@@ -54,7 +54,7 @@ Made by \`bash docs/make_images.sh\` ($size, portal images 256², depth 6, llvmp
 Each row is one view of a scene; each column a refraction mode (\`--refraction\`).
 
 TEXT
-table --refraction paper paper-center axis apparent-depth none -- \
+table --refraction vertex paper paper-center axis apparent-depth none -- \
     ":cube" ":mirror" "scenes/glass_cube.glb:corner" "scenes/glass_cylinder.glb:front" \
     "scenes/water_pool.glb:above" "scenes/water_pool.glb:under_water" \
     "scenes/facing_mirrors.glb:corridor"
