@@ -52,6 +52,17 @@ glm::mat4 cameraProjection(const Scene& scene, const Camera& camera, int width, 
 
 namespace {
 
+// Puts `plane` after the chain's last interface with a normal of its own: from then on the
+// chain is no longer one parallel stack, so each interface keeps its normal explicitly.
+void appendOwnPlane(WarpInterfaces& w, const Plane& plane) {
+    if (w.parallel)
+        for (int i = 0; i < w.count; ++i)
+            w.normals[i] = w.normal;
+    w.parallel = false;
+    w.normals[w.count] = plane.normal;
+    w.offsets[w.count] = plane.d;
+}
+
 constexpr float kFaintWeight = 1.0f / 255.0f;
 
 float maxComponent(const glm::vec3& v) { return std::max({v.x, v.y, v.z}); }
@@ -382,12 +393,7 @@ private:
                 return std::nullopt;
             w.offsets[w.count] = offset;
         } else {
-            if (w.parallel)
-                for (int i = 0; i < w.count; ++i)
-                    w.normals[i] = w.normal;
-            w.parallel = false;
-            w.normals[w.count] = facing.normal;
-            w.offsets[w.count] = facing.d;
+            appendOwnPlane(w, facing);
         }
         w.indices[w.count + 1] = draw.nFar;
         ++w.count;
@@ -460,12 +466,7 @@ private:
             return addView(parent, view, portal, ViewKind::Reflection, approx,
                            mirrorMatrix(portal.plane), nearSide, weight);
         WarpInterfaces w = view.warp;
-        if (w.parallel)
-            for (int i = 0; i < w.count; ++i)
-                w.normals[i] = w.normal;
-        w.parallel = false;
-        w.normals[w.count] = facing.normal;
-        w.offsets[w.count] = facing.d;
+        appendOwnPlane(w, facing);
         w.indices[w.count + 1] = w.indices[w.count];
         w.reflections |= 1 << w.count;
         ++w.count;
