@@ -505,9 +505,11 @@ layout(std430, binding = 1) readonly buffer Grid {
     vec2 gridCoords[];
 };
 
-layout(location = 3) uniform int shading;  // 0: L = B, 1: lit, 2: mirror, 3: glass
+// The program is made for one shading (SHADING: 0 L = B, 1 lit, 2 mirror, 3 glass), with or
+// without a base colour texture (TEXTURED), world points (WRITE_POINTS) and the grid mapping
+// (GRID_MAPPING): llvmpipe runs every branch of a shader for every pixel, masked, so work a
+// material does not need is compiled out, not skipped at run time.
 layout(location = 4) uniform vec4 baseColorFactor;
-layout(location = 5) uniform bool hasTexture;
 layout(location = 6) uniform vec3 ambient;
 layout(location = 7) uniform int lightCount;
 layout(location = 8) uniform bool doubleSided;
@@ -521,8 +523,7 @@ layout(location = 15) uniform float nFar;
 layout(location = 16) uniform float transmission;
 layout(location = 17) uniform int fresnelMode;        // 0 Schlick, 1 exact, 2 none
 layout(location = 18) uniform vec3 eyePosition;       // the view's (virtual) eye, world space
-layout(location = 20) uniform int gridSize;           // 0: projective mapping
-layout(location = 21) uniform bool writePoints;
+layout(location = 20) uniform int gridSize;           // N of the grid mapping
 // Bit 0 (reflection), bit 1 (refraction): the child sees from this view's eye through a warp
 // (vertex mode), so its image is sampled where this point is drawn, not where it is.
 layout(location = 22) uniform int warpedLookup;
@@ -547,9 +548,11 @@ in vec4 vertexColor;
 in vec3 warpedPosition;
 in vec3 incidentDirection;
 layout(location = 0) out vec4 fragColor;
+#if WRITE_POINTS
 // With RenderSettings::writePoints: xyz the world point the pixel's primary path ends on; w
-// the flags kHasPoint (1) and kThroughPortal (2). Ignored where no target is attached.
+// the flags kHasPoint (1) and kThroughPortal (2).
 layout(location = 1) out vec4 fragPoint;
+#endif
 
 vec3 irradiance(vec3 n) {
     vec3 sum = vec3(0.0);
@@ -584,11 +587,11 @@ vec3 irradiance(vec3 n) {
 // Where this fragment's point lands in a portal image: exactly (projective) or by the paper's
 // linear interpolation of texture coordinates over an N × N grid.
 vec2 portalCoord(mat4 toClip, int gridSet) {
-    if (gridSize == 0) {
-        vec3 x = ((warpedLookup >> gridSet) & 1) != 0 ? warpedPosition : worldPosition;
-        vec4 clip = toClip * vec4(x, 1.0);
-        return 0.5 * clip.xy / clip.w + 0.5;
-    }
+#if !GRID_MAPPING
+    vec3 x = ((warpedLookup >> gridSet) & 1) != 0 ? warpedPosition : worldPosition;
+    vec4 clip = toClip * vec4(x, 1.0);
+    return 0.5 * clip.xy / clip.w + 0.5;
+#else
     vec3 d = worldPosition - gridFrames[gridSet].origin.xyz;
     vec3 u = gridFrames[gridSet].u.xyz;
     vec3 v = gridFrames[gridSet].v.xyz;
@@ -604,6 +607,7 @@ vec2 portalCoord(mat4 toClip, int gridSet) {
     if (f.x >= f.y)
         return c00 + f.x * (c10 - c00) + f.y * (c11 - c10);
     return c00 + f.y * (c01 - c00) + f.x * (c11 - c01);
+#endif
 }
 
 // What the reflection view shows at this point; black where there is none (a path that
@@ -646,44 +650,46 @@ float fresnel(float cos1) {
 
 void main() {
     vec4 base = baseColorFactor * vertexColor;
-    if (hasTexture)
-        base *= texture(baseColorTexture, texCoord);
+#if TEXTURED
+    base *= texture(baseColorTexture, texCoord);
+#endif
 #ifdef WARPED_VIEW
     for (int i = 0; i < volumePlaneCount; ++i)
         if (dot(volumePlanes[i], vec4(worldPosition, 1.0)) > 0.0)
             discard;
 #endif
+#if SHADING == 0
     vec3 color = base.rgb;
-    if (shading == 1) {
-        vec3 n = normalize(worldNormal);
-        if (doubleSided && !gl_FrontFacing)
-            n = -n;
-        color *= ambient + irradiance(n);
-    } else if (shading == 2) {
-        color = baseColorFactor.rgb * reflection();
-    } else if (shading == 3) {
-        // Clear glass (t = 1) has no lit term: its lights are not worth evaluating.
-        vec3 lit = transmission < 1.0 ? base.rgb * (ambient + irradiance(facingNormal))
-                                      : vec3(0.0);
-        float cos1 = abs(dot(normalize(incidentDirection), facingNormal));
-        float f = fresnel(cos1);
-        vec3 reflected = reflection();
-        vec3 refracted = hasRefraction
-            ? texture(refractionImage, portalCoord(refractionMatrix, 1)).rgb : vec3(0.0);
-        color = (1.0 - transmission) * lit +
-                transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
-    }
+#elif SHADING == 1
+    vec3 n = normalize(worldNormal);
+    if (doubleSided && !gl_FrontFacing)
+        n = -n;
+    vec3 color = base.rgb * (ambient + irradiance(n));
+#elif SHADING == 2
+    vec3 color = baseColorFactor.rgb * reflection();
+#else
+    // Clear glass (t = 1) has no lit term: its lights are not worth evaluating.
+    vec3 lit = transmission < 1.0 ? base.rgb * (ambient + irradiance(facingNormal))
+                                  : vec3(0.0);
+    float cos1 = abs(dot(normalize(incidentDirection), facingNormal));
+    float f = fresnel(cos1);
+    vec3 reflected = reflection();
+    vec3 refracted = hasRefraction
+        ? texture(refractionImage, portalCoord(refractionMatrix, 1)).rgb : vec3(0.0);
+    vec3 color = (1.0 - transmission) * lit +
+                 transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
+#endif
     fragColor = vec4(color, 1.0);
-    if (writePoints) {
-        if (shading == 2)
-            fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
-        else if (shading == 3 && hasRefraction)
-            fragPoint = childPoint(refractionPoints, true, refractionMatrix, 1);
-        else if (shading == 3)  // total internal reflection, or no refraction view
-            fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
-        else
-            fragPoint = vec4(worldPosition, 1.0);
-    }
+#if WRITE_POINTS && SHADING == 2
+    fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
+#elif WRITE_POINTS && SHADING == 3
+    // Without a refraction view (total internal reflection): the reflection's point.
+    fragPoint = hasRefraction
+        ? childPoint(refractionPoints, true, refractionMatrix, 1)
+        : childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
+#elif WRITE_POINTS
+    fragPoint = vec4(worldPosition, 1.0);
+#endif
 }
 )";
 
@@ -691,9 +697,7 @@ enum Location {
     kModel = 0,
     kViewProjection = 1,
     kNormalMatrix = 2,
-    kShading = 3,
     kBaseColor = 4,
-    kHasTexture = 5,
     kAmbient = 6,
     kLightCount = 7,
     kDoubleSided = 8,
@@ -709,7 +713,6 @@ enum Location {
     kEyePosition = 18,
     kClipPlane = 19,
     kGridSize = 20,
-    kWritePoints = 21,
     kWarpedLookup = 22,
     kViewportSize = 23,
     kWarpCount = 24,
@@ -725,6 +728,42 @@ enum Location {
 constexpr int kMaxVolumePlanes = 32;
 
 enum Shading { kBaseColour = 0, kLit = 1, kMirror = 2, kGlass = 3 };
+
+// What a program is made for: how its view places geometry (as it is, or tessellated and
+// warped by vertex mode through parallel planes or a chain) and what its fragment stage
+// computes. Each is compiled once, when a frame first needs it.
+struct ProgramKey {
+    enum Geometry { kForward, kWarp, kChain } geometry = kForward;
+    Shading shading = kBaseColour;
+    bool textured = false; // samples the base colour texture
+    bool points = false;   // writes world points (RenderSettings::writePoints)
+    bool grid = false;     // the paper's grid mapping (Mapping::Kind::Grid)
+    auto operator<=>(const ProgramKey&) const = default;
+};
+
+ProgramKey::Geometry geometryOf(const View& view) {
+    if (view.warp.count == 0)
+        return ProgramKey::kForward;
+    return view.warp.parallel ? ProgramKey::kWarp : ProgramKey::kChain;
+}
+
+Result<gl::Program> buildProgram(const ProgramKey& key) {
+    std::string defines = "#version 450 core\n#define SHADING " + std::to_string(key.shading) +
+                          "\n#define TEXTURED " + std::to_string(key.textured ? 1 : 0) +
+                          "\n#define WRITE_POINTS " + std::to_string(key.points ? 1 : 0) +
+                          "\n#define GRID_MAPPING " + std::to_string(key.grid ? 1 : 0) + "\n";
+    std::string name = "shader (shading " + std::to_string(key.shading) + ")";
+    if (key.geometry == ProgramKey::kForward)
+        return gl::linkProgram("forward " + name, kVertexShader, defines + kFragmentShader);
+    const std::string fragment = defines + "#define WARPED_VIEW\n" + kFragmentShader;
+    std::string warpHeader = "#version 450 core\n";
+    if (key.geometry == ProgramKey::kChain)
+        warpHeader += "#define CHAIN_WARP\n";
+    return gl::linkProgram(
+        (key.geometry == ProgramKey::kChain ? "chain vertex-mode " : "vertex-mode ") + name,
+        kWarpVertexShader, warpHeader + kWarpFunctions + kWarpControlShader,
+        warpHeader + kWarpFunctions + kWarpEvaluationShader, fragment);
+}
 
 // Both colour attachments of a target with world points: colour, then points.
 constexpr GLenum kColourAndPoints[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
@@ -870,12 +909,25 @@ LinearImage readTexture(const gl::Texture& texture, int size) {
 struct Renderer::Impl {
     const Scene& scene;
     GpuScene gpu;
-    gl::Program forward;
-    gl::Program warp;  // vertex-mode views (View::warp): tessellated and warped
-    gl::Program chain; // the same for chains of non-parallel planes (CHAIN_WARP)
-    // The program of the view being drawn, and the primitives its draws take.
+    struct CompiledProgram {
+        gl::Program program;
+        unsigned viewSerial = 0; // the view whose uniforms it holds (Impl::viewSerial)
+    };
+    std::map<ProgramKey, CompiledProgram> programs;
+    // What the scene's materials need of the fragment stage: (shading, textured) pairs.
+    std::vector<std::pair<Shading, bool>> materialVariants;
+    // The view being drawn: how its program places geometry, the primitives its draws take,
+    // its serial (so that a program gets the view's uniforms once), the frame's points and
+    // mapping, and the glass volume's planes a warped view keeps to.
+    const View* view = nullptr;
+    ProgramKey::Geometry geometry = ProgramKey::kForward;
     bool warped = false;
     GLenum primitives = GL_TRIANGLES;
+    unsigned viewSerial = 0;
+    bool framePoints = false;
+    bool frameGrid = false;
+    std::vector<glm::vec4> volumePlanes;
+    GLuint currentProgram = 0;
     FrameTarget target;
     TargetPool pool;
     gl::Buffer grid{gl::NoCreate};
@@ -895,9 +947,70 @@ struct Renderer::Impl {
     int maxSize = 0;
     int maxTextureSize = 0;
 
-    Impl(const Scene& s, GpuScene g, gl::Program p, gl::Program w, gl::Program c)
-        : scene(s), gpu(std::move(g)), forward(std::move(p)), warp(std::move(w)),
-          chain(std::move(c)) {}
+    Impl(const Scene& s, GpuScene g) : scene(s), gpu(std::move(g)) {
+        for (const Mesh& mesh : scene.meshes)
+            for (const Primitive& primitive : mesh.primitives) {
+                const Material& m = scene.materials[primitive.material];
+                const Shading shading = m.kind == MaterialKind::Mirror  ? kMirror
+                                        : m.kind == MaterialKind::Glass ? kGlass
+                                        : m.kind == MaterialKind::Lit   ? kLit
+                                                                        : kBaseColour;
+                const std::pair<Shading, bool> variant{shading, textured(m, shading)};
+                if (std::find(materialVariants.begin(), materialVariants.end(), variant) ==
+                    materialVariants.end())
+                    materialVariants.push_back(variant);
+            }
+    }
+
+    // A mirror shows its reflection tinted by the factor alone; the others modulate by the
+    // texture where the material has one.
+    static bool textured(const Material& material, Shading shading) {
+        return shading != kMirror && material.baseColorTexture >= 0;
+    }
+
+    // Compiles the programs the frame's views need that are not made yet.
+    Status preparePrograms(const ViewTree& tree) {
+        bool geometries[3] = {false, false, false};
+        for (const View& v : tree.views)
+            geometries[geometryOf(v)] = true;
+        for (int g = 0; g < 3; ++g) {
+            if (!geometries[g])
+                continue;
+            for (const auto& [shading, withTexture] : materialVariants) {
+                const ProgramKey key{static_cast<ProgramKey::Geometry>(g), shading, withTexture,
+                                     framePoints, frameGrid};
+                if (programs.contains(key))
+                    continue;
+                Result<gl::Program> built = buildProgram(key);
+                if (!built)
+                    return built.error();
+                const GLuint id = built->id();
+                glProgramUniform3fv(id, kAmbient, 1, glm::value_ptr(scene.settings.ambient));
+                glProgramUniform1i(id, kLightCount, gpu.lightCount);
+                programs.emplace(key, CompiledProgram{std::move(built).value()});
+            }
+        }
+        return {};
+    }
+
+    // Makes the program for `shading` current in the view being drawn, with the view's
+    // uniforms. False (nothing to draw with) only if preparePrograms was not called.
+    bool useProgram(Shading shading, bool withTexture) {
+        const auto found =
+            programs.find(ProgramKey{geometry, shading, withTexture, framePoints, frameGrid});
+        if (found == programs.end())
+            return false;
+        CompiledProgram& compiled = found->second;
+        if (compiled.program.id() != currentProgram) {
+            glUseProgram(compiled.program.id());
+            currentProgram = compiled.program.id();
+        }
+        if (compiled.viewSerial != viewSerial) {
+            uploadViewUniforms(*view);
+            compiled.viewSerial = viewSerial;
+        }
+        return true;
+    }
 
     // The paper's grid for every portal drawn this frame, in one buffer made for the frame:
     // for each draw, the grid rectangles of its reflection and refraction views and the
@@ -948,15 +1061,30 @@ struct Renderer::Impl {
             glNamedBufferStorage(grid.id(), static_cast<GLsizeiptr>(data.size()), data.data(), 0);
     }
 
-    // Makes the view's program current and sets what every draw of the view shares.
-    void setView(const View& view) {
-        glViewport(0, 0, view.width, view.height);
-        const glm::mat4 viewProjection = view.projection * view.view;
-        warped = useProgramFor(view);
+    // Starts drawing `v`: the state every draw of the view shares; each program gets the
+    // view's uniforms when it first draws in it.
+    void setView(const View& v) {
+        view = &v;
+        ++viewSerial;
+        glViewport(0, 0, v.width, v.height);
+        geometry = geometryOf(v);
+        warped = geometry != ProgramKey::kForward;
         primitives = warped ? GL_PATCHES : GL_TRIANGLES;
-        glUniformMatrix4fv(kViewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
-        glUniform4fv(kClipPlane, 1, glm::value_ptr(view.clipPlane));
-        glUniform3fv(kEyePosition, 1, glm::value_ptr(view.eye));
+        if (geometry == ProgramKey::kChain)
+            glEnable(GL_CLIP_DISTANCE1); // the evaluation stage's: vertices without a path
+        else
+            glDisable(GL_CLIP_DISTANCE1);
+        if (warped)
+            glPatchParameteri(GL_PATCH_VERTICES, 3);
+        volumePlanes.clear();
+        if (warped && v.volume >= 0)
+            for (const Portal& portal : scene.portals)
+                if (portal.volume && portal.instance == v.volume)
+                    volumePlanes.emplace_back(portal.plane.normal,
+                                              portal.plane.d - volumeTolerance);
+        // More faces than the shader holds: none (the depth test alone, as other views).
+        if (volumePlanes.size() > static_cast<size_t>(kMaxVolumePlanes))
+            volumePlanes.clear();
     }
 
     // The view's own geometry: everything but mirrors and glass, nearest first so that the
@@ -988,13 +1116,14 @@ struct Renderer::Impl {
         for (const auto& [distance, i] : visible) {
             const Instance& instance = scene.instances[i];
             const Mesh& mesh = scene.meshes[instance.mesh];
-            setInstance(static_cast<int>(i), view);
             for (size_t p = 0; p < mesh.primitives.size(); ++p) {
                 const Material& material = scene.materials[mesh.primitives[p].material];
                 // Mirrors and glass are drawn portal by portal below.
                 if (material.kind == MaterialKind::Mirror || material.kind == MaterialKind::Glass)
                     continue;
-                setMaterial(material, material.kind == MaterialKind::Lit ? kLit : kBaseColour);
+                if (!setMaterial(material, material.kind == MaterialKind::Lit ? kLit : kBaseColour))
+                    continue;
+                setInstance(static_cast<int>(i), view);
                 const GpuPrimitive& gpuPrimitive = gpu.meshes[instance.mesh][p];
                 glBindVertexArray(gpuPrimitive.vertexArray.id());
                 glDrawElements(primitives, gpuPrimitive.indexCount, GL_UNSIGNED_INT, nullptr);
@@ -1010,17 +1139,20 @@ struct Renderer::Impl {
                      const std::map<int, PortalTarget*>& images, FrameStats& stats) {
         const View& view = tree.views[index];
         const FresnelMode fresnel = settings.fresnel.value_or(scene.settings.fresnel);
-        glUniform1i(kFresnelMode, fresnel == FresnelMode::Schlick ? 0
-                                  : fresnel == FresnelMode::Exact ? 1
-                                                                  : 2);
+        const int fresnelMode = fresnel == FresnelMode::Schlick ? 0
+                                : fresnel == FresnelMode::Exact ? 1
+                                                                : 2;
         const bool grid = settings.mapping.kind == Mapping::Kind::Grid;
-        glUniform1i(kGridSize, grid ? settings.mapping.gridSize : 0);
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];
             const Portal& portal = scene.portals[draw.portal];
             const Material& material = scene.materials[portal.material];
+            if (!setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass))
+                continue;
             setInstance(portal.instance, view);
-            setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass);
+            glUniform1i(kFresnelMode, fresnelMode);
+            if (grid)
+                glUniform1i(kGridSize, settings.mapping.gridSize);
             const float side = portal.plane.signedDistance(view.eye);
             const glm::vec3 facing = side >= 0.0f ? portal.plane.normal : -portal.plane.normal;
             glUniform3fv(kFacingNormal, 1, glm::value_ptr(facing));
@@ -1062,43 +1194,27 @@ struct Renderer::Impl {
         glBindVertexArray(0);
     }
 
-    // Makes the view's program current: the warp program for a vertex-mode view (with its
-    // interfaces set), the forward one otherwise. True for the warp program.
-    bool useProgramFor(const View& view) {
-        if (view.warp.count == 0) {
-            glDisable(GL_CLIP_DISTANCE1);
-            glUseProgram(forward.id());
-            return false;
-        }
-        if (view.warp.parallel) {
-            glDisable(GL_CLIP_DISTANCE1);
-            glUseProgram(warp.id());
-        } else {
-            glEnable(GL_CLIP_DISTANCE1); // the evaluation stage's: vertices without a path
-            glUseProgram(chain.id());
-        }
-        glPatchParameteri(GL_PATCH_VERTICES, 3);
-        glUniform2f(kViewportSize, static_cast<float>(view.width), static_cast<float>(view.height));
-        glUniform1i(kWarpCount, view.warp.count);
-        glUniform3fv(kWarpNormal, 1, glm::value_ptr(view.warp.normal));
-        glUniform1fv(kWarpOffsets, kMaxWarpInterfaces, view.warp.offsets);
-        glUniform1fv(kWarpIndices, kMaxWarpInterfaces + 1, view.warp.indices);
-        glUniform1i(kWarpParallel, view.warp.parallel ? 1 : 0);
-        glUniform3fv(kWarpNormals, kMaxWarpInterfaces, glm::value_ptr(view.warp.normals[0]));
-        glUniform1i(kWarpReflections, view.warp.reflections);
-        std::vector<glm::vec4> planes;
-        if (view.volume >= 0)
-            for (const Portal& portal : scene.portals)
-                if (portal.volume && portal.instance == view.volume)
-                    planes.emplace_back(portal.plane.normal, portal.plane.d - volumeTolerance);
-        // More faces than the shader holds: none (the depth test alone, as other views).
-        if (planes.size() > static_cast<size_t>(kMaxVolumePlanes))
-            planes.clear();
-        glUniform1i(kVolumePlaneCount, static_cast<GLint>(planes.size()));
-        if (!planes.empty())
-            glUniform4fv(kVolumePlanes, static_cast<GLsizei>(planes.size()),
-                         glm::value_ptr(planes[0]));
-        return true;
+    // The current program's uniforms that every draw of `v` shares: its camera and clip
+    // plane, and in a warped view its interfaces and the volume it keeps to.
+    void uploadViewUniforms(const View& v) {
+        const glm::mat4 viewProjection = v.projection * v.view;
+        glUniformMatrix4fv(kViewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
+        glUniform4fv(kClipPlane, 1, glm::value_ptr(v.clipPlane));
+        glUniform3fv(kEyePosition, 1, glm::value_ptr(v.eye));
+        if (!warped)
+            return;
+        glUniform2f(kViewportSize, static_cast<float>(v.width), static_cast<float>(v.height));
+        glUniform1i(kWarpCount, v.warp.count);
+        glUniform3fv(kWarpNormal, 1, glm::value_ptr(v.warp.normal));
+        glUniform1fv(kWarpOffsets, kMaxWarpInterfaces, v.warp.offsets);
+        glUniform1fv(kWarpIndices, kMaxWarpInterfaces + 1, v.warp.indices);
+        glUniform1i(kWarpParallel, v.warp.parallel ? 1 : 0);
+        glUniform3fv(kWarpNormals, kMaxWarpInterfaces, glm::value_ptr(v.warp.normals[0]));
+        glUniform1i(kWarpReflections, v.warp.reflections);
+        glUniform1i(kVolumePlaneCount, static_cast<GLint>(volumePlanes.size()));
+        if (!volumePlanes.empty())
+            glUniform4fv(kVolumePlanes, static_cast<GLsizei>(volumePlanes.size()),
+                         glm::value_ptr(volumePlanes[0]));
     }
 
     // A warped view's culling planes: the frustum's side planes (they pass through the eye)
@@ -1163,22 +1279,24 @@ struct Renderer::Impl {
         glFrontFace(frame.mirrors != view.mirrored ? GL_CW : GL_CCW);
     }
 
-    void setMaterial(const Material& material, Shading shading) {
+    // Makes the material's program current and sets its uniforms; false when there is none.
+    bool setMaterial(const Material& material, Shading shading) {
+        const bool withTexture = textured(material, shading);
+        if (!useProgram(shading, withTexture))
+            return false;
         const bool doubleSided = material.doubleSided || material.kind == MaterialKind::Glass;
         if (doubleSided)
             glDisable(GL_CULL_FACE);
         else
             glEnable(GL_CULL_FACE);
-        glUniform1i(kShading, shading);
         glUniform4fv(kBaseColor, 1, glm::value_ptr(material.baseColorFactor));
         glUniform1i(kDoubleSided, doubleSided ? 1 : 0);
-        const bool textured = material.baseColorTexture >= 0;
-        glUniform1i(kHasTexture, textured ? 1 : 0);
-        if (textured) {
+        if (withTexture) {
             const GpuTexture& texture = gpu.textures[material.baseColorTexture];
             glBindTextureUnit(0, texture.texture.id());
             glBindSampler(0, texture.sampler.id());
         }
+        return true;
     }
 
     // One view into `framebuffer`: cleared, its geometry, then its portals with the images in
@@ -1308,11 +1426,11 @@ struct Renderer::Impl {
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         glEnable(GL_CLIP_DISTANCE0);
-        for (const gl::Program* program : {&forward, &warp, &chain}) {
-            glProgramUniform3fv(program->id(), kAmbient, 1, glm::value_ptr(scene.settings.ambient));
-            glProgramUniform1i(program->id(), kLightCount, gpu.lightCount);
-            glProgramUniform1i(program->id(), kWritePoints, settings.writePoints ? 1 : 0);
-        }
+        framePoints = settings.writePoints;
+        frameGrid = settings.mapping.kind == Mapping::Kind::Grid;
+        if (Status prepared = preparePrograms(tree); !prepared)
+            return prepared.error();
+        currentProgram = 0; // the host may have used programs of its own since
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu.lights.id());
         if (settings.mapping.kind == Mapping::Kind::Grid)
             uploadGrids(tree, settings.mapping.gridSize);
@@ -1350,30 +1468,10 @@ Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Renderer::~Renderer() = default;
 
 Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
-    const std::string header = "#version 450 core\n";
-    Result<gl::Program> program =
-        gl::linkProgram("forward shader", kVertexShader, header + kFragmentShader);
-    if (!program)
-        return program.error();
-    Result<gl::Program> warp = gl::linkProgram("vertex-mode shader", kWarpVertexShader,
-                                               header + kWarpFunctions + kWarpControlShader,
-                                               header + kWarpFunctions + kWarpEvaluationShader,
-                                               header + "#define WARPED_VIEW\n" + kFragmentShader);
-    if (!warp)
-        return warp.error();
-    const std::string chainHeader = header + "#define CHAIN_WARP\n";
-    Result<gl::Program> chain =
-        gl::linkProgram("chain vertex-mode shader", kWarpVertexShader,
-                        chainHeader + kWarpFunctions + kWarpControlShader,
-                        chainHeader + kWarpFunctions + kWarpEvaluationShader,
-                        header + "#define WARPED_VIEW\n" + kFragmentShader);
-    if (!chain)
-        return chain.error();
     Result<GpuScene> gpu = uploadScene(scene);
     if (!gpu)
         return gpu.error();
-    auto impl = std::make_unique<Impl>(scene, std::move(gpu).value(), std::move(program).value(),
-                                       std::move(warp).value(), std::move(chain).value());
+    auto impl = std::make_unique<Impl>(scene, std::move(gpu).value());
     glGetIntegerv(GL_MAX_SAMPLES, &impl->maxSamples);
     GLint renderbuffer = 0, viewport[2] = {0, 0};
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
