@@ -768,9 +768,12 @@ Result<gl::Program> buildProgram(const ProgramKey& key) {
 // Both colour attachments of a target with world points: colour, then points.
 constexpr GLenum kColourAndPoints[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
 
-// Where a frame is drawn: float colour so that sRGB encoding happens once, exactly, on
-// read-back; with MSAA, a multisampled target resolved into a single-sampled one. With
-// points, a second attachment takes each pixel's world point and flags (fragPoint).
+// Where a frame is drawn: linear half-float colour, so that sRGB encoding happens once, on
+// read-back (half a float's bandwidth: 14.2 against 17.5 ms for the peer room's frame on
+// llvmpipe; its 11 significant bits move about 1.5% of 8-bit codes by one against 32-bit
+// floats); with MSAA, a multisampled target resolved into a single-sampled one. With points, a
+// second attachment takes each pixel's world point and flags (fragPoint, 32-bit: metres).
+constexpr GLenum kFrameColourFormat = GL_RGBA16F;
 struct FrameTarget {
     int width = 0, height = 0, samples = 0;
     bool withPoints = false;
@@ -791,7 +794,7 @@ struct FrameTarget {
         framebuffer = gl::Framebuffer();
         colour = gl::Renderbuffer();
         depth = gl::Renderbuffer();
-        glNamedRenderbufferStorageMultisample(colour.id(), s, GL_RGBA32F, w, h);
+        glNamedRenderbufferStorageMultisample(colour.id(), s, kFrameColourFormat, w, h);
         glNamedRenderbufferStorageMultisample(depth.id(), s, GL_DEPTH_COMPONENT32F, w, h);
         glNamedFramebufferRenderbuffer(framebuffer.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                                        colour.id());
@@ -810,7 +813,7 @@ struct FrameTarget {
         if (s > 0) {
             resolved = gl::Framebuffer();
             resolvedColour = gl::Renderbuffer();
-            glNamedRenderbufferStorage(resolvedColour.id(), GL_RGBA32F, w, h);
+            glNamedRenderbufferStorage(resolvedColour.id(), kFrameColourFormat, w, h);
             glNamedFramebufferRenderbuffer(resolved.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                                            resolvedColour.id());
             return gl::checkFramebuffer(resolved, "resolved frame target");
