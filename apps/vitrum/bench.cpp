@@ -503,10 +503,11 @@ int runBenchScene(const BenchOptions& options) {
         if (Status written = writeTrace(bench, options.traceJson, 3); !written)
             return fail(written.error().message);
 
-    std::printf("bench %s, camera '%s', %dx%d, portal images %d², median of %d frames after %d "
-                "warm-up frames\n",
+    std::printf("bench %s, camera '%s', %dx%d, %s, median of %d frames after %d warm-up "
+                "frames\n",
                 scene->source.c_str(), camera->name.c_str(), settings->width, settings->height,
-                settings->portalResolution, options.frames, options.warmup);
+                describePortalImages(*settings, bench.stats()).c_str(), options.frames,
+                options.warmup);
     printMachine(machine);
     std::printf("\n| views | triangles drawn | fps | ms per frame (p10-p90, min-max) | ideal ms "
                 "| measured ÷ ideal |\n|---|---|---|---|---|---|\n"
@@ -523,7 +524,10 @@ int runBenchScene(const BenchOptions& options) {
                                {"camera", camera->name},
                                {"machine", toJson(machine)},
                                {"size", {settings->width, settings->height}},
-                               {"portal_resolution", settings->portalResolution},
+                               {"portal_resolution", settings->portalResolution
+                                                         ? json(*settings->portalResolution)
+                                                         : json("adaptive")},
+                               {"portal_pixels", bench.stats().portalPixels},
                                {"frames", options.frames},
                                {"warmup", options.warmup},
                                {"views", bench.stats().views},

@@ -68,6 +68,13 @@ Status parseFresnel(const std::string& text, std::optional<FresnelMode>& mode) {
     return {};
 }
 
+// A number as a user would type it: "0.5", "nan", "1e+30".
+std::string formatNumber(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
 // The portal options as RenderSettings; the message names the option and the value.
 Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings) {
     if (!parseRefractionMode(options.refraction, settings.refraction))
@@ -88,10 +95,26 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
                          "': expected projective or grid:N with N from 1 to 64"};
         settings.mapping = {Mapping::Kind::Grid, std::stoi(n)};
     }
-    if (options.portalResolution < 1 || options.portalResolution > 16384)
-        return Error{"--portal-res " + std::to_string(options.portalResolution) +
-                     ": must be 1 to 16384"};
-    settings.portalResolution = options.portalResolution;
+    if (options.portalResolution == "adaptive") {
+        settings.portalResolution.reset();
+    } else {
+        const std::string& n = options.portalResolution;
+        const bool digits =
+            !n.empty() && n.size() <= 5 &&
+            std::all_of(n.begin(), n.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (!digits || std::stoi(n) < 1 || std::stoi(n) > 16384)
+            return Error{"--portal-res '" + n + "': expected adaptive or N from 1 to 16384"};
+        settings.portalResolution = std::stoi(n);
+    }
+    if (!(options.texelsPerPixel >= 0.0625 && options.texelsPerPixel <= 16.0))
+        return Error{"--texels-per-pixel " + formatNumber(options.texelsPerPixel) +
+                     ": must be 0.0625 to 16"};
+    settings.portalTexelsPerPixel = static_cast<float>(options.texelsPerPixel);
+    if (options.maxPortalPixels < 1 || options.maxPortalPixels > (std::int64_t{1} << 34))
+        return Error{"--max-portal-pixels " + std::to_string(options.maxPortalPixels) +
+                     ": must be 1 to " + std::to_string(std::int64_t{1} << 34) +
+                     " (for no portal views: --max-views 0)"};
+    settings.maxPortalPixels = options.maxPortalPixels;
     settings.warpReflections = options.warpReflections;
     if (options.maxDepth < 0 || options.maxDepth > 64)
         return Error{"--max-depth " + std::to_string(options.maxDepth) + ": must be 0 to 64"};
@@ -187,6 +210,14 @@ std::string portalSummary(const Scene& scene) {
         (portal.kind == PortalKind::Mirror ? mirrors : glass)++;
     return std::to_string(scene.portals.size()) + " portals found (" + std::to_string(mirrors) +
            " mirror, " + std::to_string(glass) + " glass)";
+}
+
+std::string describePortalImages(const RenderSettings& settings, const FrameStats& stats) {
+    char total[64];
+    std::snprintf(total, sizeof total, "%.2f Mpx", static_cast<double>(stats.portalPixels) * 1e-6);
+    if (settings.portalResolution)
+        return "portal images " + std::to_string(*settings.portalResolution) + "², " + total;
+    return std::string("adaptive portal images, ") + total;
 }
 
 namespace {
@@ -328,9 +359,9 @@ int runRender(const RenderOptions& options) {
     std::printf("  %.2f ms per frame (median of %d, %s), planning %.3f ms of it\n",
                 median(milliseconds), options.frames, (*context)->info().renderer.c_str(),
                 median(planMilliseconds));
-    std::printf("  %zu views (%s refraction, %s mapping, portal images %d², depth <= %d)\n",
-                stats.views, options.portals.refraction.c_str(), options.portals.mapping.c_str(),
-                settings.portalResolution, settings.maxDepth);
+    std::printf("  %zu views (%s refraction, %s mapping, %s, depth <= %d)\n", stats.views,
+                options.portals.refraction.c_str(), options.portals.mapping.c_str(),
+                describePortalImages(settings, stats).c_str(), settings.maxDepth);
     std::printf("  %zu triangles drawn in %zu draw calls; %s\n", stats.trianglesDrawn,
                 stats.drawCalls, portalSummary(*scene).c_str());
     printFrameFiles({options.out, options.maskOut, options.pointsOut});
@@ -556,11 +587,11 @@ int runCompare(const CompareOptions& options) {
             out["diff"] = options.diff;
         if (geometric)
             out["points"] = {
-                {"drawn", options.points[0]},        {"truth", options.points[1]},
-                {"searchRadius", options.search},    {"measured", geometric->measured},
-                {"unmatched", geometric->unmatched}, {"missing", geometric->missing},
-                {"mean", jsonNumber(geometric->mean)},
-                {"p95", jsonNumber(geometric->p95)}, {"max", jsonNumber(geometric->max)}};
+                {"drawn", options.points[0]},          {"truth", options.points[1]},
+                {"searchRadius", options.search},      {"measured", geometric->measured},
+                {"unmatched", geometric->unmatched},   {"missing", geometric->missing},
+                {"mean", jsonNumber(geometric->mean)}, {"p95", jsonNumber(geometric->p95)},
+                {"max", jsonNumber(geometric->max)}};
         std::printf("%s\n", out.dump(2).c_str());
         return 0;
     }
@@ -574,12 +605,13 @@ int runCompare(const CompareOptions& options) {
     std::printf("  (PSNR over RGB, SSIM on Rec. 709 luma, MAE and max in 8-bit codes%s)\n",
                 masked ? "; SSIM in the mask eroded by its 11x11 window" : "");
     if (geometric)
-        std::printf(
-            "geometric error of %s against %s (search %d px): %zu measured, %zu "
-            "unmatched, %zu missing\n  mean %s px, p95 %s px, max %s px\n",
-            options.points[0].c_str(), options.points[1].c_str(), options.search,
-            geometric->measured, geometric->unmatched, geometric->missing, formatMetric(geometric->mean, 3).c_str(),
-            formatMetric(geometric->p95, 3).c_str(), formatMetric(geometric->max, 3).c_str());
+        std::printf("geometric error of %s against %s (search %d px): %zu measured, %zu "
+                    "unmatched, %zu missing\n  mean %s px, p95 %s px, max %s px\n",
+                    options.points[0].c_str(), options.points[1].c_str(), options.search,
+                    geometric->measured, geometric->unmatched, geometric->missing,
+                    formatMetric(geometric->mean, 3).c_str(),
+                    formatMetric(geometric->p95, 3).c_str(),
+                    formatMetric(geometric->max, 3).c_str());
     if (!options.diff.empty())
         std::printf("wrote the difference heat map to %s (black 0 to pale yellow %d codes)\n",
                     options.diff.c_str(), kHeatMapFullScale);

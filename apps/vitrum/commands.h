@@ -3,9 +3,11 @@
 #pragma once
 
 #include "vitrum/error.h"
+#include "vitrum/renderer.h"
 #include "vitrum/scene.h"
 #include "vitrum/settings.h"
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,9 +19,11 @@ namespace vitrum::app {
 struct PortalOptions {
     std::string refraction = "vertex";
     std::string mapping = "projective";
-    int portalResolution = 256;
+    std::string portalResolution = "adaptive"; // or N for N x N
+    double texelsPerPixel = 1.0;
     int maxDepth = 6;
     int maxViews = 128;
+    std::int64_t maxPortalPixels = kDefaultMaxPortalPixels;
     std::string fresnel; // empty: the scene's
     bool warpReflections = false;
 };
@@ -62,6 +66,8 @@ Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalO
 Result<Camera> chooseCamera(const Scene& scene, const CameraOptions& options);
 double median(std::vector<double> values);
 std::string portalSummary(const Scene& scene);
+// "portal images 256²", or "adaptive portal images (0.41 Mpx)" with the frame's total.
+std::string describePortalImages(const RenderSettings& settings, const FrameStats& stats);
 
 // Image B against image A, as `vitrum compare` prints them (README.md lists the JSON keys).
 struct CompareOptions {

@@ -16,13 +16,23 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
         ->capture_default_str();
     command
         ->add_option("--portal-res", options.portalResolution,
-                     "Size N of each portal's N x N image")
+                     "Each portal's image: adaptive (as many texels as it covers pixels on "
+                     "screen), or N for N x N")
+        ->capture_default_str();
+    command
+        ->add_option("--texels-per-pixel", options.texelsPerPixel,
+                     "Adaptive portal images: texels per screen pixel along each axis")
+        ->capture_default_str();
+    command
+        ->add_option("--max-portal-pixels", options.maxPortalPixels,
+                     "Pixels of all portal images of a frame together, at most (the most "
+                     "valuable views first)")
         ->capture_default_str();
     command->add_option("--max-depth", options.maxDepth, "Portal views along one path, at most")
         ->capture_default_str();
     command
         ->add_option("--max-views", options.maxViews,
-                     "Portal views in one frame, at most (the deepest are cut first)")
+                     "Portal views in one frame, at most (the least valuable are cut first)")
         ->capture_default_str();
     command->add_option("--fresnel", options.fresnel,
                         "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");

@@ -8,6 +8,7 @@
 #include "vitrum/settings.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 
 namespace vitrum {
@@ -16,6 +17,7 @@ struct FrameStats {
     std::size_t trianglesDrawn = 0; // over every view
     std::size_t drawCalls = 0;
     std::size_t views = 0;         // the root and every portal view
+    std::int64_t portalPixels = 0; // of every portal view's image together
     double planMilliseconds = 0.0; // CPU time spent planning the view tree
 };
 

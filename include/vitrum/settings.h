@@ -5,6 +5,7 @@
 #include "vitrum/error.h"
 #include "vitrum/scene.h"
 
+#include <cstdint>
 #include <optional>
 
 namespace vitrum {
@@ -16,6 +17,9 @@ struct Mapping {
     int gridSize = 1; // N, for Kind::Grid
 };
 
+// RenderSettings::maxPortalPixels by default: four 1920 × 1080 frames.
+constexpr std::int64_t kDefaultMaxPortalPixels = 4 * 1920 * 1080;
+
 struct RenderSettings {
     int width = 1280;
     int height = 720;
@@ -23,9 +27,17 @@ struct RenderSettings {
 
     RefractionMode refraction = RefractionMode::Vertex; // exact; see README "Portals"
     Mapping mapping;
-    int portalResolution = 256;         // N for the N × N image of each portal view
-    int maxDepth = 6;                   // portal views along one path, at most
-    int maxViews = 128;                 // portal views in one frame, at most (breadth first)
+    // Portal images: N × N for every portal view when set; when empty (the default) adaptive:
+    // as many texels as the portal covers pixels of the final image (times
+    // portalTexelsPerPixel along each axis), in the shape of the view's frustum. A portal's
+    // own extras.vitrum.resolution overrides both.
+    std::optional<int> portalResolution;
+    float portalTexelsPerPixel = 1.0f;
+    int maxDepth = 6;   // portal views along one path, at most
+    int maxViews = 128; // portal views in one frame, at most: the most valuable are made first
+    // Pixels of all portal images of a frame together, at most: spent on the most valuable
+    // views first; an adaptive image that does not fit what is left is made smaller.
+    std::int64_t maxPortalPixels = kDefaultMaxPortalPixels;
     std::optional<FresnelMode> fresnel; // overrides the scene's extras.vitrum.fresnel
     // Vertex mode: reflections seen inside a warped view (total internal reflection at a
     // volume's face, a mirror) warped exactly too, as one more (reflecting) plane of the view's

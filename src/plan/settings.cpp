@@ -7,6 +7,7 @@ namespace vitrum {
 Status validate(const RenderSettings& s) {
     // GL limits are checked again when rendering; these are the bounds every GL has.
     constexpr int kMaxImage = 16384;
+    constexpr std::int64_t kMaxPortalPixels = std::int64_t{1} << 34; // 64 GiB of half floats
     if (s.width < 1 || s.height < 1 || s.width > kMaxImage || s.height > kMaxImage)
         return Error{"size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                      ": width and height must be 1 to " + std::to_string(kMaxImage)};
@@ -15,9 +16,15 @@ Status validate(const RenderSettings& s) {
     if (s.writePoints && s.msaaSamples > 0)
         return Error{"MSAA " + std::to_string(s.msaaSamples) +
                      ": world points and the portal mask are drawn one sample a pixel; use 0"};
-    if (s.portalResolution < 1 || s.portalResolution > kMaxImage)
-        return Error{"portal resolution " + std::to_string(s.portalResolution) + ": must be 1 to " +
-                     std::to_string(kMaxImage)};
+    if (s.portalResolution && (*s.portalResolution < 1 || *s.portalResolution > kMaxImage))
+        return Error{"portal resolution " + std::to_string(*s.portalResolution) +
+                     ": must be 1 to " + std::to_string(kMaxImage)};
+    if (!(s.portalTexelsPerPixel >= 0.0625f && s.portalTexelsPerPixel <= 16.0f))
+        return Error{"portal texels per pixel " + std::to_string(s.portalTexelsPerPixel) +
+                     ": must be 0.0625 to 16"};
+    if (s.maxPortalPixels < 1 || s.maxPortalPixels > kMaxPortalPixels)
+        return Error{"max portal pixels " + std::to_string(s.maxPortalPixels) + ": must be 1 to " +
+                     std::to_string(kMaxPortalPixels) + " (no portal views: max views 0)"};
     if (s.maxDepth < 0 || s.maxDepth > 64)
         return Error{"max depth " + std::to_string(s.maxDepth) + ": must be 0 to 64"};
     if (s.maxViews < 0)

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <deque>
+#include <queue>
 
 namespace vitrum {
 
@@ -32,6 +32,7 @@ const char* toString(StopReason reason) {
     case StopReason::Faint: return "faint";
     case StopReason::TotalInternalReflection: return "total internal reflection";
     case StopReason::Budget: return "view budget";
+    case StopReason::PixelBudget: return "pixel budget";
     }
     return "?";
 }
@@ -67,11 +68,33 @@ constexpr float kFaintWeight = 1.0f / 255.0f;
 
 float maxComponent(const glm::vec3& v) { return std::max({v.x, v.y, v.z}); }
 
+// Where a candidate view goes: a layer of the parent's draw number `draw`.
+struct Slot {
+    int parent = -1;
+    size_t draw = 0;
+    ViewKind kind = ViewKind::Reflection;
+};
+
+// A view that could be made: complete but for its size, waiting for the budgets.
+struct Candidate {
+    Slot slot;
+    View view;
+    int fixedSide = 0;          // texels a side when fixed (per portal or settings), else 0
+    float aspect = 1.0f;        // its frustum's width over height
+    float portalPixels = 0.0f;  // final-image pixels the portal covers where it is seen
+    float imageFraction = 1.0f; // the share of its frustum's rectangle the portal covers
+    std::uint64_t order = 0;    // when it was made
+};
+
+constexpr int kAdaptiveStep = 16;
+constexpr int kMinAdaptiveSide = 16;
+
 class Planner {
 public:
-    Planner(const Scene& scene, const RenderSettings& settings)
+    Planner(const Scene& scene, const RenderSettings& settings, int maxImageSide)
         : scene_(scene), settings_(settings), bounds_(scene.bounds()),
-          clipOffset_(std::max(1e-5f * bounds_.extent(), 1e-5f)) {}
+          clipOffset_(std::max(1e-5f * bounds_.extent(), 1e-5f)),
+          maxImageSide_(std::max(maxImageSide, 1)) {}
 
     ViewTree plan(const Camera& camera) {
         View root;
@@ -85,10 +108,15 @@ public:
         const Medium medium = enclosingMedium(scene_, root.eye);
         root.volume = medium.volume;
         root.medium = medium.ior;
+        root.worth = static_cast<float>(root.width) * static_cast<float>(root.height);
         tree_.views.push_back(root);
-        // Breadth first, so that the view budget cuts the deepest (least visible) views.
-        for (size_t i = 0; i < tree_.views.size(); ++i)
-            expand(static_cast<int>(i));
+        // The most valuable candidate first, so that the budgets cut the least visible views.
+        expand(0);
+        while (!candidates_.empty()) {
+            Candidate candidate = candidates_.top();
+            candidates_.pop();
+            accept(std::move(candidate));
+        }
         return std::move(tree_);
     }
 
@@ -163,7 +191,7 @@ private:
             else if (draw.coverage < kMinPortalPixels)
                 draw.stop = StopReason::TooSmall;
             else
-                addChildren(index, view, portal, visible, shown, draw);
+                addChildren(index, draws.size(), view, portal, visible, shown, draw);
             draws.push_back(draw);
         }
         tree_.views[index].portals = std::move(draws);
@@ -250,7 +278,9 @@ private:
         child.gridV = (hi.y - lo.y) * axisV;
     }
 
-    void addChildren(int parent, const View& view, const Portal& portal,
+    // The children of the portal drawn as `draw` (the parent's draw number `drawIndex`) become
+    // candidates; the budgets decide later which of them are made.
+    void addChildren(int parent, size_t drawIndex, const View& view, const Portal& portal,
                      const std::vector<glm::vec3>& visible, const std::vector<glm::vec3>& shown,
                      PortalDraw& draw) {
         const Material& material = scene_.materials[portal.material];
@@ -272,9 +302,8 @@ private:
                 draw.stop = StopReason::Faint;
                 return;
             }
-            draw.reflection =
-                addReflection(parent, view, portal, facing, approx, real, nearSide, weight);
-            if (draw.reflection < 0)
+            if (!addReflection({parent, drawIndex, ViewKind::Reflection}, view, portal, facing,
+                               approx, real, nearSide, weight))
                 draw.stop = stopOfLastAttempt_;
             return;
         }
@@ -297,8 +326,8 @@ private:
         const float reflectionWeight = view.weight * t * fMax;
         const float refractionWeight = view.weight * t * (1.0f - fMin) * maxComponent(tint);
         if (reflectionWeight >= kFaintWeight)
-            draw.reflection = addReflection(parent, view, portal, facing, approx, real, nearSide,
-                                            reflectionWeight);
+            (void)addReflection({parent, drawIndex, ViewKind::Reflection}, view, portal, facing,
+                                approx, real, nearSide, reflectionWeight);
         if (fMin >= 1.0f) {
             draw.stop = StopReason::TotalInternalReflection;
             return;
@@ -319,23 +348,25 @@ private:
         const RefractionMotion refraction =
             refractionMotion(view.approxView, view.approxEye, portal, facing, draw,
                              mode == RefractionMode::Vertex ? RefractionMode::Axis : mode);
+        const Slot slot{parent, drawIndex, ViewKind::Refraction};
+        std::optional<Candidate> candidate;
         if (warp) {
             // Vertex mode: the parent's eye and view matrix, no camera transform.
-            draw.refraction = addView(parent, view, portal, ViewKind::Refraction, real,
-                                      glm::mat4(1.0f), farSide, refractionWeight, warp->count);
+            candidate = makeView(slot, view, portal, real, glm::mat4(1.0f), farSide,
+                                 refractionWeight, warp->count);
         } else {
             if (!refraction.transform) {
                 draw.stop = StopReason::TotalInternalReflection;
                 return;
             }
-            draw.refraction = addView(parent, view, portal, ViewKind::Refraction, approx,
-                                      *refraction.transform, farSide, refractionWeight);
+            candidate = makeView(slot, view, portal, approx, *refraction.transform, farSide,
+                                 refractionWeight);
         }
-        if (draw.refraction < 0) {
+        if (!candidate) {
             draw.stop = stopOfLastAttempt_;
             return;
         }
-        View& child = tree_.views[draw.refraction];
+        View& child = candidate->view;
         child.mode = mode;
         if (warp) {
             child.warp = *warp;
@@ -354,6 +385,7 @@ private:
             child.volume = leaving ? -1 : portal.instance;
             child.medium = leaving ? 1.0f : portal.ior;
         }
+        candidates_.push(std::move(*candidate));
     }
 
     struct RefractionMotion {
@@ -458,46 +490,52 @@ private:
     // as `axis` would). Not by default: where the reflection shows only a sliver of a face
     // (a glass cube's back face in the total internal reflection of a side face), all of that
     // face's vertices lack a path and are clipped, and the sliver shows the background.
-    int addReflection(int parent, const View& view, const Portal& portal, const Plane& facing,
-                      const Base& approx, const Base& real, const glm::vec4& nearSide,
-                      float weight) {
+    // True when the reflection became a candidate.
+    bool addReflection(const Slot& slot, const View& view, const Portal& portal,
+                       const Plane& facing, const Base& approx, const Base& real,
+                       const glm::vec4& nearSide, float weight) {
+        std::optional<Candidate> candidate;
         if (!settings_.warpReflections || view.warp.count == 0 ||
-            view.warp.count >= kMaxWarpInterfaces)
-            return addView(parent, view, portal, ViewKind::Reflection, approx,
-                           mirrorMatrix(portal.plane), nearSide, weight);
-        WarpInterfaces w = view.warp;
-        appendOwnPlane(w, facing);
-        w.indices[w.count + 1] = w.indices[w.count];
-        w.reflections |= 1 << w.count;
-        ++w.count;
-        const int index = addView(parent, view, portal, ViewKind::Reflection, real, glm::mat4(1.0f),
-                                  nearSide, weight, w.count);
-        if (index < 0)
-            return index;
-        View& child = tree_.views[index];
-        child.warp = w;
-        child.eye = view.eye;
-        child.mirrored = !view.mirrored; // the warp mirrors what it draws
-        child.approxView = view.approxView * mirrorMatrix(portal.plane);
-        child.approxEye = glm::vec3(glm::inverse(child.approxView)[3]);
-        return index;
+            view.warp.count >= kMaxWarpInterfaces) {
+            candidate =
+                makeView(slot, view, portal, approx, mirrorMatrix(portal.plane), nearSide, weight);
+        } else {
+            WarpInterfaces w = view.warp;
+            appendOwnPlane(w, facing);
+            w.indices[w.count + 1] = w.indices[w.count];
+            w.reflections |= 1 << w.count;
+            ++w.count;
+            candidate =
+                makeView(slot, view, portal, real, glm::mat4(1.0f), nearSide, weight, w.count);
+            if (candidate) {
+                View& child = candidate->view;
+                child.warp = w;
+                child.eye = view.eye;
+                child.mirrored = !view.mirrored; // the warp mirrors what it draws
+                child.approxView = view.approxView * mirrorMatrix(portal.plane);
+                child.approxEye = glm::vec3(glm::inverse(child.approxView)[3]);
+            }
+        }
+        if (!candidate)
+            return false;
+        candidates_.push(std::move(*candidate));
+        return true;
     }
 
-    // Adds a child view seen through `portal`, with the frustum narrowed to the visible part
-    // of the portal; -1 (with stopOfLastAttempt_ set) when it cannot be made. `warpPlanes`:
-    // the interfaces a vertex-mode child warps by (its far plane moves out by as many scene
-    // extents: warped points lie at the path's length).
-    int addView(int parent, const View& view, const Portal& portal, ViewKind kind, const Base& base,
-                const glm::mat4& worldTransform, const glm::vec4& clipPlane, float weight,
-                int warpPlanes = 0) {
-        if (static_cast<int>(tree_.views.size()) > settings_.maxViews) {
-            stopOfLastAttempt_ = StopReason::Budget;
-            return -1;
-        }
-        View child;
-        child.parent = parent;
+    // A child view seen through `portal` in `slot`, with the frustum narrowed to the visible
+    // part of the portal, sized when it is accepted; empty (with stopOfLastAttempt_ set) when
+    // it cannot be made. `warpPlanes`: the interfaces a vertex-mode child warps by (its far
+    // plane moves out by as many scene extents: warped points lie at the path's length).
+    std::optional<Candidate> makeView(const Slot& slot, const View& view, const Portal& portal,
+                                      const Base& base, const glm::mat4& worldTransform,
+                                      const glm::vec4& clipPlane, float weight,
+                                      int warpPlanes = 0) {
+        Candidate candidate;
+        candidate.slot = slot;
+        View& child = candidate.view;
+        child.parent = slot.parent;
         child.portal = static_cast<int>(&portal - scene_.portals.data());
-        child.kind = kind;
+        child.kind = slot.kind;
         child.depth = view.depth + 1;
         child.view = base.view * worldTransform;
         child.clipPlane = clipPlane;
@@ -508,9 +546,8 @@ private:
         child.eye = glm::vec3(glm::inverse(child.view)[3]);
         child.approxView = child.view;
         child.approxEye = child.eye;
-        const int resolution = scene_.instances[portal.instance].portalSettings.resolution.value_or(
-            settings_.portalResolution);
-        child.width = child.height = resolution;
+        candidate.fixedSide = scene_.instances[portal.instance].portalSettings.resolution.value_or(
+            settings_.portalResolution.value_or(0));
 
         // Off-axis frustum around the visible polygon as the child's eye sees it.
         const float minDepth = std::max(1e-4f * bounds_.extent(), 1e-5f);
@@ -523,7 +560,7 @@ private:
         const std::vector<glm::vec3> eyeSpace = inEyeSpace(base.framed);
         if (eyeSpace.size() < 3) {
             stopOfLastAttempt_ = StopReason::OutOfView;
-            return -1;
+            return std::nullopt;
         }
         float left = 1e30f, right = -1e30f, bottom = 1e30f, top = -1e30f, nearest = 1e30f;
         for (const glm::vec3& e : eyeSpace) {
@@ -535,8 +572,9 @@ private:
         }
         if (right - left < 1e-6f || top - bottom < 1e-6f) {
             stopOfLastAttempt_ = StopReason::TooSmall;
-            return -1;
+            return std::nullopt;
         }
+        candidate.aspect = (right - left) / (top - bottom);
         // Everything the view keeps lies behind the portal, so the near plane may sit well in
         // front of it; the far plane just beyond the farthest corner of the scene.
         const float zNear = std::max(0.1f * nearest, minDepth);
@@ -554,30 +592,104 @@ private:
             &base.onPlane == &base.framed ? eyeSpace : inEyeSpace(base.onPlane);
         if (onPlane.size() >= 3)
             setGridRectangle(portal, onPlane, child);
-        const float portalPixels =
+        candidate.portalPixels =
             view.pixelScale *
             projectedArea(base.inParent, view.projection * view.view, view.width, view.height);
-        const float imagePixels =
-            projectedArea(base.framed, child.projection * child.view, child.width, child.height);
-        child.pixelScale = portalPixels / std::max(imagePixels, 1.0f);
-        tree_.views.push_back(child);
-        const int index = static_cast<int>(tree_.views.size()) - 1;
-        tree_.views[parent].children.push_back(index);
-        return index;
+        candidate.imageFraction = projectedArea(base.framed, child.projection * child.view, 1, 1);
+        // Seen through its parent's portal, a view is never worth more than its parent (the
+        // portal's estimated area is not clipped to the parent's portal).
+        child.worth = std::min(candidate.portalPixels * weight, view.worth);
+        candidate.order = nextOrder_++;
+        return candidate;
+    }
+
+    // The candidate's image size: fixed, or adaptive (RenderSettings::portalResolution empty):
+    // as many texels as the portal covers pixels of the final image, times
+    // portalTexelsPerPixel along each axis, in the shape of its frustum, in multiples of
+    // kAdaptiveStep texels (so that sizes repeat from frame to frame and pooled targets are
+    // reused), kMinAdaptiveSide to maxImageSide_ a side.
+    glm::ivec2 sizeOf(const Candidate& c) const {
+        if (c.fixedSide > 0)
+            return glm::ivec2(std::min(c.fixedSide, maxImageSide_));
+        const double texels = static_cast<double>(c.portalPixels) /
+                              std::max(static_cast<double>(c.imageFraction), 1e-6) *
+                              settings_.portalTexelsPerPixel * settings_.portalTexelsPerPixel;
+        const double aspect = std::clamp(static_cast<double>(c.aspect), 1e-3, 1e3);
+        return glm::ivec2(adaptiveSide(std::sqrt(texels * aspect)),
+                          adaptiveSide(std::sqrt(texels / aspect)));
+    }
+
+    int adaptiveSide(double side) const {
+        const double stepped = std::ceil(side / kAdaptiveStep) * kAdaptiveStep;
+        return static_cast<int>(std::clamp(stepped, static_cast<double>(kMinAdaptiveSide),
+                                           static_cast<double>(maxImageSide_)));
+    }
+
+    // The next most valuable candidate: made a view of the tree if the budgets allow, sized
+    // down (adaptive sizes only) to what is left of the pixel budget, then expanded.
+    void accept(Candidate c) {
+        PortalDraw& draw = tree_.views[c.slot.parent].portals[c.slot.draw];
+        PlanBudget& budget = tree_.budget;
+        const int made = static_cast<int>(tree_.views.size()) - 1;
+        glm::ivec2 size = sizeOf(c);
+        const std::int64_t left = settings_.maxPortalPixels - budget.portalPixels;
+        StopReason cut = StopReason::None;
+        if (made >= settings_.maxViews) {
+            cut = StopReason::Budget;
+        } else if (static_cast<std::int64_t>(size.x) * size.y > left) {
+            const double scale =
+                std::sqrt(static_cast<double>(left) / (static_cast<double>(size.x) * size.y));
+            const glm::ivec2 shrunk(
+                static_cast<int>(size.x * scale / kAdaptiveStep) * kAdaptiveStep,
+                static_cast<int>(size.y * scale / kAdaptiveStep) * kAdaptiveStep);
+            if (c.fixedSide > 0 || shrunk.x < kMinAdaptiveSide || shrunk.y < kMinAdaptiveSide)
+                cut = StopReason::PixelBudget;
+            else
+                size = shrunk;
+        }
+        if (cut != StopReason::None) {
+            if (draw.stop == StopReason::None)
+                draw.stop = cut;
+            ++(cut == StopReason::Budget ? budget.cutByViews : budget.cutByPixels);
+            budget.highestCutWorth = std::max(budget.highestCutWorth, c.view.worth);
+            return;
+        }
+        View& child = c.view;
+        child.width = size.x;
+        child.height = size.y;
+        child.pixelScale = c.portalPixels / std::max(c.imageFraction * size.x * size.y, 1.0f);
+        budget.portalPixels += static_cast<std::int64_t>(size.x) * size.y;
+        budget.lowestWorth = made == 0 ? child.worth : std::min(budget.lowestWorth, child.worth);
+        const int index = static_cast<int>(tree_.views.size());
+        (c.slot.kind == ViewKind::Reflection ? draw.reflection : draw.refraction) = index;
+        tree_.views[c.slot.parent].children.push_back(index);
+        tree_.views.push_back(std::move(child)); // `draw` is invalid from here on
+        expand(index);
     }
 
     const Scene& scene_;
     const RenderSettings& settings_;
     const Bounds bounds_;
     const float clipOffset_; // m; the clip plane sits this far off the portal (no z-fighting)
+    const int maxImageSide_; // texels; the GL's largest texture
     ViewTree tree_;
     StopReason stopOfLastAttempt_ = StopReason::None;
+    // Waiting for the budgets, the most valuable on top (the earliest made among equals, so
+    // that plans do not depend on the queue's ordering).
+    struct MoreValuable {
+        bool operator()(const Candidate& a, const Candidate& b) const {
+            return a.view.worth != b.view.worth ? a.view.worth < b.view.worth : a.order > b.order;
+        }
+    };
+    std::priority_queue<Candidate, std::vector<Candidate>, MoreValuable> candidates_;
+    std::uint64_t nextOrder_ = 0;
 };
 
 } // namespace
 
-ViewTree planViews(const Scene& scene, const Camera& camera, const RenderSettings& settings) {
-    return Planner(scene, settings).plan(camera);
+ViewTree planViews(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                   int maxImageSide) {
+    return Planner(scene, settings, maxImageSide).plan(camera);
 }
 
 namespace {
@@ -589,7 +701,8 @@ void describeView(const ViewTree& tree, const Scene& scene, size_t i, std::strin
         const glm::vec3 forward = glm::normalize(-glm::vec3(glm::inverse(v.view)[2]));
         std::snprintf(
             line, sizeof line,
-            "%*sview %zu: %s%s%s%s eye %s looking %s, %s, %dx%d, depth %d, weight %.3f\n",
+            "%*sview %zu: %s%s%s%s eye %s looking %s, %s, %dx%d, depth %d, weight %.3f, worth "
+            "%.1f px\n",
             2 * v.depth, "", i, toString(v.kind),
             v.portal >= 0 ? (" of " + scene.portals[v.portal].name).c_str() : "",
             v.kind == ViewKind::Refraction ? (std::string(" (") + toString(v.mode) + ")").c_str()
@@ -599,7 +712,7 @@ void describeView(const ViewTree& tree, const Scene& scene, size_t i, std::strin
                              " n=" + std::to_string(v.medium).substr(0, 5))
                                 .c_str()
                           : "in air",
-            v.width, v.height, v.depth, v.weight);
+            v.width, v.height, v.depth, v.weight, v.worth);
         out += line;
         for (const PortalDraw& d : v.portals)
             if (d.stop != StopReason::None) {
@@ -618,6 +731,20 @@ std::string describe(const ViewTree& tree, const Scene& scene) {
     std::string out;
     if (!tree.views.empty())
         describeView(tree, scene, 0, out);
+    const PlanBudget& b = tree.budget;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "budgets: %zu portal views, %.3f Mpx of portal images; the least valuable view "
+                  "made is worth %.2f px\n",
+                  tree.views.size() - 1, static_cast<double>(b.portalPixels) * 1e-6, b.lowestWorth);
+    out += line;
+    if (b.cutByViews + b.cutByPixels > 0) {
+        std::snprintf(line, sizeof line,
+                      "cut: %d candidates by the view budget, %d by the pixel budget; the most "
+                      "valuable of them was worth %.2f px\n",
+                      b.cutByViews, b.cutByPixels, b.highestCutWorth);
+        out += line;
+    }
     return out;
 }
 

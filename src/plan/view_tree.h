@@ -7,6 +7,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,8 @@ enum class StopReason {
     TooSmall,                // covers fewer than kMinPortalPixels of its view's image
     Faint,                   // the path's weight fell below 1/255
     TotalInternalReflection, // no refracted ray: the portal reflects instead
-    Budget,                  // RenderSettings::maxViews reached
+    Budget,                  // RenderSettings::maxViews reached by more valuable views
+    PixelBudget,             // RenderSettings::maxPortalPixels spent on more valuable views
 };
 const char* toString(StopReason reason);
 
@@ -62,6 +64,10 @@ struct View {
     int width = 0;
     int height = 0;
     float weight = 1.0f; // product of tints and Fresnel factors along the path
+    // What the view is worth: the final-image pixels its portal covers (through the views
+    // above it) times its weight; the root's is its pixel count. The budgets go to the most
+    // valuable views first.
+    float worth = 0.0f;
     glm::vec3 eye{0.0f}; // the (virtual) eye in world space
     // Final-image pixels one pixel of this view's image stands for (area ratio; 1 for the
     // root), so that a deep view's portals are judged by their size on screen.
@@ -90,12 +96,29 @@ struct View {
     std::vector<PortalDraw> portals; // portals drawn specially here; other glass is hidden
 };
 
-struct ViewTree {
-    std::vector<View> views; // breadth first: views[0] is the root, children follow parents
+// How the budgets were spent, and where they cut.
+struct PlanBudget {
+    std::int64_t portalPixels = 0; // over every portal view's image
+    int cutByViews = 0;            // candidates cut by RenderSettings::maxViews
+    int cutByPixels = 0;           // by RenderSettings::maxPortalPixels
+    float lowestWorth = 0.0f;      // of the views made (0 with none)
+    float highestCutWorth = 0.0f;  // of the candidates cut (0 with none)
 };
 
-// Plans one frame. Never recurses endlessly: depth, weight, size and the view budget bound it.
-ViewTree planViews(const Scene& scene, const Camera& camera, const RenderSettings& settings);
+struct ViewTree {
+    // views[0] is the root; every view comes after its parent, in the order the budgets
+    // took them (most valuable first).
+    std::vector<View> views;
+    PlanBudget budget;
+};
+
+// The largest portal image side the planner gives an adaptive view when the caller does not
+// know the GL's (the renderer passes GL_MAX_TEXTURE_SIZE).
+constexpr int kDefaultMaxImageSide = 16384;
+
+// Plans one frame. Never recurses endlessly: depth, weight, size and the budgets bound it.
+ViewTree planViews(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+                   int maxImageSide = kDefaultMaxImageSide);
 
 // The root camera's view and projection for a width × height image (glTF's infinite
 // projection made finite just beyond the scene).

@@ -15,9 +15,11 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <map>
+#include <tuple>
 
 namespace vitrum {
 namespace {
@@ -827,59 +829,82 @@ struct FrameTarget {
 // A portal view's image: half-float colour (sampled, linear filtering, clamped) and depth;
 // with points, a float texture of world points and flags (sampled texel by texel).
 struct PortalTarget {
-    int size = 0;
+    int width = 0, height = 0;
+    bool withPoints = false;
     gl::Texture colour{GL_TEXTURE_2D};
     gl::Renderbuffer depth;
     gl::Framebuffer framebuffer;
     gl::Texture points{gl::NoCreate};
+    std::uint64_t lastUsed = 0; // the pool's frame count when it was last acquired
 
-    PortalTarget(int n, bool withPoints) : size(n) {
-        glTextureStorage2D(colour.id(), 1, GL_RGBA16F, n, n);
+    PortalTarget(int w, int h, bool p) : width(w), height(h), withPoints(p) {
+        glTextureStorage2D(colour.id(), 1, GL_RGBA16F, w, h);
         glTextureParameteri(colour.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
         glTextureParameteri(colour.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         glTextureParameteri(colour.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         glTextureParameteri(colour.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-        glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, n, n);
+        glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
         glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, colour.id(), 0);
         glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                        depth.id());
         if (withPoints) {
             points = gl::Texture(GL_TEXTURE_2D);
-            glTextureStorage2D(points.id(), 1, GL_RGBA32F, n, n);
+            glTextureStorage2D(points.id(), 1, GL_RGBA32F, w, h);
             glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT1, points.id(), 0);
             glNamedFramebufferDrawBuffers(framebuffer.id(), 2, kColourAndPoints);
         }
     }
 };
 
-// Targets are reused across views and frames: a view's target is held from its drawing until
-// its parent has sampled it.
+// Targets are reused across views and frames, keyed by size and attachments: a view's target
+// is held from its drawing until its parent has sampled it. Adaptive sizes change as the
+// camera moves: a free target not used for kKeptFrames frames is deleted.
 class TargetPool {
 public:
-    Result<PortalTarget*> acquire(int size, bool withPoints) {
-        std::vector<std::unique_ptr<PortalTarget>>& free = free_[{size, withPoints}];
+    Result<PortalTarget*> acquire(int width, int height, bool withPoints) {
+        std::vector<std::unique_ptr<PortalTarget>>& free = free_[{width, height, withPoints}];
         if (free.empty()) {
-            auto target = std::make_unique<PortalTarget>(size, withPoints);
+            auto target = std::make_unique<PortalTarget>(width, height, withPoints);
             if (Status complete = gl::checkFramebuffer(target->framebuffer, "portal target");
                 !complete)
                 return complete.error();
             free.push_back(std::move(target));
         }
         PortalTarget* target = free.back().get();
+        target->lastUsed = frame_;
         inUse_.push_back(std::move(free.back()));
         free.pop_back();
         return target;
     }
     void release(PortalTarget* target) {
-        auto it = std::find_if(inUse_.begin(), inUse_.end(),
-                               [&](const auto& t) { return t.get() == target; });
-        free_[{target->size, target->points.id() != 0}].push_back(std::move(*it));
+        const auto it = std::find_if(inUse_.begin(), inUse_.end(),
+                                     [&](const auto& t) { return t.get() == target; });
+        if (it == inUse_.end())
+            return; // not one of ours: nothing to give back
+        free_[{target->width, target->height, target->withPoints}].push_back(std::move(*it));
         inUse_.erase(it);
+    }
+    // Called once a frame: deletes the targets that have been free for kKeptFrames frames.
+    void endFrame() {
+        ++frame_;
+        for (auto it = free_.begin(); it != free_.end();) {
+            std::erase_if(it->second,
+                          [&](const auto& t) { return t->lastUsed + kKeptFrames < frame_; });
+            it = it->second.empty() ? free_.erase(it) : std::next(it);
+        }
+    }
+    size_t size() const {
+        size_t n = inUse_.size();
+        for (const auto& [key, targets] : free_)
+            n += targets.size();
+        return n;
     }
 
 private:
-    std::map<std::pair<int, bool>, std::vector<std::unique_ptr<PortalTarget>>> free_;
+    static constexpr std::uint64_t kKeptFrames = 8;
+    std::map<std::tuple<int, int, bool>, std::vector<std::unique_ptr<PortalTarget>>> free_;
     std::vector<std::unique_ptr<PortalTarget>> inUse_;
+    std::uint64_t frame_ = 0;
 };
 
 // A portal's name as part of a file name: node names may hold anything, '/' and ".." too.
@@ -899,8 +924,8 @@ void flipRows(LinearImage& image) {
                          image.rgba.begin() + (image.height - 1 - y) * row);
 }
 
-LinearImage readTexture(const gl::Texture& texture, int size) {
-    LinearImage image{size, size, std::vector<float>(static_cast<size_t>(size) * size * 4)};
+LinearImage readTexture(const gl::Texture& texture, int width, int height) {
+    LinearImage image{width, height, std::vector<float>(static_cast<size_t>(width) * height * 4)};
     glGetTextureImage(texture.id(), 0, GL_RGBA, GL_FLOAT,
                       static_cast<GLsizei>(image.rgba.size() * sizeof(float)), image.rgba.data());
     flipRows(image);
@@ -1366,7 +1391,8 @@ struct Renderer::Impl {
         PortalTarget* own = nullptr;
         GLuint framebuffer = target.framebuffer.id();
         if (index != 0) {
-            Result<PortalTarget*> acquired = pool.acquire(view.width, settings.writePoints);
+            Result<PortalTarget*> acquired =
+                pool.acquire(view.width, view.height, settings.writePoints);
             if (!acquired)
                 return acquired.error();
             own = *acquired;
@@ -1376,7 +1402,8 @@ struct Renderer::Impl {
         for (const auto& [child, image] : images)
             pool.release(image);
         if (own && settings.keepViewImages)
-            viewImages.push_back({viewName(tree, index), readTexture(own->colour, view.width)});
+            viewImages.push_back(
+                {viewName(tree, index), readTexture(own->colour, view.width, view.height)});
         return own;
     }
 
@@ -1395,8 +1422,8 @@ struct Renderer::Impl {
             return Error{"MSAA " + std::to_string(settings.msaaSamples) +
                          ": this GL supports 0 to " + std::to_string(maxSamples) + " samples"};
         const int portalLimit = std::min(maxTextureSize, maxSize);
-        if (settings.portalResolution > portalLimit)
-            return Error{"portal resolution " + std::to_string(settings.portalResolution) +
+        if (settings.portalResolution && *settings.portalResolution > portalLimit)
+            return Error{"portal resolution " + std::to_string(*settings.portalResolution) +
                          ": this GL allows 1 to " + std::to_string(portalLimit)};
         for (const Instance& instance : scene.instances)
             if (instance.portalSettings.resolution &&
@@ -1414,11 +1441,12 @@ struct Renderer::Impl {
         if (settings.profile) // both clocks read together: GPU timestamps onto the CPU's
             glGetInteger64v(GL_TIMESTAMP, &gpuFrameStart);
         const auto planStart = std::chrono::steady_clock::now();
-        ViewTree tree = planViews(scene, camera, settings);
+        ViewTree tree = planViews(scene, camera, settings, portalLimit);
         stats.planMilliseconds =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - planStart)
                 .count();
         stats.views = tree.views.size();
+        stats.portalPixels = tree.budget.portalPixels;
         planMilliseconds = stats.planMilliseconds;
 
         viewImages.clear();
@@ -1507,6 +1535,7 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
         glBlitNamedFramebuffer(r.target.framebuffer.id(), r.target.resolved.id(), 0, 0,
                                settings.width, settings.height, 0, 0, settings.width,
                                settings.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    r.pool.endFrame();
     r.submitEnd = r.millisecondsSinceFrameStart();
     if (std::string error = gl::takeGlErrors(); !error.empty())
         return Error{"rendering failed (" + error + ")"};
@@ -1525,7 +1554,8 @@ Status Renderer::drawViewAlone(const Camera& camera, const RenderSettings& setti
     if (index == 0) {
         r.drawOneView(*tree, 0, r.target.framebuffer.id(), settings, {}, stats);
     } else {
-        Result<PortalTarget*> own = r.pool.acquire(tree->views[index].width, settings.writePoints);
+        const View& view = tree->views[index];
+        Result<PortalTarget*> own = r.pool.acquire(view.width, view.height, settings.writePoints);
         if (!own)
             return own.error();
         r.drawOneView(*tree, index, (*own)->framebuffer.id(), settings, {}, stats);

@@ -110,7 +110,12 @@ expect_refusal "size not a size" "^vitrum: error: --size 'big': expected WIDTHxH
 expect_refusal "unwritable output" "^vitrum: error: $work/no/such/dir/x.png|^vitrum: error: /proc/x.png: " render --size 8x8 --out /proc/x.png
 expect_refusal "export to a missing folder" "^vitrum: error: $work/missing/x.glb: " export-default "$work/missing/x.glb"
 
-expect_refusal "portal resolution 0" "^vitrum: error: --portal-res 0: must be 1 to 16384" render --portal-res 0 "${out[@]}"
+expect_refusal "portal resolution 0" "^vitrum: error: --portal-res '0': expected adaptive or N from 1 to 16384" render --portal-res 0 "${out[@]}"
+expect_refusal "portal resolution not a number" "^vitrum: error: --portal-res 'big': expected adaptive or N from 1 to 16384" render --portal-res big "${out[@]}"
+expect_refusal "pixel budget 0" "^vitrum: error: --max-portal-pixels 0: must be 1 to 17179869184 \(for no portal views: --max-views 0\)" render --max-portal-pixels 0 "${out[@]}"
+expect_refusal "pixel budget negative" "^vitrum: error: --max-portal-pixels -5: must be 1 to " render --max-portal-pixels -5 "${out[@]}"
+expect_refusal "texels per pixel NaN" "^vitrum: error: --texels-per-pixel nan: must be 0.0625 to 16" render --texels-per-pixel nan "${out[@]}"
+expect_refusal "texels per pixel 0" "^vitrum: error: --texels-per-pixel 0: must be 0.0625 to 16" render --texels-per-pixel 0 "${out[@]}"
 expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': expected paper, paper-center, axis, apparent-depth, vertex or none" render --refraction bent "${out[@]}"
 expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" render --max-depth -1 "${out[@]}"
 expect_refusal "bad mapping" "^vitrum: error: --mapping 'grid:0': expected projective or grid:N with N from 1 to 64" render --mapping grid:0 "${out[@]}"
