@@ -494,7 +494,13 @@ struct Light {
     vec4 colorIntensity;
     vec4 cone;           // cos(outer), cos(inner)
 };
+// Listed lights (LIGHT_SUM) are read from a uniform block, which llvmpipe loads once for all
+// pixels; the loop over many reads a storage buffer. The same buffer, std140 = std430 here.
+#ifdef LIGHT_SUM
+layout(std140, binding = 0) uniform Lights { Light lights[LIGHT_COUNT]; };
+#else
 layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
+#endif
 // The paper's grid mapping: for the reflection (0) and refraction (1) image, the grid's
 // rectangle in the portal's plane and (N + 1)² texture coordinates at its corners.
 struct GridFrame {
@@ -556,33 +562,42 @@ layout(location = 0) out vec4 fragColor;
 layout(location = 1) out vec4 fragPoint;
 #endif
 
+// One light's irradiance at this point on the normal n; `type` 0 directional, 1 point, 2 spot.
+vec3 lightIrradiance(Light light, int type, vec3 n) {
+    vec3 toLight;
+    vec3 e = light.colorIntensity.rgb * light.colorIntensity.w;
+    if (type == 0) {
+        toLight = -light.directionRange.xyz;
+    } else {
+        vec3 d = light.positionType.xyz - worldPosition;
+        float distance = length(d);
+        float range = light.directionRange.w;
+        if (range > 0.0 && distance > range)
+            return vec3(0.0);
+        toLight = d / distance;
+        e /= distance * distance;
+        if (type == 2) {
+            // KHR_lights_punctual's cone falloff between the outer and inner angles.
+            float cd = dot(light.directionRange.xyz, -toLight);
+            float t = clamp((cd - light.cone.x) / max(light.cone.y - light.cone.x, 1e-4),
+                            0.0, 1.0);
+            e *= t * t;
+        }
+    }
+    return max(dot(n, toLight), 0.0) * e;
+}
+
+// The scene's lights, each with its type known when compiling (LIGHT_SUM, made by the
+// renderer: "sum += lightIrradiance(lights[0], 1, n);" a light), so that every pixel runs only
+// its lights' own formulas; more than kMaxListedLights: a loop over them all.
 vec3 irradiance(vec3 n) {
     vec3 sum = vec3(0.0);
-    for (int i = 0; i < lightCount; ++i) {
-        Light light = lights[i];
-        int type = int(light.positionType.w);
-        vec3 toLight;
-        vec3 e = light.colorIntensity.rgb * light.colorIntensity.w;
-        if (type == 0) {
-            toLight = -light.directionRange.xyz;
-        } else {
-            vec3 d = light.positionType.xyz - worldPosition;
-            float distance = length(d);
-            float range = light.directionRange.w;
-            if (range > 0.0 && distance > range)
-                continue;
-            toLight = d / distance;
-            e /= distance * distance;
-            if (type == 2) {
-                // KHR_lights_punctual's cone falloff between the outer and inner angles.
-                float cd = dot(light.directionRange.xyz, -toLight);
-                float t = clamp((cd - light.cone.x) / max(light.cone.y - light.cone.x, 1e-4),
-                                0.0, 1.0);
-                e *= t * t;
-            }
-        }
-        sum += max(dot(n, toLight), 0.0) * e;
-    }
+#ifdef LIGHT_SUM
+    LIGHT_SUM
+#else
+    for (int i = 0; i < lightCount; ++i)
+        sum += lightIrradiance(lights[i], int(lights[i].positionType.w), n);
+#endif
     return sum;
 }
 
@@ -749,11 +764,32 @@ ProgramKey::Geometry geometryOf(const View& view) {
     return view.warp.parallel ? ProgramKey::kWarp : ProgramKey::kChain;
 }
 
-Result<gl::Program> buildProgram(const ProgramKey& key) {
+// Scenes with more lights than this loop over them in the shader instead of listing them.
+constexpr size_t kMaxListedLights = 64;
+
+// The fragment stage's LIGHT_SUM: every light of the scene with its type as a constant.
+std::string lightSum(const Scene& scene) {
+    if (scene.lights.size() > kMaxListedLights)
+        return {};
+    if (scene.lights.empty())
+        return "#define LIGHT_COUNT 1\n#define LIGHT_SUM\n"; // one unused light keeps it valid
+    std::string sum =
+        "#define LIGHT_COUNT " + std::to_string(scene.lights.size()) + "\n#define LIGHT_SUM";
+    for (size_t i = 0; i < scene.lights.size(); ++i) {
+        const LightType type = scene.lights[i].type;
+        const int code = type == LightType::Directional ? 0 : type == LightType::Point ? 1 : 2;
+        sum += " sum += lightIrradiance(lights[" + std::to_string(i) + "], " +
+               std::to_string(code) + ", n);";
+    }
+    return sum + "\n";
+}
+
+Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& lights) {
     std::string defines = "#version 450 core\n#define SHADING " + std::to_string(key.shading) +
                           "\n#define TEXTURED " + std::to_string(key.textured ? 1 : 0) +
                           "\n#define WRITE_POINTS " + std::to_string(key.points ? 1 : 0) +
-                          "\n#define GRID_MAPPING " + std::to_string(key.grid ? 1 : 0) + "\n";
+                          "\n#define GRID_MAPPING " + std::to_string(key.grid ? 1 : 0) + "\n" +
+                          lights;
     std::string name = "shader (shading " + std::to_string(key.shading) + ")";
     if (key.geometry == ProgramKey::kForward)
         return gl::linkProgram("forward " + name, kVertexShader, defines + kFragmentShader);
@@ -1009,7 +1045,7 @@ struct Renderer::Impl {
                                      framePoints, frameGrid};
                 if (programs.contains(key))
                     continue;
-                Result<gl::Program> built = buildProgram(key);
+                Result<gl::Program> built = buildProgram(key, lightSum(scene));
                 if (!built)
                     return built.error();
                 const GLuint id = built->id();
@@ -1463,6 +1499,7 @@ struct Renderer::Impl {
             return prepared.error();
         currentProgram = 0; // the host may have used programs of its own since
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu.lights.id());
+        glBindBufferBase(GL_UNIFORM_BUFFER, 0, gpu.lights.id());
         if (settings.mapping.kind == Mapping::Kind::Grid)
             uploadGrids(tree, settings.mapping.gridSize);
         return tree;
