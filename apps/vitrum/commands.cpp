@@ -110,6 +110,10 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         return Error{"--texels-per-pixel " + formatNumber(options.texelsPerPixel) +
                      ": must be 0.0625 to 16"};
     settings.portalTexelsPerPixel = static_cast<float>(options.texelsPerPixel);
+    if (!(options.vertexMinWorth >= 0.0 && options.vertexMinWorth <= 1.0))
+        return Error{"--vertex-min-worth " + formatNumber(options.vertexMinWorth) +
+                     ": must be 0 to 1 (a share of the frame's pixels)"};
+    settings.vertexMinWorth = static_cast<float>(options.vertexMinWorth);
     if (options.maxPortalPixels < 1 || options.maxPortalPixels > (std::int64_t{1} << 34))
         return Error{"--max-portal-pixels " + std::to_string(options.maxPortalPixels) +
                      ": must be 1 to " + std::to_string(std::int64_t{1} << 34) +

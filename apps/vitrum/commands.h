@@ -20,7 +20,8 @@ struct PortalOptions {
     std::string refraction = "vertex";
     std::string mapping = "projective";
     std::string portalResolution = "adaptive"; // or N for N x N
-    double texelsPerPixel = 1.0;
+    double texelsPerPixel = 2.0;
+    double vertexMinWorth = kDefaultVertexMinWorth;
     int maxDepth = 6;
     int maxViews = 128;
     std::int64_t maxPortalPixels = kDefaultMaxPortalPixels;

@@ -20,6 +20,11 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
                      "screen), or N for N x N")
         ->capture_default_str();
     command
+        ->add_option("--vertex-min-worth", options.vertexMinWorth,
+                     "Vertex mode only for refraction views worth this share of the frame's "
+                     "pixels (the rest: axis); 0 for every view")
+        ->capture_default_str();
+    command
         ->add_option("--texels-per-pixel", options.texelsPerPixel,
                      "Adaptive portal images: texels per screen pixel along each axis")
         ->capture_default_str();

@@ -20,19 +20,26 @@ struct Mapping {
 // RenderSettings::maxPortalPixels by default: four 1920 × 1080 frames.
 constexpr std::int64_t kDefaultMaxPortalPixels = 4 * 1920 * 1080;
 
+// RenderSettings::vertexMinWorth by default: a thousandth of the frame.
+constexpr float kDefaultVertexMinWorth = 1e-3f;
+
 struct RenderSettings {
     int width = 1280;
     int height = 720;
     int msaaSamples = 0; // 0: one sample a pixel, at its centre (SCENES.md's convention)
 
     RefractionMode refraction = RefractionMode::Vertex; // exact; see README "Portals"
+    // With RefractionMode::Vertex (globally, not set per portal): refraction views worth less
+    // than this share of the frame's pixels (View::worth) are made in `axis` mode, which costs
+    // a fraction of vertex mode's tessellation; 0 gives every view vertex mode.
+    float vertexMinWorth = kDefaultVertexMinWorth;
     Mapping mapping;
     // Portal images: N × N for every portal view when set; when empty (the default) adaptive:
     // as many texels as the portal covers pixels of the final image (times
     // portalTexelsPerPixel along each axis), in the shape of the view's frustum. A portal's
     // own extras.vitrum.resolution overrides both.
     std::optional<int> portalResolution;
-    float portalTexelsPerPixel = 1.0f;
+    float portalTexelsPerPixel = 2.0f;
     int maxDepth = 6;   // portal views along one path, at most
     int maxViews = 128; // portal views in one frame, at most: the most valuable are made first
     // Pixels of all portal images of a frame together, at most: spent on the most valuable

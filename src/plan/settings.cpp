@@ -25,6 +25,9 @@ Status validate(const RenderSettings& s) {
     if (s.maxPortalPixels < 1 || s.maxPortalPixels > kMaxPortalPixels)
         return Error{"max portal pixels " + std::to_string(s.maxPortalPixels) + ": must be 1 to " +
                      std::to_string(kMaxPortalPixels) + " (no portal views: max views 0)"};
+    if (!(s.vertexMinWorth >= 0.0f && s.vertexMinWorth <= 1.0f))
+        return Error{"vertex min worth " + std::to_string(s.vertexMinWorth) +
+                     ": must be 0 to 1 (a share of the frame)"};
     if (s.maxDepth < 0 || s.maxDepth > 64)
         return Error{"max depth " + std::to_string(s.maxDepth) + ": must be 0 to 64"};
     if (s.maxViews < 0)

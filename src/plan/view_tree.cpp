@@ -337,6 +337,14 @@ private:
             return;
         }
         RefractionMode mode = refractionMode(portal);
+        // Vertex mode tessellates and solves every vertex, many times the cost of `axis`: by
+        // default only views worth RenderSettings::vertexMinWorth get it.
+        const float worth = std::min(draw.coverage * refractionWeight, view.worth);
+        if (mode == RefractionMode::Vertex &&
+            !scene_.instances[portal.instance].portalSettings.refraction &&
+            worth < settings_.vertexMinWorth * static_cast<float>(settings_.width) *
+                        static_cast<float>(settings_.height))
+            mode = RefractionMode::Axis;
         std::optional<WarpInterfaces> warp;
         if (mode == RefractionMode::Vertex) {
             warp = vertexWarp(view, facing, draw);

@@ -1165,10 +1165,14 @@ struct Renderer::Impl {
             planes.clear();
         }
         planes.push_back(view.clipPlane);
+        // Inside a glass volume (taken as convex) every ray leaves through one of its faces,
+        // drawn first as portals: what lies wholly outside the volume is hidden behind them.
+        const Bounds* volume = view.volume >= 0 ? &instanceFrames[view.volume].bounds : nullptr;
         std::vector<std::pair<float, size_t>> visible; // (distance from the eye, instance)
         for (size_t i = 0; i < scene.instances.size(); ++i) {
             const Bounds& box = instanceFrames[i].bounds;
-            if (outside(box, planes) || outsideWarped(box, view, sides))
+            if (outside(box, planes) || outsideWarped(box, view, sides) ||
+                (volume && !overlaps(box, *volume, volumeTolerance)))
                 continue;
             // An instance around the eye (a room) is the backdrop: drawn last.
             const glm::vec3 nearest = glm::clamp(view.eye, box.min, box.max);
@@ -1319,6 +1323,12 @@ struct Renderer::Impl {
                 return true;
         }
         return false;
+    }
+
+    // True when the boxes, each grown by `margin`, share a point.
+    static bool overlaps(const Bounds& a, const Bounds& b, float margin) {
+        return glm::all(glm::lessThanEqual(a.min, b.max + margin)) &&
+               glm::all(glm::lessThanEqual(b.min, a.max + margin));
     }
 
     // True when the box lies wholly on the negative side of one of the planes.

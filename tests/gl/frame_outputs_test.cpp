@@ -43,6 +43,9 @@ TEST(FrameOutputs, PointsAndMaskShowWhatEachPixelsPathEndsOn) {
     ASSERT_TRUE(renderer);
     RenderSettings settings = test::sized(kSize, kSize);
     settings.writePoints = true;
+    // Points are read texel by texel: 256² texels over the mirror's 16² pixels put the
+    // centre's point within 0.004 m of the true one.
+    settings.portalResolution = 256;
     const Camera camera = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
     ASSERT_TRUE(renderer->renderFrame(camera, settings));
     Result<FramePoints> frame = renderer->readPoints();

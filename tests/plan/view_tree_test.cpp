@@ -436,6 +436,8 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
         s.height = 720;
         s.maxDepth = 2;
         s.refraction = RefractionMode::Vertex;
+        s.vertexMinWorth = 0.0f;  // every refraction view warped
+        s.portalResolution = 256; // the error below is in these images' pixels
         const ViewTree tree = planViews(scene, *scene.findCamera(name), s);
         double worst = 0.0, sum = 0.0;
         size_t samples = 0, views = 0, overAPixel = 0;
