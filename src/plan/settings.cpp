@@ -1,8 +1,19 @@
 #include "vitrum/settings.h"
 
+#include <cstdio>
 #include <string>
 
 namespace vitrum {
+namespace {
+
+// A number as a user would type it: "0.5", "nan", "-1".
+std::string number(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
+} // namespace
 
 Status validate(const RenderSettings& s) {
     // GL limits are checked again when rendering; these are the bounds every GL has.
@@ -20,13 +31,13 @@ Status validate(const RenderSettings& s) {
         return Error{"portal resolution " + std::to_string(*s.portalResolution) +
                      ": must be 1 to " + std::to_string(kMaxImage)};
     if (!(s.portalTexelsPerPixel >= 0.0625f && s.portalTexelsPerPixel <= 16.0f))
-        return Error{"portal texels per pixel " + std::to_string(s.portalTexelsPerPixel) +
+        return Error{"portal texels per pixel " + number(s.portalTexelsPerPixel) +
                      ": must be 0.0625 to 16"};
     if (s.maxPortalPixels < 1 || s.maxPortalPixels > kMaxPortalPixels)
         return Error{"max portal pixels " + std::to_string(s.maxPortalPixels) + ": must be 1 to " +
                      std::to_string(kMaxPortalPixels) + " (no portal views: max views 0)"};
     if (!(s.vertexMinWorth >= 0.0f && s.vertexMinWorth <= 1.0f))
-        return Error{"vertex min worth " + std::to_string(s.vertexMinWorth) +
+        return Error{"vertex min worth " + number(s.vertexMinWorth) +
                      ": must be 0 to 1 (a share of the frame)"};
     if (s.maxDepth < 0 || s.maxDepth > 64)
         return Error{"max depth " + std::to_string(s.maxDepth) + ": must be 0 to 64"};

@@ -628,7 +628,8 @@ private:
     }
 
     int adaptiveSide(double side) const {
-        const double stepped = std::ceil(side / kAdaptiveStep) * kAdaptiveStep;
+        // Up to the next step, but not for a rounding error's worth over one.
+        const double stepped = std::ceil(side / kAdaptiveStep - 1e-3) * kAdaptiveStep;
         return static_cast<int>(std::clamp(stepped, static_cast<double>(kMinAdaptiveSide),
                                            static_cast<double>(maxImageSide_)));
     }

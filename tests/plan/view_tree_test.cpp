@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <set>
 
 namespace vitrum {
@@ -225,6 +226,17 @@ TEST(RenderSettingsValidation, NamesTheValueOutOfRange) {
     s = RenderSettings{};
     s.mapping = {Mapping::Kind::Grid, 0};
     EXPECT_EQ(validate(s).error().message, "mapping grid:0: N must be 1 to 64");
+    s = RenderSettings{};
+    s.maxPortalPixels = 0;
+    EXPECT_EQ(validate(s).error().message,
+              "max portal pixels 0: must be 1 to 17179869184 (no portal views: max views 0)");
+    s = RenderSettings{};
+    s.portalTexelsPerPixel = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_EQ(validate(s).error().message, "portal texels per pixel nan: must be 0.0625 to 16");
+    s = RenderSettings{};
+    s.vertexMinWorth = -1.0f;
+    EXPECT_EQ(validate(s).error().message,
+              "vertex min worth -1: must be 0 to 1 (a share of the frame)");
     EXPECT_TRUE(validate(RenderSettings{}));
 }
 
@@ -420,6 +432,159 @@ TEST(ViewTree, VertexModeFromUnderWaterWarpsFromTheWaterIntoTheAir) {
     EXPECT_EQ(up->warp.indices[1], 1.0f);
     EXPECT_EQ(up->eye, tree.views[0].eye);
     EXPECT_EQ(up->volume, -1);
+}
+
+// Two mirrors facing a camera at the origin that looks down -Z with a 90° field of view, 2 m
+// away in the plane z = -2: at 320 x 240 a metre there spans 240 / (2 * 2 * tan 45°) = 60
+// pixels. The wide one (0.5 m x 0.25 m, tint 1) covers 30 x 15 = 450 pixels and is worth 450;
+// the small one (0.25 m square, tint 0.8) covers 15 x 15 = 225 pixels and is worth 180.
+// Coplanar, they do not see each other.
+Scene twoMirrors() {
+    Scene scene;
+    scene.source = "two mirrors";
+    place(scene, "wide", makeQuad(0.5f, 0.25f, 0), test::mirrorMaterial(1.0f),
+          translation({-0.5f, 0.0f, -2.0f}));
+    place(scene, "small", makeQuad(0.25f, 0.25f, 0), test::mirrorMaterial(0.8f),
+          translation({0.5f, 0.0f, -2.0f}));
+    (void)finalizeScene(scene);
+    return scene;
+}
+
+int portalOf(const Scene& scene, const std::string& instance) {
+    for (size_t p = 0; p < scene.portals.size(); ++p)
+        if (scene.instances[scene.portals[p].instance].name == instance)
+            return static_cast<int>(p);
+    return -1;
+}
+
+const PortalDraw* drawOf(const View& view, int portal) {
+    for (const PortalDraw& draw : view.portals)
+        if (draw.portal == portal)
+            return &draw;
+    return nullptr;
+}
+
+const Camera kTowardsTheMirrors = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
+
+TEST(ViewTree, AViewIsWorthThePixelsItsPortalCoversTimesItsWeight) {
+    const Scene scene = twoMirrors();
+    const ViewTree tree = planViews(scene, kTowardsTheMirrors, settings(1));
+    ASSERT_EQ(tree.views.size(), 3u);
+    // Most valuable first.
+    EXPECT_EQ(tree.views[1].portal, portalOf(scene, "wide"));
+    EXPECT_EQ(tree.views[2].portal, portalOf(scene, "small"));
+    EXPECT_NEAR(tree.views[1].worth, 450.0f, 0.01f * 450.0f);
+    EXPECT_NEAR(tree.views[2].worth, 180.0f, 0.01f * 180.0f);
+    EXPECT_FLOAT_EQ(tree.views[0].worth, 320.0f * 240.0f);
+    EXPECT_NEAR(tree.budget.lowestWorth, 180.0f, 0.01f * 180.0f);
+}
+
+TEST(ViewTree, TheViewBudgetCutsTheLeastValuableView) {
+    const Scene scene = twoMirrors();
+    RenderSettings s = settings(1);
+    s.maxViews = 1;
+    const ViewTree tree = planViews(scene, kTowardsTheMirrors, s);
+    ASSERT_EQ(tree.views.size(), 2u);
+    EXPECT_EQ(tree.views[1].portal, portalOf(scene, "wide"));
+    const PortalDraw* small = drawOf(tree.views[0], portalOf(scene, "small"));
+    ASSERT_NE(small, nullptr);
+    EXPECT_EQ(small->reflection, -1);
+    EXPECT_EQ(small->stop, StopReason::Budget);
+    EXPECT_EQ(tree.budget.cutByViews, 1);
+    EXPECT_EQ(tree.budget.cutByPixels, 0);
+    EXPECT_NEAR(tree.budget.highestCutWorth, 180.0f, 0.01f * 180.0f);
+    // The cut is said where the tree is described.
+    EXPECT_NE(describe(tree, scene).find("small#0: view budget"), std::string::npos);
+    EXPECT_NE(describe(tree, scene).find("cut: 1 candidates by the view budget"),
+              std::string::npos);
+}
+
+TEST(ViewTree, AdaptiveImagesHaveTwoTexelsAPixelInThePortalsShape) {
+    const Scene scene = twoMirrors();
+    const ViewTree tree = planViews(scene, kTowardsTheMirrors, settings(1));
+    ASSERT_EQ(tree.views.size(), 3u);
+    // 30 x 15 pixels at 2 texels a pixel: 60 x 30, in steps of 16: 64 x 32.
+    EXPECT_EQ(tree.views[1].width, 64);
+    EXPECT_EQ(tree.views[1].height, 32);
+    // 15 x 15 pixels: 30 x 30, so 32 x 32.
+    EXPECT_EQ(tree.views[2].width, 32);
+    EXPECT_EQ(tree.views[2].height, 32);
+    EXPECT_EQ(tree.budget.portalPixels, 64 * 32 + 32 * 32);
+    // One texel a pixel: 30 x 15 -> 32 x 16, and the smallest side is 16.
+    RenderSettings s = settings(1);
+    s.portalTexelsPerPixel = 1.0f;
+    const ViewTree coarse = planViews(scene, kTowardsTheMirrors, s);
+    EXPECT_EQ(coarse.views[1].width, 32);
+    EXPECT_EQ(coarse.views[1].height, 16);
+    EXPECT_EQ(coarse.views[2].width, 16);
+    EXPECT_EQ(coarse.views[2].height, 16);
+    // At most the GL's largest texture a side.
+    s.portalTexelsPerPixel = 16.0f; // 480 x 240 wanted
+    const ViewTree clamped = planViews(scene, kTowardsTheMirrors, s, 256);
+    EXPECT_EQ(clamped.views[1].width, 256);
+    EXPECT_EQ(clamped.views[1].height, 240);
+    // A fixed resolution, for every portal.
+    s.portalResolution = 100;
+    const ViewTree fixed = planViews(scene, kTowardsTheMirrors, s);
+    EXPECT_EQ(fixed.views[1].width, 100);
+    EXPECT_EQ(fixed.views[2].height, 100);
+}
+
+TEST(ViewTree, ThePixelBudgetShrinksOrCutsTheLeastValuableImage) {
+    const Scene scene = twoMirrors();
+    RenderSettings s = settings(1);
+    // The wide mirror's 64 x 32 fits; the small one's 32 x 32 must shrink to the 256 pixels
+    // left: by half a side, to 16 x 16.
+    s.maxPortalPixels = 64 * 32 + 256;
+    ViewTree tree = planViews(scene, kTowardsTheMirrors, s);
+    ASSERT_EQ(tree.views.size(), 3u);
+    EXPECT_EQ(tree.views[2].width, 16);
+    EXPECT_EQ(tree.views[2].height, 16);
+    EXPECT_EQ(tree.budget.portalPixels, s.maxPortalPixels);
+    // One pixel less and it would be smaller than 16 a side: cut.
+    s.maxPortalPixels = 64 * 32 + 255;
+    tree = planViews(scene, kTowardsTheMirrors, s);
+    ASSERT_EQ(tree.views.size(), 2u);
+    EXPECT_EQ(drawOf(tree.views[0], portalOf(scene, "small"))->stop, StopReason::PixelBudget);
+    EXPECT_EQ(tree.budget.cutByPixels, 1);
+    // Fixed images are never shrunk: the second 100 x 100 does not fit.
+    s.portalResolution = 100;
+    s.maxPortalPixels = 15000;
+    tree = planViews(scene, kTowardsTheMirrors, s);
+    ASSERT_EQ(tree.views.size(), 2u);
+    EXPECT_EQ(tree.views[1].portal, portalOf(scene, "wide"));
+    EXPECT_EQ(tree.budget.cutByPixels, 1);
+}
+
+TEST(ViewTree, AChildIsNeverWorthMoreThanItsParent) {
+    const Scene scene = facingMirrors();
+    const Camera camera = lookingAt({0.2f, 0.1f, 0.5f}, {0.0f, 0.0f, -1.5f}, 50.0f);
+    const ViewTree tree = planViews(scene, camera, settings(6));
+    ASSERT_GT(tree.views.size(), 3u);
+    for (size_t i = 1; i < tree.views.size(); ++i) {
+        const View& view = tree.views[i];
+        EXPECT_LT(view.parent, static_cast<int>(i)); // every view after its parent
+        EXPECT_LE(view.worth, tree.views[view.parent].worth) << "view " << i;
+    }
+}
+
+TEST(ViewTree, VertexModeGoesToTheViewsWorthIt) {
+    const Scene scene = glassCube();
+    const Camera camera = lookingAt({2.0f, 1.5f, 3.0f}, glm::vec3(0.0f), 50.0f);
+    RenderSettings s = settings(2);
+    s.refraction = RefractionMode::Vertex;
+    s.vertexMinWorth = 0.0f;
+    int warped = 0;
+    for (const View& view : planViews(scene, camera, s).views)
+        warped += view.kind == ViewKind::Refraction && view.mode == RefractionMode::Vertex;
+    EXPECT_GT(warped, 0);
+    // No view is worth the whole frame: all axis.
+    s.vertexMinWorth = 1.0f;
+    for (const View& view : planViews(scene, camera, s).views)
+        if (view.kind == ViewKind::Refraction) {
+            EXPECT_EQ(view.mode, RefractionMode::Axis);
+            EXPECT_EQ(view.warp.count, 0);
+        }
 }
 
 // The tessellation's remaining error, measured on the CPU with the level rule the control
