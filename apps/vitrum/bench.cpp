@@ -474,12 +474,11 @@ int runBenchScene(const BenchOptions& options) {
     Result<RenderSettings> settings = renderSettings(options.size, options.portals);
     if (!settings)
         return fail(settings.error().message);
-    Result<Scene> scene = openScene(options.scene);
-    if (!scene)
-        return fail(scene.error().message);
-    Result<Camera> camera = chooseCamera(*scene, options.camera);
-    if (!camera)
-        return fail(camera.error().message);
+    Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);
+    if (!opened)
+        return fail(opened.error().message);
+    const Scene* scene = &opened->scene;
+    const Camera* camera = &opened->camera;
     Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
     if (!context)
         return fail(context.error().message);
@@ -750,6 +749,95 @@ int runBenchScaling(const BenchOptions& options) {
     if (!options.json.empty())
         if (Status written = writeJson(options.json, document); !written)
             return fail(written.error().message);
+    return 0;
+}
+
+} // namespace vitrum::app
+
+namespace vitrum::app {
+
+int runBenchPath(const BenchOptions& options) {
+    if (options.warmup < 0 || options.warmup > 1000)
+        return fail("--warmup " + std::to_string(options.warmup) + ": must be 0 to 1000");
+    Result<RenderSettings> settings = renderSettings(options.size, options.portals);
+    if (!settings)
+        return fail(settings.error().message);
+    Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);
+    if (!opened)
+        return fail(opened.error().message);
+    const Scene* scene = &opened->scene;
+    const Camera* lens = &opened->camera;
+    Result<PathFrames> frames = openPath(options.path, *scene, *lens);
+    if (!frames)
+        return fail(frames.error().message);
+    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    if (!context)
+        return fail(context.error().message);
+    const Machine machine = describeMachine(**context);
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
+    if (!renderer)
+        return fail(renderer.error().message);
+
+    // The first frames again and again first: programs compiled, targets made.
+    for (int i = 0; i < options.warmup; ++i) {
+        const double t = frames->times[static_cast<size_t>(i) % frames->times.size()];
+        if (Result<FrameStats> drawn =
+                (*renderer)->renderFrame(cameraOnPath(frames->path, frames->lens, t), *settings);
+            !drawn)
+            return fail(drawn.error().message);
+        (*renderer)->finish();
+    }
+    std::vector<double> ms, views, pixels, plan;
+    json perFrame = json::array();
+    for (size_t i = 0; i < frames->times.size(); ++i) {
+        showProgress("path: frame " + std::to_string(i + 1) + " of " +
+                     std::to_string(frames->times.size()));
+        const Camera camera = cameraOnPath(frames->path, frames->lens, frames->times[i]);
+        const auto start = Clock::now();
+        Result<FrameStats> drawn = (*renderer)->renderFrame(camera, *settings);
+        if (!drawn)
+            return fail(drawn.error().message);
+        (*renderer)->finish();
+        ms.push_back(millisecondsSince(start));
+        views.push_back(static_cast<double>(drawn->views));
+        pixels.push_back(static_cast<double>(drawn->portalPixels));
+        plan.push_back(drawn->planMilliseconds);
+        perFrame.push_back({{"time_s", frames->times[i]},
+                            {"ms", ms.back()},
+                            {"views", drawn->views},
+                            {"portal_pixels", drawn->portalPixels},
+                            {"plan_ms", drawn->planMilliseconds}});
+    }
+    showProgress("");
+    const Spread frame = spreadOf(ms);
+    std::printf("bench path %s along %s, %.2f s at %s fps (%zu frames), %dx%d, after %d warm-up "
+                "frames\n",
+                scene->source.c_str(), frames->path.source.c_str(), frames->path.duration(),
+                formatNumber(options.path.fps).c_str(), frames->times.size(), settings->width,
+                settings->height, options.warmup);
+    printMachine(machine);
+    std::printf("\n| frames | ms median | ms p95 | ms max | fps at the median | views median (max) "
+                "| portal Mpx median (max) | plan ms median |\n|---|---|---|---|---|---|---|---|\n"
+                "| %zu | %.2f | %.2f | %.2f | %.1f | %.0f (%.0f) | %.3f (%.3f) | %.3f |\n",
+                frames->times.size(), frame.median, percentile(ms, 0.95), frame.max,
+                1000.0 / frame.median, median(views), spreadOf(views).max, median(pixels) * 1e-6,
+                spreadOf(pixels).max * 1e-6, median(plan));
+    std::printf("each frame rendered and finished (glFinish) before the next; no image cache "
+                "yet, so every frame renders every view\n");
+    if (!options.json.empty()) {
+        const json document = {
+            {"benchmark", "path"},         {"scene", scene->source},
+            {"path", frames->path.source}, {"fps", options.path.fps},
+            {"machine", toJson(machine)},  {"size", {settings->width, settings->height}},
+            {"ms", toJson(frame)},         {"ms_p95", percentile(ms, 0.95)},
+            {"frames", perFrame}};
+        const std::string text = document.dump(1);
+        if (Status written = writeFileAtomically(
+                options.json,
+                std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+            !written)
+            return fail(written.error().message);
+    }
     return 0;
 }
 

@@ -20,10 +20,12 @@ struct BenchOptions {
     std::string traceJson;    // write a few profiled frames in the Chrome trace format, or empty
     std::string axis = "all"; // `bench scaling`: which series
     std::string outDir = "bench/results"; // `bench scaling`: where the chart data goes
+    PathOptions path;                     // `bench path`: the camera path
 };
 
 int runBenchTable1(const BenchOptions& options);
 int runBenchScene(const BenchOptions& options);
 int runBenchScaling(const BenchOptions& options);
+int runBenchPath(const BenchOptions& options);
 
 } // namespace vitrum::app

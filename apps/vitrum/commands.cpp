@@ -22,6 +22,8 @@
 #include <system_error>
 #include <vector>
 
+#include <unistd.h>
+
 namespace vitrum::app {
 
 int fail(const std::string& message) {
@@ -66,13 +68,6 @@ Status parseFresnel(const std::string& text, std::optional<FresnelMode>& mode) {
     else if (!text.empty())
         return Error{"--fresnel '" + text + "': expected schlick, exact or none"};
     return {};
-}
-
-// A number as a user would type it: "0.5", "nan", "1e+30".
-std::string formatNumber(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
 }
 
 // The portal options as RenderSettings; the message names the option and the value.
@@ -202,10 +197,33 @@ Result<Camera> chooseCamera(const Scene& scene, const CameraOptions& options) {
     return camera;
 }
 
+Result<SceneAndCamera> openSceneAndCamera(const std::string& path, const CameraOptions& options) {
+    Result<Scene> scene = openScene(path);
+    if (!scene)
+        return scene.error();
+    Result<Camera> camera = chooseCamera(*scene, options);
+    if (!camera)
+        return camera.error();
+    return SceneAndCamera{std::move(scene).value(), camera.value()};
+}
+
 double median(std::vector<double> values) {
     std::sort(values.begin(), values.end());
     const size_t n = values.size();
     return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+std::string formatNumber(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
+double percentile(std::vector<double> values, double q) {
+    std::sort(values.begin(), values.end());
+    return values.empty() ? 0.0
+                          : values[static_cast<size_t>(
+                                std::lround(q * static_cast<double>(values.size() - 1)))];
 }
 
 std::string portalSummary(const Scene& scene) {
@@ -298,6 +316,92 @@ void printFrameFiles(const FrameFiles& files) {
 
 } // namespace
 
+Result<PathFrames> openPath(const PathOptions& options, const Scene& scene, const Camera& lens) {
+    if (!(options.fps >= 0.01 && options.fps <= 1000.0))
+        return Error{"--fps " + formatNumber(options.fps) + ": must be 0.01 to 1000"};
+    Result<CameraPath> path = options.path == "walkthrough"
+                                  ? Result<CameraPath>(defaultWalkthrough())
+                                  : loadCameraPath(options.path);
+    if (!path)
+        return path.error();
+    Result<Camera> chosen = pathLens(*path, scene, lens);
+    if (!chosen)
+        return chosen.error();
+    PathFrames frames{std::move(path).value(), chosen.value(), {}};
+    const double duration = frames.path.duration();
+    const auto count = static_cast<size_t>(std::floor(duration * options.fps + 1e-9)) + 1;
+    constexpr size_t kMaxFrames = 100000;
+    if (count > kMaxFrames)
+        return Error{frames.path.source + ": " + std::to_string(count) + " frames at " +
+                     formatNumber(options.fps) + " fps: at most " + std::to_string(kMaxFrames)};
+    for (size_t i = 0; i < count; ++i)
+        frames.times.push_back(static_cast<double>(i) / options.fps);
+    return frames;
+}
+
+namespace {
+
+// "out/walk.png" -> "out/walk-0007.png".
+std::string numberedFile(const std::string& file, size_t index) {
+    const std::filesystem::path path(file);
+    char number[16];
+    std::snprintf(number, sizeof number, "-%04zu", index);
+    return (path.parent_path() / (path.stem().string() + number + path.extension().string()))
+        .string();
+}
+
+// `render --path`: every frame of the path, written as numbered PNGs unless --no-images.
+int renderPath(const RenderOptions& options, const Scene& scene, const Camera& lens,
+               const RenderSettings& settings, const std::string& rendererName,
+               Renderer& renderer) {
+    Result<PathFrames> frames = openPath(options.path, scene, lens);
+    if (!frames)
+        return fail(frames.error().message);
+    if (const std::filesystem::path folder = std::filesystem::path(options.out).parent_path();
+        !options.noImages && !folder.empty()) {
+        std::error_code ignored; // a folder that cannot be made fails the first write, by name
+        std::filesystem::create_directories(folder, ignored);
+    }
+    std::vector<double> milliseconds, views, pixels;
+    for (size_t i = 0; i < frames->times.size(); ++i) {
+        const Camera camera = cameraOnPath(frames->path, frames->lens, frames->times[i]);
+        const auto start = std::chrono::steady_clock::now();
+        Result<FrameStats> drawn = renderer.renderFrame(camera, settings);
+        if (!drawn)
+            return fail(drawn.error().message);
+        renderer.finish();
+        milliseconds.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count());
+        views.push_back(static_cast<double>(drawn->views));
+        pixels.push_back(static_cast<double>(drawn->portalPixels));
+        if (!options.noImages)
+            if (Status written =
+                    writePng(numberedFile(options.out, i), toSrgb8(renderer.readFrame()));
+                !written)
+                return fail(written.error().message);
+        if (isatty(STDERR_FILENO))
+            std::fprintf(stderr, "\r\033[Kframe %zu of %zu", i + 1, frames->times.size());
+    }
+    if (isatty(STDERR_FILENO))
+        std::fprintf(stderr, "\r\033[K");
+    std::printf("rendered %s along %s (%.2f s at %s fps, %zu frames), %dx%d%s\n",
+                scene.source.c_str(), frames->path.source.c_str(), frames->path.duration(),
+                formatNumber(options.path.fps).c_str(), frames->times.size(), settings.width,
+                settings.height,
+                options.noImages ? "" : (" -> " + numberedFile(options.out, 0) + " ...").c_str());
+    std::printf("  ms per frame: median %.2f, 95th percentile %.2f, max %.2f (%s)\n",
+                median(milliseconds), percentile(milliseconds, 0.95), percentile(milliseconds, 1.0),
+                rendererName.c_str());
+    std::printf("  views a frame: median %.0f, max %.0f; portal pixels a frame: median %.3f Mpx, "
+                "max %.3f Mpx\n",
+                median(views), percentile(views, 1.0), median(pixels) * 1e-6,
+                percentile(pixels, 1.0) * 1e-6);
+    return 0;
+}
+
+} // namespace
+
 int runRender(const RenderOptions& options) {
     Result<RenderSettings> parsed = renderSettings(options.size, options.portals);
     if (!parsed)
@@ -306,13 +410,11 @@ int runRender(const RenderOptions& options) {
     settings.msaaSamples = options.msaa;
     settings.keepViewImages = !options.debugViews.empty();
     settings.writePoints = !options.maskOut.empty() || !options.pointsOut.empty();
-    Result<Scene> scene = openScene(options.scene);
-    if (!scene)
-        return fail(scene.error().message);
-    Result<Camera> chosen = chooseCamera(*scene, options.camera);
-    if (!chosen)
-        return fail(chosen.error().message);
-    const Camera* camera = &chosen.value();
+    Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);
+    if (!opened)
+        return fail(opened.error().message);
+    const Scene* scene = &opened->scene;
+    const Camera* camera = &opened->camera;
 
     Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
     if (!context)
@@ -320,6 +422,12 @@ int runRender(const RenderOptions& options) {
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
     if (!renderer)
         return fail(renderer.error().message);
+    if (!options.path.path.empty()) {
+        if (!options.maskOut.empty() || !options.pointsOut.empty() || !options.debugViews.empty())
+            return fail("--path writes frames only: no --mask-out, --points-out or --debug-views");
+        return renderPath(options, *scene, *camera, settings, (*context)->info().renderer,
+                          **renderer);
+    }
 
     std::vector<double> milliseconds, planMilliseconds;
     FrameStats stats;
@@ -395,12 +503,11 @@ int runTrace(const TraceOptions& options) {
     settings.threads = options.threads;
     if (Status parsed = parseFresnel(options.fresnel, settings.fresnel); !parsed)
         return fail(parsed.error().message);
-    Result<Scene> scene = openScene(options.scene);
-    if (!scene)
-        return fail(scene.error().message);
-    Result<Camera> camera = chooseCamera(*scene, options.camera);
-    if (!camera)
-        return fail(camera.error().message);
+    Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);
+    if (!opened)
+        return fail(opened.error().message);
+    const Scene* scene = &opened->scene;
+    const Camera* camera = &opened->camera;
 
     // A progress bar once the frame has taken a second.
     const auto start = std::chrono::steady_clock::now();

@@ -2,6 +2,7 @@
 // messages; library errors become one line on stderr.
 #pragma once
 
+#include "vitrum/camera_path.h"
 #include "vitrum/error.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene.h"
@@ -37,6 +38,12 @@ struct CameraOptions {
     double fovDegrees = 0.0; // vertical field of view; 0: the camera's own
 };
 
+// A camera path as typed: "walkthrough" (the built-in scene's) or a path file, sampled at fps.
+struct PathOptions {
+    std::string path; // empty: none
+    double fps = 30.0;
+};
+
 struct RenderOptions {
     std::string scene; // empty: the built-in default scene
     CameraOptions camera;
@@ -48,6 +55,8 @@ struct RenderOptions {
     std::string debugViews; // a folder for every view's image, or empty
     std::string maskOut;    // the PNG of pixels seen through mirrors and glass, or empty
     std::string pointsOut;  // the PFM of each pixel's world point, or empty
+    PathOptions path;       // frames along a camera path instead of --frames of one camera
+    bool noImages = false;  // with a path: statistics only
 };
 
 struct InfoOptions {
@@ -65,8 +74,25 @@ Result<Scene> openScene(const std::string& path); // empty: the built-in default
 Result<std::pair<int, int>> parseSize(const std::string& text);
 Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalOptions& portals);
 Result<Camera> chooseCamera(const Scene& scene, const CameraOptions& options);
+// What every drawing command opens first: the scene (a file, or the built-in one when `path`
+// is empty) and the camera chosen by the camera options.
+struct SceneAndCamera {
+    Scene scene;
+    Camera camera;
+};
+Result<SceneAndCamera> openSceneAndCamera(const std::string& path, const CameraOptions& options);
 double median(std::vector<double> values);
+double percentile(std::vector<double> values, double q); // q in [0, 1], nearest rank
+std::string formatNumber(double value);                  // as typed: "0.5", "nan", "1e+30"
 std::string portalSummary(const Scene& scene);
+// The frames of a path: its camera at 0, 1/fps, 2/fps, ... seconds up to its end.
+struct PathFrames {
+    CameraPath path;
+    Camera lens;
+    std::vector<double> times;
+};
+Result<PathFrames> openPath(const PathOptions& options, const Scene& scene, const Camera& lens);
+
 // "portal images 256²", or "adaptive portal images (0.41 Mpx)" with the frame's total.
 std::string describePortalImages(const RenderSettings& settings, const FrameStats& stats);
 

@@ -45,6 +45,15 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
                       "Vertex mode: warp reflections inside warped views exactly too (not axis)");
 }
 
+void addPathOptions(CLI::App* command, vitrum::app::PathOptions& options) {
+    command->add_option("--path", options.path,
+                        "Frames along a camera path: a path file (README: camera paths), or "
+                        "'walkthrough' for the built-in scene's; --out FILE.png becomes "
+                        "FILE-0000.png, FILE-0001.png, ...");
+    command->add_option("--fps", options.fps, "Frames a second of path time, with --path")
+        ->capture_default_str();
+}
+
 void addCameraOptions(CLI::App* command, vitrum::app::CameraOptions& options) {
     command->add_option("--camera", options.name,
                         "The name of the camera's node (default: the first camera)");
@@ -84,6 +93,9 @@ int main(int argc, char** argv) {
                               "Also write the pixels seen through mirrors and glass (PNG)");
     renderCommand->add_option("--points-out", render.pointsOut,
                               "Also write the world point each pixel shows (PFM, for compare)");
+    addPathOptions(renderCommand, render.path);
+    renderCommand->add_flag("--no-images", render.noImages,
+                            "With --path: print the statistics only, write no frames");
 
     TraceOptions trace;
     CLI::App* traceCommand = app.add_subcommand(
@@ -153,6 +165,21 @@ int main(int argc, char** argv) {
     addPortalOptions(sceneBenchCommand, sceneBench.portals);
     sceneBenchCommand->add_option("--trace-json", sceneBench.traceJson,
                                   "Write 3 profiled frames in the Chrome trace format");
+    BenchOptions pathBench;
+    pathBench.path.path = "walkthrough";
+    CLI::App* pathBenchCommand = benchCommand->add_subcommand(
+        "path", "Time every frame along a camera path (default: the built-in walk-through)");
+    pathBenchCommand->add_option("scene", pathBench.scene,
+                                 "A .gltf or .glb file (omit for the default)");
+    addCameraOptions(pathBenchCommand, pathBench.camera);
+    addPathOptions(pathBenchCommand, pathBench.path);
+    pathBenchCommand->add_option("--size", pathBench.size, "Frame size WIDTHxHEIGHT")
+        ->capture_default_str();
+    pathBenchCommand->add_option("--warmup", pathBench.warmup, "Untimed frames before the path")
+        ->capture_default_str();
+    pathBenchCommand->add_option("--json", pathBench.json,
+                                 "Also write every frame's figures to this JSON file");
+    addPortalOptions(pathBenchCommand, pathBench.portals);
     CLI::App* scalingCommand = benchCommand->add_subcommand(
         "scaling", "Cost against triangles, portals, depth, portal resolution and frame size");
     addTiming(scalingCommand, scaling);
@@ -193,6 +220,8 @@ int main(int argc, char** argv) {
         return runBenchScene(sceneBench);
     if (scalingCommand->parsed())
         return runBenchScaling(scaling);
+    if (pathBenchCommand->parsed())
+        return runBenchPath(pathBench);
     if (compareCommand->parsed())
         return runCompare(compare);
     if (renderCommand->parsed())

@@ -194,6 +194,18 @@ expect_output "bench scaling writes a series" "Cost against recursion depth" ben
 expect_refusal "bench --frames 0" "^vitrum: error: --frames 0: must be 1 to 100000" bench table1 --frames 0
 expect_refusal "bench scaling --axis bogus" "^vitrum: error: --axis 'bogus': expected all, triangles, portals, depth, resolution or size" bench scaling --axis bogus
 expect_refusal "bench a missing scene" "^vitrum: error: $work/nope.gltf: " bench scene "$work/nope.gltf"
+# Camera paths: frames along the built-in walk-through, numbered; bad path files refused by line.
+expect_output "render along a path" "rendered <default> along <walkthrough> \(10\.00 s at 0\.2 fps, 3 frames\), 32x18 -> $work/walk-0000\.png" render --path walkthrough --fps 0.2 --size 32x18 --max-depth 1 --out "$work/walk.png"
+[[ -s "$work/walk-0000.png" && -s "$work/walk-0002.png" && ! -e "$work/walk-0003.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL render --path wrote no walk-0000.png to walk-0002.png"; }
+expect_output "bench path times every frame" "^\| 3 \| [0-9.]+ \| [0-9.]+ \| " bench path --fps 0.2 --size 32x18 --max-depth 1 --warmup 0 --json "$work/path.json"
+"${py[@]}" -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["benchmark"] == "path" and len(d["frames"]) == 3, d' "$work/path.json" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL bench path --json"; }
+printf '0 0 1 4 0 1 0\n1 0 1 4 oops 1 0\n' >"$work/bad.path"
+expect_refusal "a malformed path file" "^vitrum: error: $work/bad.path:2: 'oops' is not a finite number" render --path "$work/bad.path" --out "$work/p.png"
+printf 'camera nowhere\n0 0 1 4 0 1 0\n1 0 1 3 0 1 0\n' >"$work/lens.path"
+expect_refusal "a path naming an unknown camera" "^vitrum: error: $work/lens.path: camera 'nowhere': no such camera in <default> \(cameras: overview, cube, mirror, corner\)" bench path --path "$work/lens.path"
+expect_refusal "a missing path file" "^vitrum: error: $work/none.path: not a regular file" render --path "$work/none.path" --out "$work/p.png"
+expect_refusal "--fps 0" "^vitrum: error: --fps 0: must be 0.01 to 1000" render --path walkthrough --fps 0 --out "$work/p.png"
+[[ ! -e "$work/p-0000.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL a refused path wrote frames"; }
 if "$vitrum" bench nonsense >/dev/null 2>&1; then failed=$((failed + 1)); echo "FAIL unknown benchmark exits 0"; else passed=$((passed + 1)); fi
 
 echo "cli: $passed passed, $failed failed"
