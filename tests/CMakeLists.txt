@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # CPU-only unit tests: no GL context, always run.
 file(GLOB VITRUM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS
-    math/*_test.cpp image/*_test.cpp scene/*_test.cpp plan/*_test.cpp trace/*_test.cpp)
+    math/*_test.cpp image/*_test.cpp scene/*_test.cpp plan/*_test.cpp trace/*_test.cpp
+    render/*_test.cpp)
 add_executable(vitrum_unit_tests ${VITRUM_UNIT_TEST_SOURCES} support/test_files.cpp)
 target_link_libraries(vitrum_unit_tests PRIVATE vitrum::trace vitrum::plan vitrum::scene vitrum::math vitrum::image
     vitrum::warnings GTest::gtest_main)

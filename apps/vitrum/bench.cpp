@@ -788,6 +788,8 @@ int runBenchPath(const BenchOptions& options) {
         (*renderer)->finish();
     }
     std::vector<double> ms, views, pixels, plan;
+    std::size_t hits = 0, misses = 0, evictions = 0, fallbacks = 0;
+    double cacheMiB = 0.0;
     json perFrame = json::array();
     for (size_t i = 0; i < frames->times.size(); ++i) {
         showProgress("path: frame " + std::to_string(i + 1) + " of " +
@@ -802,11 +804,19 @@ int runBenchPath(const BenchOptions& options) {
         views.push_back(static_cast<double>(drawn->views));
         pixels.push_back(static_cast<double>(drawn->portalPixels));
         plan.push_back(drawn->planMilliseconds);
+        hits += drawn->cacheHits;
+        misses += drawn->cacheMisses;
+        evictions += drawn->cacheEvictions;
+        fallbacks += drawn->cacheFallbacks;
+        cacheMiB = std::max(cacheMiB, drawn->cacheMiB);
         perFrame.push_back({{"time_s", frames->times[i]},
                             {"ms", ms.back()},
                             {"views", drawn->views},
                             {"portal_pixels", drawn->portalPixels},
-                            {"plan_ms", drawn->planMilliseconds}});
+                            {"plan_ms", drawn->planMilliseconds},
+                            {"cache_hits", drawn->cacheHits},
+                            {"cache_misses", drawn->cacheMisses},
+                            {"cache_mib", drawn->cacheMiB}});
     }
     showProgress("");
     const Spread frame = spreadOf(ms);
@@ -822,15 +832,29 @@ int runBenchPath(const BenchOptions& options) {
                 frames->times.size(), frame.median, percentile(ms, 0.95), frame.max,
                 1000.0 / frame.median, median(views), spreadOf(views).max, median(pixels) * 1e-6,
                 spreadOf(pixels).max * 1e-6, median(plan));
-    std::printf("each frame rendered and finished (glFinish) before the next; no image cache "
-                "yet, so every frame renders every view\n");
+    if (settings->cache || settings->cutFallback == RenderSettings::CutFallback::LatestImage)
+        std::printf("image cache: %zu hits, %zu misses, %zu evictions, %zu cut paths shown "
+                    "their latest image; at most %.1f MiB kept\n",
+                    hits, misses, evictions, fallbacks, cacheMiB);
+    else
+        std::printf("image cache off (--cache): every frame draws every view\n");
+    std::printf("each frame rendered and finished (glFinish) before the next\n");
     if (!options.json.empty()) {
-        const json document = {
-            {"benchmark", "path"},         {"scene", scene->source},
-            {"path", frames->path.source}, {"fps", options.path.fps},
-            {"machine", toJson(machine)},  {"size", {settings->width, settings->height}},
-            {"ms", toJson(frame)},         {"ms_p95", percentile(ms, 0.95)},
-            {"frames", perFrame}};
+        const json document = {{"benchmark", "path"},
+                               {"scene", scene->source},
+                               {"path", frames->path.source},
+                               {"fps", options.path.fps},
+                               {"machine", toJson(machine)},
+                               {"size", {settings->width, settings->height}},
+                               {"ms", toJson(frame)},
+                               {"ms_p95", percentile(ms, 0.95)},
+                               {"cache", settings->cache},
+                               {"cache_hits", hits},
+                               {"cache_misses", misses},
+                               {"cache_evictions", evictions},
+                               {"cache_fallbacks", fallbacks},
+                               {"cache_mib_max", cacheMiB},
+                               {"frames", perFrame}};
         const std::string text = document.dump(1);
         if (Status written = writeFileAtomically(
                 options.json,

@@ -114,6 +114,20 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
                      ": must be 1 to " + std::to_string(std::int64_t{1} << 34) +
                      " (for no portal views: --max-views 0)"};
     settings.maxPortalPixels = options.maxPortalPixels;
+    settings.cache = options.cache;
+    if (!(options.cacheErrorPixels >= 0.0 && options.cacheErrorPixels <= 1000.0))
+        return Error{"--cache-error " + formatNumber(options.cacheErrorPixels) +
+                     ": must be 0 to 1000 pixels"};
+    settings.cacheMaxErrorPixels = static_cast<float>(options.cacheErrorPixels);
+    if (!(options.cacheMiB >= 1.0 && options.cacheMiB <= 65536.0))
+        return Error{"--cache-mib " + formatNumber(options.cacheMiB) + ": must be 1 to 65536"};
+    settings.cacheMemoryMiB = options.cacheMiB;
+    if (options.cutFallback == "black")
+        settings.cutFallback = RenderSettings::CutFallback::Black;
+    else if (options.cutFallback == "latest")
+        settings.cutFallback = RenderSettings::CutFallback::LatestImage;
+    else
+        return Error{"--cut-fallback '" + options.cutFallback + "': expected black or latest"};
     settings.warpReflections = options.warpReflections;
     if (options.maxDepth < 0 || options.maxDepth > 64)
         return Error{"--max-depth " + std::to_string(options.maxDepth) + ": must be 0 to 64"};

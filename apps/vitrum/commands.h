@@ -28,6 +28,10 @@ struct PortalOptions {
     std::int64_t maxPortalPixels = kDefaultMaxPortalPixels;
     std::string fresnel; // empty: the scene's
     bool warpReflections = false;
+    bool cache = false;
+    double cacheErrorPixels = 0.5;
+    double cacheMiB = 64.0;
+    std::string cutFallback = "black";
 };
 
 // The camera as typed: a scene camera by name, optionally moved to --eye looking at --target.

@@ -41,6 +41,20 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
         ->capture_default_str();
     command->add_option("--fresnel", options.fresnel,
                         "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");
+    command->add_flag("--cache", options.cache,
+                      "Reuse portal images while a fresh one would differ by at most "
+                      "--cache-error pixels (README: image cache)");
+    command
+        ->add_option("--cache-error", options.cacheErrorPixels,
+                     "Image cache: the largest error a kept image may show, final-image pixels")
+        ->capture_default_str();
+    command->add_option("--cache-mib", options.cacheMiB, "Image cache: memory for kept images")
+        ->capture_default_str();
+    command
+        ->add_option("--cut-fallback", options.cutFallback,
+                     "What a path cut by a limit shows: black, or latest (that portal's "
+                     "latest kept image)")
+        ->capture_default_str();
     command->add_flag("--warp-reflections", options.warpReflections,
                       "Vertex mode: warp reflections inside warped views exactly too (not axis)");
 }

@@ -19,6 +19,12 @@ struct FrameStats {
     std::size_t views = 0;         // the root and every portal view
     std::int64_t portalPixels = 0; // of every portal view's image together
     double planMilliseconds = 0.0; // CPU time spent planning the view tree
+    // The image cache (RenderSettings::cache, cutFallback), this frame: views not drawn because
+    // a kept image stood for them, views drawn fresh and kept, kept images evicted, cut paths
+    // that showed a latest image; and what it holds after the frame.
+    std::size_t cacheHits = 0, cacheMisses = 0, cacheEvictions = 0, cacheFallbacks = 0;
+    std::size_t cacheImages = 0;
+    double cacheMiB = 0.0;
 };
 
 // One view's image, kept when asked for (RenderSettings::keepViewImages).

@@ -52,6 +52,17 @@ struct RenderSettings {
     // chain has a path, but a face the reflection shows only a sliver of loses that sliver
     // (its vertices have no path and are clipped; see README "Portals").
     bool warpReflections = false;
+    // Section 5's image cache: portal images are kept with the camera they were drawn with, and
+    // a view whose fresh image would differ from a kept one by at most cacheMaxErrorPixels on
+    // the final image (see README "Image cache") is not drawn again: the kept one, and all it
+    // shows, stands for it. Least recently used images go first beyond cacheMemoryMiB.
+    bool cache = false;
+    float cacheMaxErrorPixels = 0.5f;
+    double cacheMemoryMiB = 64.0;
+    // What a path cut by a limit (depth, view or pixel budget) shows: black, as SCENES.md says
+    // and comparisons with the tracer need, or that portal's latest image from the cache
+    // (kept whether or not `cache` reuses images), as three.js's Reflector does.
+    enum class CutFallback { Black, LatestImage } cutFallback = CutFallback::Black;
     bool keepViewImages = false; // read back every portal view (slow; for debugging)
     // Also draw, for each pixel, the world point its primary path ends on and whether it came
     // through a portal (Renderer::readPoints; for the geometric error metric). Needs MSAA off.

@@ -39,6 +39,11 @@ Status validate(const RenderSettings& s) {
     if (!(s.vertexMinWorth >= 0.0f && s.vertexMinWorth <= 1.0f))
         return Error{"vertex min worth " + number(s.vertexMinWorth) +
                      ": must be 0 to 1 (a share of the frame)"};
+    if (!(s.cacheMaxErrorPixels >= 0.0f && s.cacheMaxErrorPixels <= 1000.0f))
+        return Error{"cache max error " + number(s.cacheMaxErrorPixels) +
+                     ": must be 0 to 1000 pixels"};
+    if (!(s.cacheMemoryMiB >= 1.0 && s.cacheMemoryMiB <= 65536.0))
+        return Error{"cache memory " + number(s.cacheMemoryMiB) + ": must be 1 to 65536 MiB"};
     if (s.maxDepth < 0 || s.maxDepth > 64)
         return Error{"max depth " + std::to_string(s.maxDepth) + ": must be 0 to 64"};
     if (s.maxViews < 0)

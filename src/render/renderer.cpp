@@ -7,6 +7,7 @@
 #include "math/portal_math.h"
 #include "plan/view_tree.h"
 #include "render/gpu_scene.h"
+#include "render/image_cache.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -920,6 +921,24 @@ public:
         free_[{target->width, target->height, target->withPoints}].push_back(std::move(*it));
         inUse_.erase(it);
     }
+    // Hands a target in use over to the caller (the image cache), out of the pool for good.
+    std::unique_ptr<PortalTarget> take(PortalTarget* target) {
+        const auto it = std::find_if(inUse_.begin(), inUse_.end(),
+                                     [&](const auto& t) { return t.get() == target; });
+        if (it == inUse_.end())
+            return nullptr;
+        std::unique_ptr<PortalTarget> taken = std::move(*it);
+        inUse_.erase(it);
+        return taken;
+    }
+    // Takes a target back (one the image cache no longer keeps), free for use.
+    void adopt(std::unique_ptr<PortalTarget> target) {
+        if (!target)
+            return;
+        target->lastUsed = frame_;
+        auto& free = free_[{target->width, target->height, target->withPoints}];
+        free.push_back(std::move(target));
+    }
     // Called once a frame: deletes the targets that have been free for kKeptFrames frames.
     void endFrame() {
         ++frame_;
@@ -942,6 +961,23 @@ private:
     std::vector<std::unique_ptr<PortalTarget>> inUse_;
     std::uint64_t frame_ = 0;
 };
+
+// A portal view's image as its parent samples it: the target, the view-projection it was
+// drawn with (a kept image's own, not the view's now), and whether it sees from the parent's
+// eye through a warp (vertex mode), so that it is sampled where the parent draws a point.
+struct ChildImage {
+    const PortalTarget* target = nullptr;
+    glm::mat4 viewProjection{1.0f};
+    bool warped = false;
+};
+// A view's child images by (portal draw, layer: 0 reflection, 1 refraction).
+using ChildImages = std::map<std::pair<size_t, int>, ChildImage>;
+
+// Stops after which SCENES.md's black may give way to a portal's latest image.
+bool cutByALimit(StopReason stop) {
+    return stop == StopReason::DepthLimit || stop == StopReason::Budget ||
+           stop == StopReason::PixelBudget;
+}
 
 // A portal's name as part of a file name: node names may hold anything, '/' and ".." too.
 std::string fileNamePart(const std::string& name) {
@@ -1204,7 +1240,7 @@ struct Renderer::Impl {
     // The view's mirrors and glass, sampling the images of the children in `images` (a child
     // missing there is drawn as a path that sees black).
     void drawPortals(const ViewTree& tree, int index, const RenderSettings& settings,
-                     const std::map<int, PortalTarget*>& images, FrameStats& stats) {
+                     const ChildImages& images, FrameStats& stats) {
         const View& view = tree.views[index];
         const FresnelMode fresnel = settings.fresnel.value_or(scene.settings.fresnel);
         const int fresnelMode = fresnel == FresnelMode::Schlick ? 0
@@ -1230,21 +1266,19 @@ struct Renderer::Impl {
             // Glass is two-sided; a mirror's back is drawn too (black: it reflects nothing).
             glDisable(GL_CULL_FACE);
             glm::mat4 matrices[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};
-            const int children[2] = {draw.reflection, draw.refraction};
             int warpedLookup = 0;
             for (int layer = 0; layer < 2; ++layer) {
-                const auto image = images.find(children[layer]);
-                const bool present = children[layer] >= 0 && image != images.end();
+                const auto image = images.find({d, layer});
+                const bool present = image != images.end();
                 glUniform1i(layer == 0 ? kHasReflection : kHasRefraction, present ? 1 : 0);
                 if (!present)
                     continue;
-                const View& child = tree.views[children[layer]];
-                matrices[layer] = child.projection * child.view;
-                if (child.warp.count > 0)
+                matrices[layer] = image->second.viewProjection;
+                if (image->second.warped)
                     warpedLookup |= 1 << layer;
-                glBindTextureUnit(1 + layer, image->second->colour.id());
+                glBindTextureUnit(1 + layer, image->second.target->colour.id());
                 if (settings.writePoints)
-                    glBindTextureUnit(3 + layer, image->second->points.id());
+                    glBindTextureUnit(3 + layer, image->second.target->points.id());
             }
             glUniform1i(kWarpedLookup, warpedLookup);
             glUniformMatrix4fv(kReflectionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[0]));
@@ -1376,8 +1410,7 @@ struct Renderer::Impl {
     // One view into `framebuffer`: cleared, its geometry, then its portals with the images in
     // `images`; timed when profiling.
     void drawOneView(const ViewTree& tree, int index, GLuint framebuffer,
-                     const RenderSettings& settings, const std::map<int, PortalTarget*>& images,
-                     FrameStats& stats) {
+                     const RenderSettings& settings, const ChildImages& images, FrameStats& stats) {
         const View& view = tree.views[index];
         ViewTimestamps* timing = nullptr;
         if (settings.profile) {
@@ -1422,18 +1455,68 @@ struct Renderer::Impl {
                fileNamePart(scene.portals[view.portal].name) + "-d" + std::to_string(view.depth);
     }
 
+    // The image cache's description of view `index` of this frame.
+    CacheView cacheView(const ViewTree& tree, int index) const {
+        const View& v = tree.views[static_cast<size_t>(index)];
+        const Plane& plane = scene.portals[v.portal].plane;
+        return {viewKeys[static_cast<size_t>(index)],
+                v.portal,
+                v.kind == ViewKind::Reflection,
+                v.eye,
+                v.projection * v.view,
+                glm::vec4(plane.normal, plane.d),
+                v.projection[1][1] * 0.5f * static_cast<float>(v.height) * std::sqrt(v.pixelScale),
+                v.width,
+                v.height};
+    }
+
+    // The image that stands for child `child` of a view: a kept one within the cache's bound,
+    // else the child drawn now (its subtree first), recorded in `drawn`.
+    Result<ChildImage> childImage(const ViewTree& tree, int child, const RenderSettings& settings,
+                                  FrameStats& stats, std::vector<PortalTarget*>& drawn,
+                                  std::vector<int>& drawnViews) {
+        const View& view = tree.views[static_cast<size_t>(child)];
+        const bool warped = view.warp.count > 0;
+        if (reuseImages)
+            if (const auto* kept = imageCache.find(cacheView(tree, child),
+                                                   settings.cacheMaxErrorPixels, frameNumber))
+                return ChildImage{kept->image.get(), kept->view.viewProjection, warped};
+        Result<PortalTarget*> image = drawSubtree(tree, child, settings, stats);
+        if (!image)
+            return image.error();
+        drawn.push_back(*image);
+        drawnViews.push_back(child);
+        return ChildImage{*image, view.projection * view.view, warped};
+    }
+
     // Draws the subtree under `index` children first; returns the view's own target (none for
     // the root, which draws into the frame target).
     Result<PortalTarget*> drawSubtree(const ViewTree& tree, int index,
                                       const RenderSettings& settings, FrameStats& stats) {
-        std::map<int, PortalTarget*> images;
-        for (int child : tree.views[index].children) {
-            Result<PortalTarget*> image = drawSubtree(tree, child, settings, stats);
-            if (!image)
-                return image.error();
-            images[child] = *image;
+        const View& view = tree.views[static_cast<size_t>(index)];
+        ChildImages images;
+        std::vector<PortalTarget*> drawn;
+        std::vector<int> drawnViews;
+        for (size_t d = 0; d < view.portals.size(); ++d) {
+            const PortalDraw& draw = view.portals[d];
+            for (int layer = 0; layer < 2; ++layer) {
+                const int child = layer == 0 ? draw.reflection : draw.refraction;
+                if (child >= 0) {
+                    Result<ChildImage> image =
+                        childImage(tree, child, settings, stats, drawn, drawnViews);
+                    if (!image)
+                        return image.error();
+                    images[{d, layer}] = *image;
+                } else if (keepImages &&
+                           settings.cutFallback == RenderSettings::CutFallback::LatestImage &&
+                           cutByALimit(draw.stop)) {
+                    if (const auto* latest =
+                            imageCache.latest(draw.portal, layer == 0, frameNumber))
+                        images[{d, layer}] =
+                            ChildImage{latest->image.get(), latest->view.viewProjection, false};
+                }
+            }
         }
-        const View& view = tree.views[index];
         PortalTarget* own = nullptr;
         GLuint framebuffer = target.framebuffer.id();
         if (index != 0) {
@@ -1445,12 +1528,58 @@ struct Renderer::Impl {
             framebuffer = own->framebuffer.id();
         }
         drawOneView(tree, index, framebuffer, settings, images, stats);
-        for (const auto& [child, image] : images)
-            pool.release(image);
+        // Children drawn fresh: kept for later frames, or back to the pool.
+        const auto budget = static_cast<std::size_t>(settings.cacheMemoryMiB * 1024.0 * 1024.0);
+        for (size_t c = 0; c < drawn.size(); ++c) {
+            if (!keepImages) {
+                pool.release(drawn[c]);
+                continue;
+            }
+            const std::size_t bytes = static_cast<std::size_t>(drawn[c]->width) *
+                                      static_cast<std::size_t>(drawn[c]->height) *
+                                      (drawn[c]->withPoints ? 28 : 12);
+            for (std::unique_ptr<PortalTarget>& evicted :
+                 imageCache.insert(cacheView(tree, drawnViews[c]), bytes, frameNumber,
+                                   pool.take(drawn[c]), budget))
+                pool.adopt(std::move(evicted));
+        }
         if (own && settings.keepViewImages)
             viewImages.push_back(
                 {viewName(tree, index), readTexture(own->colour, view.width, view.height)});
         return own;
+    }
+
+    // The image cache: kept images and what decides their use this frame. Images are kept
+    // when the cache reuses them or cut paths show them; a change of the settings that shape
+    // images (all but the camera) empties it.
+    ImageCache<std::unique_ptr<PortalTarget>> imageCache;
+    std::uint64_t frameNumber = 0;
+    bool reuseImages = false, keepImages = false;
+    std::string cacheSignature;
+    std::vector<std::string> viewKeys; // [view]: its path of portals from the root
+
+    void prepareCache(const ViewTree& tree, const RenderSettings& s) {
+        ++frameNumber;
+        const bool projective = s.mapping.kind == Mapping::Kind::Projective;
+        reuseImages = s.cache && projective;
+        keepImages =
+            projective && (s.cache || s.cutFallback == RenderSettings::CutFallback::LatestImage);
+        char signature[256];
+        std::snprintf(signature, sizeof signature, "%d %d %d %d %d %d %d %g %g %d %d", s.width,
+                      s.height, static_cast<int>(s.refraction), s.portalResolution.value_or(0),
+                      s.maxDepth, s.fresnel ? static_cast<int>(*s.fresnel) : -1,
+                      s.writePoints ? 1 : 0, static_cast<double>(s.portalTexelsPerPixel),
+                      static_cast<double>(s.vertexMinWorth), s.warpReflections ? 1 : 0,
+                      s.msaaSamples);
+        if (!keepImages || cacheSignature != signature)
+            imageCache.clear();
+        cacheSignature = signature;
+        viewKeys.assign(tree.views.size(), std::string());
+        for (size_t i = 1; i < tree.views.size(); ++i) {
+            const View& v = tree.views[i];
+            viewKeys[i] = viewKeys[static_cast<size_t>(v.parent)] + "/" + std::to_string(v.portal) +
+                          (v.kind == ViewKind::Reflection ? "r" : "t");
+        }
     }
 
     // Checks the settings against this GL, sizes the frame target, plans the frame and sets
@@ -1575,8 +1704,17 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
     Result<ViewTree> tree = r.beginFrame(camera, settings, stats);
     if (!tree)
         return tree.error();
+    r.prepareCache(*tree, settings);
+    const CacheStatistics before = r.imageCache.statistics();
     if (Result<PortalTarget*> drawn = r.drawSubtree(*tree, 0, settings, stats); !drawn)
         return drawn.error();
+    const CacheStatistics& after = r.imageCache.statistics();
+    stats.cacheHits = after.hits - before.hits;
+    stats.cacheMisses = after.misses - before.misses;
+    stats.cacheEvictions = after.evictions - before.evictions;
+    stats.cacheFallbacks = after.fallbacks - before.fallbacks;
+    stats.cacheImages = r.imageCache.size();
+    stats.cacheMiB = static_cast<double>(after.bytes) / (1024.0 * 1024.0);
 
     if (settings.msaaSamples > 0)
         glBlitNamedFramebuffer(r.target.framebuffer.id(), r.target.resolved.id(), 0, 0,

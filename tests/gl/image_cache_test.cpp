@@ -1,0 +1,82 @@
+// The image cache against fresh images: a kept image stands in only within its promised error,
+// and what it shows stays within that error of what a fresh image shows.
+#include "gl/gl_environment.h"
+#include "support/test_scenes.h"
+#include "vitrum/metrics.h"
+#include "vitrum/renderer.h"
+
+namespace vitrum {
+namespace {
+
+using test::lookingAt;
+using test::place;
+using test::translation;
+
+constexpr int kSize = 128;
+
+// A 1 m mirror on z = -2 facing the camera; a textured-looking backdrop of stripes behind the
+// camera (z = +1) that the mirror shows, so that a shifted reflection moves visible edges.
+Scene mirrorAndBackdrop() {
+    Scene scene;
+    scene.source = "mirror and backdrop";
+    place(scene, "mirror", makeQuad(1.0f, 1.0f, 0), test::mirrorMaterial(),
+          translation({0, 0, -2}));
+    for (int i = 0; i < 8; ++i)
+        place(scene, "stripe" + std::to_string(i), makeQuad(0.25f, 4.0f, 0),
+              test::unlitMaterial(i % 2 ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1)),
+              glm::rotate(translation({-1.0f + 0.25f * i, 0, 1 + 0.01f * (i % 3)}),
+                          glm::radians(180.0f), glm::vec3(0, 1, 0)));
+    (void)finalizeScene(scene);
+    return scene;
+}
+
+RenderSettings cached(bool cache) {
+    RenderSettings s = test::sized(kSize, kSize);
+    s.writePoints = true;
+    s.portalResolution = 512; // 8 texels a pixel: points read texel by texel are exact enough
+    s.cache = cache;
+    s.cacheMaxErrorPixels = 0.5f;
+    return s;
+}
+
+TEST(ImageCache, AKeptImageShowsPointsWithinItsPromisedErrorOfAFreshOne) {
+    const Scene scene = mirrorAndBackdrop();
+    Result<std::unique_ptr<Renderer>> withCache = Renderer::create(scene);
+    Result<std::unique_ptr<Renderer>> fresh = Renderer::create(scene);
+    ASSERT_TRUE(withCache && fresh);
+    // A 90° view at 128 pixels: 64 pixels per unit of tangent; the mirror 2 m away. An eye
+    // moved by 12 mm moves what the reflection shows by at most 64 * 0.012 / 2 = 0.38 px.
+    const Camera first = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
+    const Camera near = lookingAt({0.012f, 0, 0}, {0.012f, 0, -1}, 90.0f);
+    const Camera far = lookingAt({0.05f, 0, 0}, {0.05f, 0, -1}, 90.0f);
+    Result<FrameStats> made = (*withCache)->renderFrame(first, cached(true));
+    ASSERT_TRUE(made) << made.error().message;
+    EXPECT_EQ(made->cacheHits, 0u);
+    EXPECT_EQ(made->cacheMisses, 1u);
+    EXPECT_EQ(made->cacheImages, 1u);
+
+    Result<FrameStats> reused = (*withCache)->renderFrame(near, cached(true));
+    ASSERT_TRUE(reused);
+    EXPECT_EQ(reused->cacheHits, 1u);
+    Result<FramePoints> keptPoints = (*withCache)->readPoints();
+    ASSERT_TRUE((*fresh)->renderFrame(near, cached(false)));
+    Result<FramePoints> freshPoints = (*fresh)->readPoints();
+    ASSERT_TRUE(keptPoints && freshPoints);
+    EXPECT_NO_GL_ERROR();
+    Result<GeometricError> error =
+        geometricError(keptPoints->points, freshPoints->points, &freshPoints->mask, 8);
+    ASSERT_TRUE(error) << error.error().message;
+    ASSERT_GT(error->measured, 700u);  // of the mirror's 32 x 32 pixels
+    EXPECT_LE(error->max, 0.38 + 0.1); // the bound, and a sixteenth of a pixel of texel
+    EXPECT_GT(error->mean, 0.05);      // it did stand in: the fresh image differs
+
+    // 50 mm: 1.6 px over the bound: drawn fresh, and kept beside the first.
+    Result<FrameStats> redrawn = (*withCache)->renderFrame(far, cached(true));
+    ASSERT_TRUE(redrawn);
+    EXPECT_EQ(redrawn->cacheHits, 0u);
+    EXPECT_EQ(redrawn->cacheMisses, 1u);
+    EXPECT_EQ(redrawn->cacheImages, 2u);
+}
+
+} // namespace
+} // namespace vitrum
