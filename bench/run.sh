@@ -58,16 +58,46 @@ configuration in the Chrome trace format: open it in https://ui.perfetto.dev or
 chrome://tracing. The CPU track shows planning, each view's submission, the wait in
 `glFinish` and the read-back; the GPU track each view's clear, composition and geometry.
 
+## Real time: the default scene, a walk through it, and three.js
+
+The built-in scene with the default settings at 1280x720 (views by worth, adaptive portal
+images, vertex mode for the views worth 0.001 of the frame; README "Real time"), from its
+`overview` camera; then the same still camera with the image cache, where every portal image
+of the first frame stands in for the later ones:
+EOF
+step "real time"
+run "$vitrum" bench scene --camera overview --frames 15 --warmup 3
+run "$vitrum" bench scene --camera overview --frames 15 --warmup 3 --cache
+cat >>"$out" <<'EOF'
+
+The built-in walk-through (`--path walkthrough`, ten seconds at 30 frames a second), every
+frame timed, without and with the image cache:
+EOF
+run "$vitrum" bench path --warmup 5
+run "$vitrum" bench path --warmup 5 --cache
+cat >>"$out" <<'EOF'
+
+Against three.js's `Reflector` on the peer room of `../shared/peer-threejs` (1280x720, 256²
+mirror images, one bounce), measured in one run by `bench/peer.sh` (it needs the peer's
+Chromium and npm packages, so `make bench` does not run it; this is its last result,
+`bench/results/peer.md`):
+
+EOF
+if [[ -f "$results/peer.md" ]]; then
+    sed 's/^/> /; s/^> $/>/' "$results/peer.md" >>"$out"
+else
+    echo "(not measured yet: run bench/peer.sh)" >>"$out"
+fi
+cat >>"$out" <<'EOF'
+
 ## Any scene, the same way
 
 `vitrum bench scene [SCENE]` times any glTF file from any of its cameras (or `--eye` and
 `--target`) with the same warm-up, synchronisation and statistics, so that vitrum can be
-compared frame for frame with another renderer drawing the same file. Here the built-in
-scene at its default settings (depth 6, Fresnel reflections, at most 128 views), then the
-example scenes:
+compared frame for frame with another renderer drawing the same file. Here the example
+scenes at the default settings (the built-in scene is above):
 EOF
 step "scenes"
-run "$vitrum" bench scene --camera overview --frames 9 --warmup 2
 run "$vitrum" bench scene scenes/water_pool.glb --camera above --frames 15
 run "$vitrum" bench scene scenes/blender_room.glb --frames 15
 

@@ -128,6 +128,19 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         settings.cutFallback = RenderSettings::CutFallback::LatestImage;
     else
         return Error{"--cut-fallback '" + options.cutFallback + "': expected black or latest"};
+    if (options.range != 0.0) {
+        if (!(options.range > 0.0 && options.range <= 1e9))
+            return Error{"--range " + formatNumber(options.range) +
+                         ": must be a distance in metres above 0 and at most 1e9 (0: none)"};
+        settings.portalRange = static_cast<float>(options.range);
+    }
+    if (options.rangeFallback == "latest")
+        settings.rangeFallback = RenderSettings::RangeFallback::LatestImage;
+    else if (options.rangeFallback == "transparent")
+        settings.rangeFallback = RenderSettings::RangeFallback::Transparent;
+    else
+        return Error{"--range-fallback '" + options.rangeFallback +
+                     "': expected latest or transparent"};
     settings.warpReflections = options.warpReflections;
     if (options.maxDepth < 0 || options.maxDepth > 64)
         return Error{"--max-depth " + std::to_string(options.maxDepth) + ": must be 0 to 64"};

@@ -32,6 +32,8 @@ struct PortalOptions {
     double cacheErrorPixels = 0.5;
     double cacheMiB = 64.0;
     std::string cutFallback = "black";
+    double range = 0.0; // metres; 0: none
+    std::string rangeFallback = "latest";
 };
 
 // The camera as typed: a scene camera by name, optionally moved to --eye looking at --target.

@@ -55,6 +55,15 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
                      "What a path cut by a limit shows: black, or latest (that portal's "
                      "latest kept image)")
         ->capture_default_str();
+    command
+        ->add_option("--range", options.range,
+                     "Portals farther than this (metres) get no view of their own; 0: none")
+        ->capture_default_str();
+    command
+        ->add_option("--range-fallback", options.rangeFallback,
+                     "What a portal out of range shows: latest (its latest kept image) or "
+                     "transparent (glass not drawn)")
+        ->capture_default_str();
     command->add_flag("--warp-reflections", options.warpReflections,
                       "Vertex mode: warp reflections inside warped views exactly too (not axis)");
 }

@@ -93,10 +93,12 @@ const char* toString(RefractionMode mode);
 bool parseRefractionMode(const std::string& text, RefractionMode& mode);
 
 // Per-portal settings from a node's extras.vitrum, applying to every portal of its mesh:
-// "resolution" (portal image size in pixels, N for N × N) and "refraction" (a mode name).
+// "resolution" (portal image size in pixels, N for N × N), "refraction" (a mode name) and
+// "range" (metres: farther from the eye that sees it, the portal gets no view of its own).
 struct PortalSettings {
     std::optional<int> resolution;
     std::optional<RefractionMode> refraction;
+    std::optional<float> range;
 };
 
 // One node that draws a mesh, with its flattened world matrix.

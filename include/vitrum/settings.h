@@ -6,6 +6,7 @@
 #include "vitrum/scene.h"
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 
 namespace vitrum {
@@ -63,6 +64,16 @@ struct RenderSettings {
     // and comparisons with the tracer need, or that portal's latest image from the cache
     // (kept whether or not `cache` reuses images), as three.js's Reflector does.
     enum class CutFallback { Black, LatestImage } cutFallback = CutFallback::Black;
+    // Section 5's maximum range: a portal farther than this (metres, from the eye of the view
+    // that sees it; a portal's own extras.vitrum.range wins) gets no view of its own and shows
+    // that portal's latest kept image, or is not drawn at all, so that what lies behind glass
+    // shows through without bending (so does glass with no image kept yet; a mirror without
+    // an image is black).
+    float portalRange = std::numeric_limits<float>::infinity();
+    enum class RangeFallback {
+        LatestImage,
+        Transparent
+    } rangeFallback = RangeFallback::LatestImage;
     bool keepViewImages = false; // read back every portal view (slow; for debugging)
     // Also draw, for each pixel, the world point its primary path ends on and whether it came
     // through a portal (Renderer::readPoints; for the geometric error metric). Needs MSAA off.

@@ -33,6 +33,7 @@ const char* toString(StopReason reason) {
     case StopReason::TotalInternalReflection: return "total internal reflection";
     case StopReason::Budget: return "view budget";
     case StopReason::PixelBudget: return "pixel budget";
+    case StopReason::OutOfRange: return "out of range";
     }
     return "?";
 }
@@ -65,6 +66,30 @@ void appendOwnPlane(WarpInterfaces& w, const Plane& plane) {
 }
 
 constexpr float kFaintWeight = 1.0f / 255.0f;
+
+// Metres from `p` to the nearest point of a convex polygon lying in `plane`.
+float distanceToPolygon(const glm::vec3& p, const std::vector<glm::vec3>& polygon,
+                        const Plane& plane) {
+    const float height = plane.signedDistance(p);
+    const glm::vec3 foot = p - height * plane.normal;
+    bool inside = polygon.size() >= 3;
+    float nearest = std::numeric_limits<float>::max();
+    for (size_t i = 0; i < polygon.size(); ++i) {
+        const glm::vec3& a = polygon[i];
+        const glm::vec3& b = polygon[(i + 1) % polygon.size()];
+        // The foot is inside when it lies on the inner side of every edge (either winding).
+        const float side = glm::dot(glm::cross(b - a, foot - a), plane.normal);
+        const float first =
+            glm::dot(glm::cross(polygon[1] - polygon[0], polygon[2 % polygon.size()] - polygon[0]),
+                     plane.normal);
+        inside = inside && side * first >= 0.0f;
+        const glm::vec3 ab = b - a;
+        const float t =
+            glm::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-30f), 0.0f, 1.0f);
+        nearest = std::min(nearest, glm::distance(p, a + t * ab));
+    }
+    return inside ? std::abs(height) : nearest;
+}
 
 float maxComponent(const glm::vec3& v) { return std::max({v.x, v.y, v.z}); }
 
@@ -186,8 +211,12 @@ private:
             }
             draw.coverage =
                 view.pixelScale * projectedArea(shown, viewProjection, view.width, view.height);
+            const float range = scene_.instances[portal.instance].portalSettings.range.value_or(
+                settings_.portalRange);
             if (view.depth >= settings_.maxDepth)
                 draw.stop = StopReason::DepthLimit;
+            else if (distanceToPolygon(view.eye, visible, portal.plane) > range)
+                draw.stop = StopReason::OutOfRange;
             else if (draw.coverage < kMinPortalPixels)
                 draw.stop = StopReason::TooSmall;
             else

@@ -27,6 +27,7 @@ enum class StopReason {
     TotalInternalReflection, // no refracted ray: the portal reflects instead
     Budget,                  // RenderSettings::maxViews reached by more valuable views
     PixelBudget,             // RenderSettings::maxPortalPixels spent on more valuable views
+    OutOfRange,              // farther than its range (RenderSettings::portalRange)
 };
 const char* toString(StopReason reason);
 

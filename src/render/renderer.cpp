@@ -973,10 +973,14 @@ struct ChildImage {
 // A view's child images by (portal draw, layer: 0 reflection, 1 refraction).
 using ChildImages = std::map<std::pair<size_t, int>, ChildImage>;
 
-// Stops after which SCENES.md's black may give way to a portal's latest image.
-bool cutByALimit(StopReason stop) {
-    return stop == StopReason::DepthLimit || stop == StopReason::Budget ||
-           stop == StopReason::PixelBudget;
+// Whether a portal drawn with no view for `stop` shows its latest kept image: a path cut by a
+// limit (instead of SCENES.md's black) or a portal out of range, as the settings say.
+bool showsLatestImage(StopReason stop, const RenderSettings& settings) {
+    const bool cut = stop == StopReason::DepthLimit || stop == StopReason::Budget ||
+                     stop == StopReason::PixelBudget;
+    return (cut && settings.cutFallback == RenderSettings::CutFallback::LatestImage) ||
+           (stop == StopReason::OutOfRange &&
+            settings.rangeFallback == RenderSettings::RangeFallback::LatestImage);
 }
 
 // A portal's name as part of a file name: node names may hold anything, '/' and ".." too.
@@ -1251,6 +1255,11 @@ struct Renderer::Impl {
             const PortalDraw& draw = view.portals[d];
             const Portal& portal = scene.portals[draw.portal];
             const Material& material = scene.materials[portal.material];
+            // Glass out of range with no image to show (the transparent fallback, or no image
+            // kept yet): not drawn, so that what lies behind it shows through, unbent.
+            if (draw.stop == StopReason::OutOfRange && portal.kind == PortalKind::Glass &&
+                !images.contains({d, 0}) && !images.contains({d, 1}))
+                continue;
             if (!setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass))
                 continue;
             setInstance(portal.instance, view);
@@ -1507,9 +1516,7 @@ struct Renderer::Impl {
                     if (!image)
                         return image.error();
                     images[{d, layer}] = *image;
-                } else if (keepImages &&
-                           settings.cutFallback == RenderSettings::CutFallback::LatestImage &&
-                           cutByALimit(draw.stop)) {
+                } else if (keepImages && showsLatestImage(draw.stop, settings)) {
                     if (const auto* latest =
                             imageCache.latest(draw.portal, layer == 0, frameNumber))
                         images[{d, layer}] =
@@ -1562,8 +1569,12 @@ struct Renderer::Impl {
         ++frameNumber;
         const bool projective = s.mapping.kind == Mapping::Kind::Projective;
         reuseImages = s.cache && projective;
-        keepImages =
-            projective && (s.cache || s.cutFallback == RenderSettings::CutFallback::LatestImage);
+        const bool ranged = std::isfinite(s.portalRange) ||
+                            std::any_of(scene.instances.begin(), scene.instances.end(),
+                                        [](const Instance& i) { return i.portalSettings.range; });
+        keepImages = projective &&
+                     (s.cache || s.cutFallback == RenderSettings::CutFallback::LatestImage ||
+                      (ranged && s.rangeFallback == RenderSettings::RangeFallback::LatestImage));
         char signature[256];
         std::snprintf(signature, sizeof signature, "%d %d %d %d %d %d %d %g %g %d %d", s.width,
                       s.height, static_cast<int>(s.refraction), s.portalResolution.value_or(0),

@@ -681,10 +681,20 @@ private:
         PortalSettings settings;
         const json* resolution = member(vitrum, "resolution");
         const json* refraction = member(vitrum, "refraction");
-        if (!hasMesh && (resolution != nullptr || refraction != nullptr))
+        const json* range = member(vitrum, "range");
+        if (!hasMesh && (resolution != nullptr || refraction != nullptr || range != nullptr))
             refuse(object, std::string("extras.vitrum.") +
-                               (resolution != nullptr ? "resolution" : "refraction") +
+                               (resolution != nullptr   ? "resolution"
+                                : refraction != nullptr ? "refraction"
+                                                        : "range") +
                                " needs a mesh: the portals it applies to");
+        if (range != nullptr) {
+            const auto v = number(range);
+            if (!v || !(*v > 0.0 && *v <= 1e9))
+                refuse(object, "extras.vitrum.range " + range->dump() +
+                                   ": must be a distance in metres above 0 and at most 1e9");
+            settings.range = static_cast<float>(*v);
+        }
         if (resolution != nullptr) {
             const auto v = number(resolution);
             if (!v || *v != std::floor(*v) || *v < 1.0 || *v > maxPortalResolution)

@@ -188,6 +188,8 @@ private:
                 n["extras"]["vitrum"]["resolution"] = *portal.resolution;
             if (portal.refraction)
                 n["extras"]["vitrum"]["refraction"] = toString(*portal.refraction);
+            if (portal.range)
+                n["extras"]["vitrum"]["range"] = *portal.range;
             add(n);
         }
         for (const Camera& camera : scene_.cameras) {

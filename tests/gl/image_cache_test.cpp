@@ -78,5 +78,35 @@ TEST(ImageCache, AKeptImageShowsPointsWithinItsPromisedErrorOfAFreshOne) {
     EXPECT_EQ(redrawn->cacheImages, 2u);
 }
 
+TEST(ImageCache, APortalOutOfRangeShowsItsLatestImage) {
+    const Scene scene = mirrorAndBackdrop();
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    ASSERT_TRUE(renderer);
+    const Camera camera = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
+    RenderSettings s = test::sized(kSize, kSize);
+    s.portalRange = 10.0f; // the mirror, 2 m away, in range: drawn and kept
+    Result<FrameStats> inRange = (*renderer)->renderFrame(camera, s);
+    ASSERT_TRUE(inRange);
+    EXPECT_EQ(inRange->views, 2u);
+    const LinearImage drawn = (*renderer)->readFrame();
+    s.portalRange = 1.0f; // out of range: no view, the kept image instead
+    Result<FrameStats> outOfRange = (*renderer)->renderFrame(camera, s);
+    ASSERT_TRUE(outOfRange);
+    EXPECT_EQ(outOfRange->views, 1u);
+    EXPECT_EQ(outOfRange->cacheFallbacks, 1u);
+    const LinearImage shown = (*renderer)->readFrame();
+    EXPECT_EQ(shown.rgba, drawn.rgba); // the same camera: the same picture
+    // With the transparent fallback a mirror has nothing to show: black.
+    s.rangeFallback = RenderSettings::RangeFallback::Transparent;
+    ASSERT_TRUE((*renderer)->renderFrame(camera, s));
+    const LinearImage black = (*renderer)->readFrame();
+    const float* centre = &black.rgba[(kSize / 2 * kSize + kSize / 2) * 4];
+    EXPECT_EQ(centre[0] + centre[1] + centre[2], 0.0f);
+    EXPECT_GT(drawn.rgba[(kSize / 2 * kSize + kSize / 2) * 4] +
+                  drawn.rgba[(kSize / 2 * kSize + kSize / 2) * 4 + 2],
+              0.5f); // the mirror showed a stripe
+    EXPECT_NO_GL_ERROR();
+}
+
 } // namespace
 } // namespace vitrum

@@ -556,6 +556,27 @@ TEST(ViewTree, ThePixelBudgetShrinksOrCutsTheLeastValuableImage) {
     EXPECT_EQ(tree.budget.cutByPixels, 1);
 }
 
+TEST(ViewTree, APortalFartherThanItsRangeGetsNoView) {
+    Scene scene = twoMirrors();
+    // The wide mirror's nearest point, (-0.25, 0, -2), is sqrt(0.25² + 2²) = 2.0156 m away;
+    // the small one's, (0.375, 0, -2), 2.0349 m.
+    RenderSettings s = settings(1);
+    s.portalRange = 2.01f;
+    ViewTree tree = planViews(scene, kTowardsTheMirrors, s);
+    EXPECT_EQ(tree.views.size(), 1u);
+    EXPECT_EQ(drawOf(tree.views[0], portalOf(scene, "wide"))->stop, StopReason::OutOfRange);
+    s.portalRange = 2.02f;
+    tree = planViews(scene, kTowardsTheMirrors, s);
+    ASSERT_EQ(tree.views.size(), 2u);
+    EXPECT_EQ(tree.views[1].portal, portalOf(scene, "wide"));
+    EXPECT_EQ(drawOf(tree.views[0], portalOf(scene, "small"))->stop, StopReason::OutOfRange);
+    // A portal's own range wins over the global one.
+    scene.instances[scene.portals[portalOf(scene, "small")].instance].portalSettings.range = 3.0f;
+    tree = planViews(scene, kTowardsTheMirrors, s);
+    EXPECT_EQ(tree.views.size(), 3u);
+    EXPECT_NE(describe(tree, scene).find("view 2: reflection of small#0"), std::string::npos);
+}
+
 TEST(ViewTree, AChildIsNeverWorthMoreThanItsParent) {
     const Scene scene = facingMirrors();
     const Camera camera = lookingAt({0.2f, 0.1f, 0.5f}, {0.0f, 0.0f, -1.5f}, 50.0f);

@@ -548,8 +548,9 @@ TEST(LoaderScene, PortalSettingsTakeEveryModeAndTheLimitsOfResolution) {
 }
 
 TEST(LoaderScene, PortalSettingsSurviveSavingAsGlb) {
-    Result<Scene> scene =
-        loadBuilt(glassWithSettings({{"resolution", 300}, {"refraction", "paper-center"}}), "save");
+    Result<Scene> scene = loadBuilt(
+        glassWithSettings({{"resolution", 300}, {"refraction", "paper-center"}, {"range", 12.5}}),
+        "save");
     ASSERT_TRUE(scene) << scene.error().message;
     scene->instances[2].portalSettings.refraction = RefractionMode::Axis;
     const fs::path path = test::makeTempDir("save-portal") / "saved.glb";
@@ -563,7 +564,9 @@ TEST(LoaderScene, PortalSettingsSurviveSavingAsGlb) {
         EXPECT_EQ(loaded->instances[i].name, scene->instances[i].name);
         EXPECT_EQ(read.resolution, saved.resolution) << scene->instances[i].name;
         EXPECT_EQ(read.refraction, saved.refraction) << scene->instances[i].name;
+        EXPECT_EQ(read.range, saved.range) << scene->instances[i].name;
     }
+    EXPECT_EQ(loaded->instances[0].portalSettings.range, 12.5f);
     EXPECT_EQ(loaded->instances[0].portalSettings.resolution, 300);
     EXPECT_EQ(loaded->instances[0].portalSettings.refraction, RefractionMode::PaperCenter);
 }
@@ -1007,6 +1010,18 @@ const std::vector<BadInput>& badInputs() {
          },
          "nodes[1] \"Glass\": extras.vitrum.refraction 2: expected paper, paper-center, axis, "
          "apparent-depth, vertex or none"},
+        {"portal range zero",
+         [](const fs::path& dir) {
+             return glassWith(dir, {{"range", 0}});
+         },
+         "nodes[1] \"Glass\": extras.vitrum.range 0: must be a distance in metres above 0 and at "
+         "most 1e9"},
+        {"portal range a string",
+         [](const fs::path& dir) {
+             return glassWith(dir, {{"range", "far"}});
+         },
+         "nodes[1] \"Glass\": extras.vitrum.range \"far\": must be a distance in metres above 0 "
+         "and at most 1e9"},
         {"portal settings without a mesh",
          [](const fs::path& dir) {
              GltfBuilder b = glassWithSettings(json::object());
