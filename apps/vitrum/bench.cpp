@@ -795,8 +795,10 @@ int runBenchPath(const BenchOptions& options) {
         showProgress("path: frame " + std::to_string(i + 1) + " of " +
                      std::to_string(frames->times.size()));
         const Camera camera = cameraOnPath(frames->path, frames->lens, frames->times[i]);
+        RenderSettings atTime = *settings;
+        atTime.time = frames->times[i]; // fades follow the path's clock
         const auto start = Clock::now();
-        Result<FrameStats> drawn = (*renderer)->renderFrame(camera, *settings);
+        Result<FrameStats> drawn = (*renderer)->renderFrame(camera, atTime);
         if (!drawn)
             return fail(drawn.error().message);
         (*renderer)->finish();

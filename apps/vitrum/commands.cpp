@@ -134,6 +134,9 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
                          ": must be a distance in metres above 0 and at most 1e9 (0: none)"};
         settings.portalRange = static_cast<float>(options.range);
     }
+    if (!(options.fadeSeconds >= 0.0 && options.fadeSeconds <= 60.0))
+        return Error{"--fade " + formatNumber(options.fadeSeconds) + ": must be 0 to 60 seconds"};
+    settings.fadeSeconds = static_cast<float>(options.fadeSeconds);
     if (options.rangeFallback == "latest")
         settings.rangeFallback = RenderSettings::RangeFallback::LatestImage;
     else if (options.rangeFallback == "transparent")
@@ -392,8 +395,10 @@ int renderPath(const RenderOptions& options, const Scene& scene, const Camera& l
     std::vector<double> milliseconds, views, pixels;
     for (size_t i = 0; i < frames->times.size(); ++i) {
         const Camera camera = cameraOnPath(frames->path, frames->lens, frames->times[i]);
+        RenderSettings atTime = settings;
+        atTime.time = frames->times[i]; // fades follow the path's clock
         const auto start = std::chrono::steady_clock::now();
-        Result<FrameStats> drawn = renderer.renderFrame(camera, settings);
+        Result<FrameStats> drawn = renderer.renderFrame(camera, atTime);
         if (!drawn)
             return fail(drawn.error().message);
         renderer.finish();

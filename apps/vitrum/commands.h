@@ -33,6 +33,7 @@ struct PortalOptions {
     double cacheMiB = 64.0;
     std::string cutFallback = "black";
     double range = 0.0; // metres; 0: none
+    double fadeSeconds = 0.25;
     std::string rangeFallback = "latest";
 };
 

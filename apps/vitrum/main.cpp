@@ -56,6 +56,10 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
                      "latest kept image)")
         ->capture_default_str();
     command
+        ->add_option("--fade", options.fadeSeconds,
+                     "Seconds a kept image takes to fade out when a fresh one replaces it")
+        ->capture_default_str();
+    command
         ->add_option("--range", options.range,
                      "Portals farther than this (metres) get no view of their own; 0: none")
         ->capture_default_str();

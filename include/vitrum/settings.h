@@ -70,6 +70,12 @@ struct RenderSettings {
     // shows through without bending (so does glass with no image kept yet; a mirror without
     // an image is black).
     float portalRange = std::numeric_limits<float>::infinity();
+    // When a kept image (a cache hit, a fallback) gives way to a fresh one, the portal mixes
+    // the kept one in, its weight falling from 1 to 0 over this many seconds of `time`.
+    float fadeSeconds = 0.25f;
+    // The frame's time in seconds, for fades (a camera path's time, say); NaN: the renderer's
+    // steady clock.
+    double time = std::numeric_limits<double>::quiet_NaN();
     enum class RangeFallback {
         LatestImage,
         Transparent

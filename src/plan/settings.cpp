@@ -44,6 +44,8 @@ Status validate(const RenderSettings& s) {
                      ": must be 0 to 1000 pixels"};
     if (!(s.cacheMemoryMiB >= 1.0 && s.cacheMemoryMiB <= 65536.0))
         return Error{"cache memory " + number(s.cacheMemoryMiB) + ": must be 1 to 65536 MiB"};
+    if (!(s.fadeSeconds >= 0.0f && s.fadeSeconds <= 60.0f))
+        return Error{"fade " + number(s.fadeSeconds) + ": must be 0 to 60 seconds"};
     if (!(s.portalRange > 0.0f))
         return Error{"portal range " + number(s.portalRange) + ": must be above 0 metres"};
     if (s.maxDepth < 0 || s.maxDepth > 64)

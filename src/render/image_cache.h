@@ -77,7 +77,8 @@ struct CacheStatistics {
 template <class Image> class ImageCache {
 public:
     struct Entry {
-        CacheView view; // as it was drawn
+        CacheView view;       // as it was drawn
+        std::uint64_t id = 0; // unique, from 1
         std::size_t bytes = 0;
         std::uint64_t made = 0, lastUsed = 0; // frame numbers
         Image image;
@@ -128,7 +129,7 @@ public:
     std::vector<Image> insert(CacheView view, std::size_t bytes, std::uint64_t frame, Image image,
                               std::size_t budgetBytes) {
         std::vector<Image> evicted;
-        entries_.push_back({std::move(view), bytes, frame, frame, std::move(image)});
+        entries_.push_back({std::move(view), ++lastId_, bytes, frame, frame, std::move(image)});
         statistics_.bytes += bytes;
         while (statistics_.bytes > budgetBytes) {
             auto oldest = entries_.end();
@@ -147,6 +148,16 @@ public:
         return evicted;
     }
 
+    // The entry made by the last insert has this id; 0 before any.
+    std::uint64_t lastId() const { return lastId_; }
+    // The entry with `id` if it is still kept, else null.
+    Entry* byId(std::uint64_t id) {
+        for (Entry& e : entries_)
+            if (e.id == id)
+                return &e;
+        return nullptr;
+    }
+
     void clear() {
         entries_.clear();
         statistics_.bytes = 0;
@@ -157,6 +168,7 @@ public:
 private:
     std::list<Entry> entries_; // stable addresses: the renderer holds entries during a frame
     CacheStatistics statistics_;
+    std::uint64_t lastId_ = 0;
 };
 
 } // namespace vitrum

@@ -630,9 +630,36 @@ vec2 portalCoord(mat4 toClip, int gridSet) {
 
 // What the reflection view shows at this point; black where there is none (a path that
 // stopped sees black).
+// FADE: a layer whose image changed source (a kept image giving way to a fresh one) mixes in
+// the one it showed before, by weights that fall from 1 to 0 over the fade's time.
+#if FADE
+layout(location = 74) uniform mat4 previousReflectionMatrix;
+layout(location = 75) uniform mat4 previousRefractionMatrix;
+layout(location = 76) uniform vec2 previousWeights; // reflection, refraction
+layout(binding = 5) uniform sampler2D previousReflection;
+layout(binding = 6) uniform sampler2D previousRefraction;
+#endif
+
 vec3 reflection() {
-    return hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0)).rgb
-                         : vec3(0.0);
+    vec3 c = hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0)).rgb
+                           : vec3(0.0);
+#if FADE
+    if (previousWeights.x > 0.0)
+        c = mix(c, texture(previousReflection, portalCoord(previousReflectionMatrix, 0)).rgb,
+                previousWeights.x);
+#endif
+    return c;
+}
+
+vec3 refraction() {
+    vec3 c = hasRefraction ? texture(refractionImage, portalCoord(refractionMatrix, 1)).rgb
+                           : vec3(0.0);
+#if FADE
+    if (previousWeights.y > 0.0)
+        c = mix(c, texture(previousRefraction, portalCoord(previousRefractionMatrix, 1)).rgb,
+                previousWeights.y);
+#endif
+    return c;
 }
 
 // The point a child view shows where this fragment samples it (the texel, unfiltered: a blend
@@ -692,8 +719,7 @@ void main() {
     float cos1 = abs(dot(normalize(incidentDirection), facingNormal));
     float f = fresnel(cos1);
     vec3 reflected = reflection();
-    vec3 refracted = hasRefraction
-        ? texture(refractionImage, portalCoord(refractionMatrix, 1)).rgb : vec3(0.0);
+    vec3 refracted = refraction();
     vec3 color = (1.0 - transmission) * lit +
                  transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
 #endif
@@ -742,6 +768,9 @@ enum Location {
     kWarpParallel = 68,
     kWarpNormals = 69, // 69 to 72
     kWarpReflections = 73,
+    kPreviousReflectionMatrix = 74,
+    kPreviousRefractionMatrix = 75,
+    kPreviousWeights = 76,
 };
 constexpr int kMaxVolumePlanes = 32;
 
@@ -756,6 +785,7 @@ struct ProgramKey {
     bool textured = false; // samples the base colour texture
     bool points = false;   // writes world points (RenderSettings::writePoints)
     bool grid = false;     // the paper's grid mapping (Mapping::Kind::Grid)
+    bool fade = false;     // mirrors and glass: mixes in a previous image (FADE)
     auto operator<=>(const ProgramKey&) const = default;
 };
 
@@ -789,8 +819,8 @@ Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& light
     std::string defines = "#version 450 core\n#define SHADING " + std::to_string(key.shading) +
                           "\n#define TEXTURED " + std::to_string(key.textured ? 1 : 0) +
                           "\n#define WRITE_POINTS " + std::to_string(key.points ? 1 : 0) +
-                          "\n#define GRID_MAPPING " + std::to_string(key.grid ? 1 : 0) + "\n" +
-                          lights;
+                          "\n#define GRID_MAPPING " + std::to_string(key.grid ? 1 : 0) +
+                          "\n#define FADE " + std::to_string(key.fade ? 1 : 0) + "\n" + lights;
     std::string name = "shader (shading " + std::to_string(key.shading) + ")";
     if (key.geometry == ProgramKey::kForward)
         return gl::linkProgram("forward " + name, kVertexShader, defines + kFragmentShader);
@@ -969,6 +999,12 @@ struct ChildImage {
     const PortalTarget* target = nullptr;
     glm::mat4 viewProjection{1.0f};
     bool warped = false;
+    std::uint64_t kept = 0; // the image cache's entry shown, 0 for an image drawn this frame
+    // Fading from the image shown before (RenderSettings::fadeSeconds): it, its camera, and
+    // its weight, 0 for none.
+    const PortalTarget* previous = nullptr;
+    glm::mat4 previousViewProjection{1.0f};
+    float previousWeight = 0.0f;
 };
 // A view's child images by (portal draw, layer: 0 reflection, 1 refraction).
 using ChildImages = std::map<std::pair<size_t, int>, ChildImage>;
@@ -1030,6 +1066,7 @@ struct Renderer::Impl {
     unsigned viewSerial = 0;
     bool framePoints = false;
     bool frameGrid = false;
+    bool frameFades = false; // kept images may give way to fresh ones with a fade
     std::vector<glm::vec4> volumePlanes;
     GLuint currentProgram = 0;
     FrameTarget target;
@@ -1080,28 +1117,34 @@ struct Renderer::Impl {
         for (int g = 0; g < 3; ++g) {
             if (!geometries[g])
                 continue;
-            for (const auto& [shading, withTexture] : materialVariants) {
-                const ProgramKey key{static_cast<ProgramKey::Geometry>(g), shading, withTexture,
-                                     framePoints, frameGrid};
-                if (programs.contains(key))
-                    continue;
-                Result<gl::Program> built = buildProgram(key, lightSum(scene));
-                if (!built)
-                    return built.error();
-                const GLuint id = built->id();
-                glProgramUniform3fv(id, kAmbient, 1, glm::value_ptr(scene.settings.ambient));
-                glProgramUniform1i(id, kLightCount, gpu.lightCount);
-                programs.emplace(key, CompiledProgram{std::move(built).value()});
-            }
+            for (const auto& [shading, withTexture] : materialVariants)
+                for (const bool fading : {false, true}) {
+                    const ProgramKey key{static_cast<ProgramKey::Geometry>(g),
+                                         shading,
+                                         withTexture,
+                                         framePoints,
+                                         frameGrid,
+                                         fading};
+                    if (programs.contains(key) ||
+                        (fading && (!frameFades || (shading != kMirror && shading != kGlass))))
+                        continue;
+                    Result<gl::Program> built = buildProgram(key, lightSum(scene));
+                    if (!built)
+                        return built.error();
+                    const GLuint id = built->id();
+                    glProgramUniform3fv(id, kAmbient, 1, glm::value_ptr(scene.settings.ambient));
+                    glProgramUniform1i(id, kLightCount, gpu.lightCount);
+                    programs.emplace(key, CompiledProgram{std::move(built).value()});
+                }
         }
         return {};
     }
 
     // Makes the program for `shading` current in the view being drawn, with the view's
     // uniforms. False (nothing to draw with) only if preparePrograms was not called.
-    bool useProgram(Shading shading, bool withTexture) {
-        const auto found =
-            programs.find(ProgramKey{geometry, shading, withTexture, framePoints, frameGrid});
+    bool useProgram(Shading shading, bool withTexture, bool fading = false) {
+        const auto found = programs.find(
+            ProgramKey{geometry, shading, withTexture, framePoints, frameGrid, fading});
         if (found == programs.end())
             return false;
         CompiledProgram& compiled = found->second;
@@ -1260,8 +1303,26 @@ struct Renderer::Impl {
             if (draw.stop == StopReason::OutOfRange && portal.kind == PortalKind::Glass &&
                 !images.contains({d, 0}) && !images.contains({d, 1}))
                 continue;
-            if (!setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass))
+            const auto reflected = images.find({d, 0}), refracted = images.find({d, 1});
+            const float previous[2] = {
+                reflected != images.end() ? reflected->second.previousWeight : 0.0f,
+                refracted != images.end() ? refracted->second.previousWeight : 0.0f};
+            const bool fading = previous[0] > 0.0f || previous[1] > 0.0f;
+            if (!setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass,
+                             fading))
                 continue;
+            if (fading) {
+                glUniform2f(kPreviousWeights, previous[0], previous[1]);
+                for (const auto& [layer, image] :
+                     {std::pair{0, reflected}, std::pair{1, refracted}}) {
+                    if (previous[layer] <= 0.0f)
+                        continue;
+                    glUniformMatrix4fv(
+                        layer == 0 ? kPreviousReflectionMatrix : kPreviousRefractionMatrix, 1,
+                        GL_FALSE, glm::value_ptr(image->second.previousViewProjection));
+                    glBindTextureUnit(5 + layer, image->second.previous->colour.id());
+                }
+            }
             setInstance(portal.instance, view);
             glUniform1i(kFresnelMode, fresnelMode);
             if (grid)
@@ -1397,9 +1458,9 @@ struct Renderer::Impl {
     }
 
     // Makes the material's program current and sets its uniforms; false when there is none.
-    bool setMaterial(const Material& material, Shading shading) {
+    bool setMaterial(const Material& material, Shading shading, bool fading = false) {
         const bool withTexture = textured(material, shading);
-        if (!useProgram(shading, withTexture))
+        if (!useProgram(shading, withTexture, fading))
             return false;
         const bool doubleSided = material.doubleSided || material.kind == MaterialKind::Glass;
         if (doubleSided)
@@ -1489,7 +1550,7 @@ struct Renderer::Impl {
         if (reuseImages)
             if (const auto* kept = imageCache.find(cacheView(tree, child),
                                                    settings.cacheMaxErrorPixels, frameNumber))
-                return ChildImage{kept->image.get(), kept->view.viewProjection, warped};
+                return ChildImage{kept->image.get(), kept->view.viewProjection, warped, kept->id};
         Result<PortalTarget*> image = drawSubtree(tree, child, settings, stats);
         if (!image)
             return image.error();
@@ -1506,6 +1567,7 @@ struct Renderer::Impl {
         ChildImages images;
         std::vector<PortalTarget*> drawn;
         std::vector<int> drawnViews;
+        std::vector<std::pair<std::string, size_t>> layersDrawn; // (layer, index in drawn)
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];
             for (int layer = 0; layer < 2; ++layer) {
@@ -1519,8 +1581,16 @@ struct Renderer::Impl {
                 } else if (keepImages && showsLatestImage(draw.stop, settings)) {
                     if (const auto* latest =
                             imageCache.latest(draw.portal, layer == 0, frameNumber))
-                        images[{d, layer}] =
-                            ChildImage{latest->image.get(), latest->view.viewProjection, false};
+                        images[{d, layer}] = ChildImage{
+                            latest->image.get(), latest->view.viewProjection, false, latest->id};
+                }
+                if (keepImages) {
+                    const std::string key = viewKeys[static_cast<size_t>(index)] + "|" +
+                                            std::to_string(draw.portal) + (layer ? "t" : "r");
+                    fade(key, images, {d, layer}, settings);
+                    const auto image = images.find({d, layer});
+                    if (image != images.end() && image->second.kept == 0)
+                        layersDrawn.emplace_back(key, drawn.size() - 1);
                 }
             }
         }
@@ -1549,6 +1619,9 @@ struct Renderer::Impl {
                  imageCache.insert(cacheView(tree, drawnViews[c]), bytes, frameNumber,
                                    pool.take(drawn[c]), budget))
                 pool.adopt(std::move(evicted));
+            for (const auto& [layer, index] : layersDrawn)
+                if (index == c)
+                    shown[layer].image = imageCache.lastId();
         }
         if (own && settings.keepViewImages)
             viewImages.push_back(
@@ -1565,16 +1638,73 @@ struct Renderer::Impl {
     std::string cacheSignature;
     std::vector<std::string> viewKeys; // [view]: its path of portals from the root
 
-    void prepareCache(const ViewTree& tree, const RenderSettings& s) {
-        ++frameNumber;
-        const bool projective = s.mapping.kind == Mapping::Kind::Projective;
-        reuseImages = s.cache && projective;
+    // What each portal layer showed last: the kept image (0 for a fresh one) and the fade in
+    // progress, by the layer's place in the tree (its view's path, portal and layer).
+    struct Shown {
+        std::uint64_t image = 0;      // the kept image shown, or the one a fresh image became
+        bool fresh = false;           // drawn in that frame
+        std::uint64_t fadingFrom = 0; // a kept image, 0 for no fade
+        double fadeStart = 0.0;       // seconds
+        std::uint64_t frame = 0;
+    };
+    std::map<std::string, Shown> shown;
+    double frameSeconds = 0.0;
+    std::chrono::steady_clock::time_point created = std::chrono::steady_clock::now();
+
+    // A layer that showed a kept image last frame and shows another image now (a fresh one,
+    // or another kept one) starts a fade from the kept one; frames drawn fresh one after the
+    // other are one moving image and fade nothing. While the fade lasts the layer's image
+    // carries the one faded from, with its weight. (A fresh image's id is set once it is kept.)
+    void fade(const std::string& layer, ChildImages& images, std::pair<size_t, int> slot,
+              const RenderSettings& settings) {
+        const auto image = images.find(slot);
+        Shown& s = shown[layer];
+        const bool fresh = image != images.end() && image->second.kept == 0;
+        const std::uint64_t now = image != images.end() ? image->second.kept : 0;
+        if (s.frame + 1 == frameNumber && !s.fresh && s.image != 0 && (fresh || now != s.image)) {
+            s.fadingFrom = s.image;
+            s.fadeStart = frameSeconds;
+        }
+        s.image = now;
+        s.fresh = fresh;
+        s.frame = frameNumber;
+        if (image == images.end() || s.fadingFrom == 0 || s.fadingFrom == now ||
+            settings.fadeSeconds <= 0.0f)
+            return;
+        const double weight = 1.0 - (frameSeconds - s.fadeStart) / settings.fadeSeconds;
+        const auto* from = imageCache.byId(s.fadingFrom);
+        if (weight <= 0.0 || !from) {
+            s.fadingFrom = 0;
+            return;
+        }
+        image->second.previous = from->image.get();
+        image->second.previousViewProjection = from->view.viewProjection;
+        image->second.previousWeight = static_cast<float>(std::min(weight, 1.0));
+    }
+
+    // Whether a frame with these settings keeps its portal images: for the cache to reuse, or
+    // to show where a path is cut or a portal is out of range. Projective mapping only.
+    bool keepsImages(const RenderSettings& s) const {
         const bool ranged = std::isfinite(s.portalRange) ||
                             std::any_of(scene.instances.begin(), scene.instances.end(),
                                         [](const Instance& i) { return i.portalSettings.range; });
-        keepImages = projective &&
-                     (s.cache || s.cutFallback == RenderSettings::CutFallback::LatestImage ||
-                      (ranged && s.rangeFallback == RenderSettings::RangeFallback::LatestImage));
+        return s.mapping.kind == Mapping::Kind::Projective &&
+               (s.cache || s.cutFallback == RenderSettings::CutFallback::LatestImage ||
+                (ranged && s.rangeFallback == RenderSettings::RangeFallback::LatestImage));
+    }
+
+    void prepareCache(const ViewTree& tree, const RenderSettings& s) {
+        ++frameNumber;
+        frameSeconds =
+            std::isfinite(s.time)
+                ? s.time
+                : std::chrono::duration<double>(std::chrono::steady_clock::now() - created).count();
+        // Layers not seen for a while are forgotten.
+        std::erase_if(shown,
+                      [&](const auto& entry) { return entry.second.frame + 8 < frameNumber; });
+        const bool projective = s.mapping.kind == Mapping::Kind::Projective;
+        reuseImages = s.cache && projective;
+        keepImages = keepsImages(s);
         char signature[256];
         std::snprintf(signature, sizeof signature, "%d %d %d %d %d %d %d %g %g %d %d", s.width,
                       s.height, static_cast<int>(s.refraction), s.portalResolution.value_or(0),
@@ -1645,6 +1775,7 @@ struct Renderer::Impl {
         glEnable(GL_CLIP_DISTANCE0);
         framePoints = settings.writePoints;
         frameGrid = settings.mapping.kind == Mapping::Kind::Grid;
+        frameFades = settings.fadeSeconds > 0.0f && keepsImages(settings);
         if (Status prepared = preparePrograms(tree); !prepared)
             return prepared.error();
         currentProgram = 0; // the host may have used programs of its own since

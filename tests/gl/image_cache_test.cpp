@@ -78,6 +78,41 @@ TEST(ImageCache, AKeptImageShowsPointsWithinItsPromisedErrorOfAFreshOne) {
     EXPECT_EQ(redrawn->cacheImages, 2u);
 }
 
+TEST(ImageCache, AKeptImageGivingWayToAFreshOneFadesOutOverTheFadeTime) {
+    const Scene scene = mirrorAndBackdrop();
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    ASSERT_TRUE(renderer);
+    RenderSettings s = test::sized(kSize, kSize);
+    s.cache = true;
+    s.fadeSeconds = 1.0f;
+    const Camera a = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
+    const Camera b = lookingAt({0.2f, 0, 0}, {0.2f, 0, -1}, 90.0f); // far past the bound
+    auto frameAt = [&](const Camera& camera, double time) {
+        s.time = time;
+        EXPECT_TRUE((*renderer)->renderFrame(camera, s));
+        return (*renderer)->readFrame();
+    };
+    (void)frameAt(a, 0.0);                     // drawn and kept
+    (void)frameAt(a, 0.1);                     // the kept image stands in
+    const LinearImage start = frameAt(b, 0.2); // drawn fresh: the kept one still at weight 1
+    const LinearImage half = frameAt(b, 0.7);  // half a fade later
+    const LinearImage end = frameAt(b, 1.3);   // the fade is over
+    EXPECT_NO_GL_ERROR();
+    // Over the mirror (the middle 32 x 32 pixels) the half-way frame is the mean of the two.
+    double largest = 0.0, moved = 0.0;
+    for (int y = kSize / 2 - 12; y < kSize / 2 + 12; ++y)
+        for (int x = kSize / 2 - 12; x < kSize / 2 + 12; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const size_t i = (static_cast<size_t>(y) * kSize + x) * 4 + c;
+                largest =
+                    std::max(largest, static_cast<double>(std::abs(
+                                          half.rgba[i] - 0.5f * (start.rgba[i] + end.rgba[i]))));
+                moved = std::max(moved, static_cast<double>(std::abs(start.rgba[i] - end.rgba[i])));
+            }
+    EXPECT_GT(moved, 0.5); // stripes moved: there was something to fade
+    EXPECT_LT(largest, 2e-3);
+}
+
 TEST(ImageCache, APortalOutOfRangeShowsItsLatestImage) {
     const Scene scene = mirrorAndBackdrop();
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
