@@ -43,7 +43,7 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
                         "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");
     command->add_flag("--cache", options.cache,
                       "Reuse portal images while a fresh one would differ by at most "
-                      "--cache-error pixels (README: image cache)");
+                      "--cache-error pixels (README: real time)");
     command
         ->add_option("--cache-error", options.cacheErrorPixels,
                      "Image cache: the largest error a kept image may show, final-image pixels")
@@ -75,8 +75,7 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
 void addPathOptions(CLI::App* command, vitrum::app::PathOptions& options) {
     command->add_option("--path", options.path,
                         "Frames along a camera path: a path file (README: camera paths), or "
-                        "'walkthrough' for the built-in scene's; --out FILE.png becomes "
-                        "FILE-0000.png, FILE-0001.png, ...");
+                        "'walkthrough' for the built-in scene's");
     command->add_option("--fps", options.fps, "Frames a second of path time, with --path")
         ->capture_default_str();
 }
@@ -122,7 +121,8 @@ int main(int argc, char** argv) {
                               "Also write the world point each pixel shows (PFM, for compare)");
     addPathOptions(renderCommand, render.path);
     renderCommand->add_flag("--no-images", render.noImages,
-                            "With --path: print the statistics only, write no frames");
+                            "With --path: print the statistics only, write no frames (else --out "
+                            "FILE.png becomes FILE-0000.png, FILE-0001.png, ...)");
 
     TraceOptions trace;
     CLI::App* traceCommand = app.add_subcommand(
