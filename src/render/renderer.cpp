@@ -628,38 +628,34 @@ vec2 portalCoord(mat4 toClip, int gridSet) {
 #endif
 }
 
-// What the reflection view shows at this point; black where there is none (a path that
-// stopped sees black).
 // FADE: a layer whose image changed source (a kept image giving way to a fresh one) mixes in
 // the one it showed before, by weights that fall from 1 to 0 over the fade's time.
-#if FADE
 layout(location = 74) uniform mat4 previousReflectionMatrix;
 layout(location = 75) uniform mat4 previousRefractionMatrix;
 layout(location = 76) uniform vec2 previousWeights; // reflection, refraction
 layout(binding = 5) uniform sampler2D previousReflection;
 layout(binding = 6) uniform sampler2D previousRefraction;
-#endif
 
-vec3 reflection() {
-    vec3 c = hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0)).rgb
-                           : vec3(0.0);
+// What a layer's view shows at this point; black where there is none (a path that stopped sees
+// black).
+vec3 layerColour(bool present, sampler2D image, mat4 toClip, int set, sampler2D previous,
+                 mat4 previousToClip, float previousWeight) {
+    vec3 c = present ? texture(image, portalCoord(toClip, set)).rgb : vec3(0.0);
 #if FADE
-    if (previousWeights.x > 0.0)
-        c = mix(c, texture(previousReflection, portalCoord(previousReflectionMatrix, 0)).rgb,
-                previousWeights.x);
+    if (previousWeight > 0.0)
+        c = mix(c, texture(previous, portalCoord(previousToClip, set)).rgb, previousWeight);
 #endif
     return c;
 }
 
+vec3 reflection() {
+    return layerColour(hasReflection, reflectionImage, reflectionMatrix, 0, previousReflection,
+                       previousReflectionMatrix, previousWeights.x);
+}
+
 vec3 refraction() {
-    vec3 c = hasRefraction ? texture(refractionImage, portalCoord(refractionMatrix, 1)).rgb
-                           : vec3(0.0);
-#if FADE
-    if (previousWeights.y > 0.0)
-        c = mix(c, texture(previousRefraction, portalCoord(previousRefractionMatrix, 1)).rgb,
-                previousWeights.y);
-#endif
-    return c;
+    return layerColour(hasRefraction, refractionImage, refractionMatrix, 1, previousRefraction,
+                       previousRefractionMatrix, previousWeights.y);
 }
 
 // The point a child view shows where this fragment samples it (the texel, unfiltered: a blend
