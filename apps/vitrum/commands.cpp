@@ -243,12 +243,6 @@ double median(std::vector<double> values) {
     return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-std::string formatNumber(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-}
-
 double percentile(std::vector<double> values, double q) {
     std::sort(values.begin(), values.end());
     return values.empty() ? 0.0

@@ -90,7 +90,6 @@ struct SceneAndCamera {
 Result<SceneAndCamera> openSceneAndCamera(const std::string& path, const CameraOptions& options);
 double median(std::vector<double> values);
 double percentile(std::vector<double> values, double q); // q in [0, 1], nearest rank
-std::string formatNumber(double value);                  // as typed: "0.5", "nan", "1e+30"
 std::string portalSummary(const Scene& scene);
 // The frames of a path: its camera at 0, 1/fps, 2/fps, ... seconds up to its end.
 struct PathFrames {

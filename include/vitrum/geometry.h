@@ -45,6 +45,13 @@ struct Bounds {
     float extent() const { return empty() ? 0.0f : glm::length(max - min); }
 };
 
+// A number as a user would type it, for messages: "0.5", "nan", "1e+30".
+inline std::string formatNumber(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
 // "(x, y, z)" with three decimals (millimetres for positions), for people to read.
 inline std::string formatVec3(const glm::vec3& v) {
     char text[96];

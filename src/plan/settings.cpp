@@ -1,19 +1,10 @@
 #include "vitrum/settings.h"
 
-#include <cstdio>
+#include "vitrum/geometry.h"
+
 #include <string>
 
 namespace vitrum {
-namespace {
-
-// A number as a user would type it: "0.5", "nan", "-1".
-std::string number(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-}
-
-} // namespace
 
 Status validate(const RenderSettings& s) {
     // GL limits are checked again when rendering; these are the bounds every GL has.
@@ -31,23 +22,23 @@ Status validate(const RenderSettings& s) {
         return Error{"portal resolution " + std::to_string(*s.portalResolution) +
                      ": must be 1 to " + std::to_string(kMaxImage)};
     if (!(s.portalTexelsPerPixel >= 0.0625f && s.portalTexelsPerPixel <= 16.0f))
-        return Error{"portal texels per pixel " + number(s.portalTexelsPerPixel) +
+        return Error{"portal texels per pixel " + formatNumber(s.portalTexelsPerPixel) +
                      ": must be 0.0625 to 16"};
     if (s.maxPortalPixels < 1 || s.maxPortalPixels > kMaxPortalPixels)
         return Error{"max portal pixels " + std::to_string(s.maxPortalPixels) + ": must be 1 to " +
                      std::to_string(kMaxPortalPixels) + " (no portal views: max views 0)"};
     if (!(s.vertexMinWorth >= 0.0f && s.vertexMinWorth <= 1.0f))
-        return Error{"vertex min worth " + number(s.vertexMinWorth) +
+        return Error{"vertex min worth " + formatNumber(s.vertexMinWorth) +
                      ": must be 0 to 1 (a share of the frame)"};
     if (!(s.cacheMaxErrorPixels >= 0.0f && s.cacheMaxErrorPixels <= 1000.0f))
-        return Error{"cache max error " + number(s.cacheMaxErrorPixels) +
+        return Error{"cache max error " + formatNumber(s.cacheMaxErrorPixels) +
                      ": must be 0 to 1000 pixels"};
     if (!(s.cacheMemoryMiB >= 1.0 && s.cacheMemoryMiB <= 65536.0))
-        return Error{"cache memory " + number(s.cacheMemoryMiB) + ": must be 1 to 65536 MiB"};
+        return Error{"cache memory " + formatNumber(s.cacheMemoryMiB) + ": must be 1 to 65536 MiB"};
     if (!(s.fadeSeconds >= 0.0f && s.fadeSeconds <= 60.0f))
-        return Error{"fade " + number(s.fadeSeconds) + ": must be 0 to 60 seconds"};
+        return Error{"fade " + formatNumber(s.fadeSeconds) + ": must be 0 to 60 seconds"};
     if (!(s.portalRange > 0.0f))
-        return Error{"portal range " + number(s.portalRange) + ": must be above 0 metres"};
+        return Error{"portal range " + formatNumber(s.portalRange) + ": must be above 0 metres"};
     if (s.maxDepth < 0 || s.maxDepth > 64)
         return Error{"max depth " + std::to_string(s.maxDepth) + ": must be 0 to 64"};
     if (s.maxViews < 0)

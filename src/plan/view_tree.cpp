@@ -73,16 +73,17 @@ float distanceToPolygon(const glm::vec3& p, const std::vector<glm::vec3>& polygo
     const float height = plane.signedDistance(p);
     const glm::vec3 foot = p - height * plane.normal;
     bool inside = polygon.size() >= 3;
+    // The foot is inside when it lies on the inner side of every edge, for either winding.
+    const float winding =
+        inside
+            ? glm::dot(glm::cross(polygon[1] - polygon[0], polygon[2] - polygon[0]), plane.normal)
+            : 0.0f;
     float nearest = std::numeric_limits<float>::max();
     for (size_t i = 0; i < polygon.size(); ++i) {
         const glm::vec3& a = polygon[i];
         const glm::vec3& b = polygon[(i + 1) % polygon.size()];
-        // The foot is inside when it lies on the inner side of every edge (either winding).
         const float side = glm::dot(glm::cross(b - a, foot - a), plane.normal);
-        const float first =
-            glm::dot(glm::cross(polygon[1] - polygon[0], polygon[2 % polygon.size()] - polygon[0]),
-                     plane.normal);
-        inside = inside && side * first >= 0.0f;
+        inside = inside && side * winding >= 0.0f;
         const glm::vec3 ab = b - a;
         const float t =
             glm::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-30f), 0.0f, 1.0f);

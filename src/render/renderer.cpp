@@ -939,14 +939,7 @@ public:
         free.pop_back();
         return target;
     }
-    void release(PortalTarget* target) {
-        const auto it = std::find_if(inUse_.begin(), inUse_.end(),
-                                     [&](const auto& t) { return t.get() == target; });
-        if (it == inUse_.end())
-            return; // not one of ours: nothing to give back
-        free_[{target->width, target->height, target->withPoints}].push_back(std::move(*it));
-        inUse_.erase(it);
-    }
+    void release(PortalTarget* target) { adopt(take(target)); }
     // Hands a target in use over to the caller (the image cache), out of the pool for good.
     std::unique_ptr<PortalTarget> take(PortalTarget* target) {
         const auto it = std::find_if(inUse_.begin(), inUse_.end(),
@@ -957,7 +950,7 @@ public:
         inUse_.erase(it);
         return taken;
     }
-    // Takes a target back (one the image cache no longer keeps), free for use.
+    // Takes a target back (given back, or one the image cache no longer keeps), free for use.
     void adopt(std::unique_ptr<PortalTarget> target) {
         if (!target)
             return;
@@ -973,12 +966,6 @@ public:
                           [&](const auto& t) { return t->lastUsed + kKeptFrames < frame_; });
             it = it->second.empty() ? free_.erase(it) : std::next(it);
         }
-    }
-    size_t size() const {
-        size_t n = inUse_.size();
-        for (const auto& [key, targets] : free_)
-            n += targets.size();
-        return n;
     }
 
 private:
@@ -1050,8 +1037,11 @@ struct Renderer::Impl {
         unsigned viewSerial = 0; // the view whose uniforms it holds (Impl::viewSerial)
     };
     std::map<ProgramKey, CompiledProgram> programs;
-    // What the scene's materials need of the fragment stage: (shading, textured) pairs.
+    // What the scene's materials need of the fragment stage: (shading, textured) pairs; its
+    // lights as the fragment stage lists them; whether any portal has a range of its own.
     std::vector<std::pair<Shading, bool>> materialVariants;
+    const std::string listedLights;
+    const bool portalRanges;
     // The view being drawn: how its program places geometry, the primitives its draws take,
     // its serial (so that a program gets the view's uniforms once), the frame's points and
     // mapping, and the glass volume's planes a warped view keeps to.
@@ -1084,7 +1074,10 @@ struct Renderer::Impl {
     int maxSize = 0;
     int maxTextureSize = 0;
 
-    Impl(const Scene& s, GpuScene g) : scene(s), gpu(std::move(g)) {
+    Impl(const Scene& s, GpuScene g)
+        : scene(s), gpu(std::move(g)), listedLights(lightSum(s)),
+          portalRanges(std::any_of(s.instances.begin(), s.instances.end(),
+                                   [](const Instance& i) { return i.portalSettings.range; })) {
         for (const Mesh& mesh : scene.meshes)
             for (const Primitive& primitive : mesh.primitives) {
                 const Material& m = scene.materials[primitive.material];
@@ -1124,7 +1117,7 @@ struct Renderer::Impl {
                     if (programs.contains(key) ||
                         (fading && (!frameFades || (shading != kMirror && shading != kGlass))))
                         continue;
-                    Result<gl::Program> built = buildProgram(key, lightSum(scene));
+                    Result<gl::Program> built = buildProgram(key, listedLights);
                     if (!built)
                         return built.error();
                     const GLuint id = built->id();
@@ -1299,24 +1292,24 @@ struct Renderer::Impl {
             if (draw.stop == StopReason::OutOfRange && portal.kind == PortalKind::Glass &&
                 !images.contains({d, 0}) && !images.contains({d, 1}))
                 continue;
-            const auto reflected = images.find({d, 0}), refracted = images.find({d, 1});
+            const ChildImages::const_iterator layers[2] = {images.find({d, 0}),
+                                                           images.find({d, 1})};
             const float previous[2] = {
-                reflected != images.end() ? reflected->second.previousWeight : 0.0f,
-                refracted != images.end() ? refracted->second.previousWeight : 0.0f};
+                layers[0] != images.end() ? layers[0]->second.previousWeight : 0.0f,
+                layers[1] != images.end() ? layers[1]->second.previousWeight : 0.0f};
             const bool fading = previous[0] > 0.0f || previous[1] > 0.0f;
             if (!setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass,
                              fading))
                 continue;
             if (fading) {
                 glUniform2f(kPreviousWeights, previous[0], previous[1]);
-                for (const auto& [layer, image] :
-                     {std::pair{0, reflected}, std::pair{1, refracted}}) {
+                for (int layer = 0; layer < 2; ++layer) {
                     if (previous[layer] <= 0.0f)
                         continue;
                     glUniformMatrix4fv(
                         layer == 0 ? kPreviousReflectionMatrix : kPreviousRefractionMatrix, 1,
-                        GL_FALSE, glm::value_ptr(image->second.previousViewProjection));
-                    glBindTextureUnit(5 + layer, image->second.previous->colour.id());
+                        GL_FALSE, glm::value_ptr(layers[layer]->second.previousViewProjection));
+                    glBindTextureUnit(5 + layer, layers[layer]->second.previous->colour.id());
                 }
             }
             setInstance(portal.instance, view);
@@ -1334,7 +1327,7 @@ struct Renderer::Impl {
             glm::mat4 matrices[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};
             int warpedLookup = 0;
             for (int layer = 0; layer < 2; ++layer) {
-                const auto image = images.find({d, layer});
+                const auto image = layers[layer];
                 const bool present = image != images.end();
                 glUniform1i(layer == 0 ? kHasReflection : kHasRefraction, present ? 1 : 0);
                 if (!present)
@@ -1536,11 +1529,18 @@ struct Renderer::Impl {
                 v.height};
     }
 
+    // A child image drawn this frame: its target, its view, and the layer that shows it (for
+    // the fade's record once the image is kept; empty when images are not kept).
+    struct DrawnChild {
+        PortalTarget* target;
+        int view;
+        std::string layer;
+    };
+
     // The image that stands for child `child` of a view: a kept one within the cache's bound,
     // else the child drawn now (its subtree first), recorded in `drawn`.
     Result<ChildImage> childImage(const ViewTree& tree, int child, const RenderSettings& settings,
-                                  FrameStats& stats, std::vector<PortalTarget*>& drawn,
-                                  std::vector<int>& drawnViews) {
+                                  FrameStats& stats, std::vector<DrawnChild>& drawn) {
         const View& view = tree.views[static_cast<size_t>(child)];
         const bool warped = view.warp.count > 0;
         if (reuseImages)
@@ -1550,8 +1550,7 @@ struct Renderer::Impl {
         Result<PortalTarget*> image = drawSubtree(tree, child, settings, stats);
         if (!image)
             return image.error();
-        drawn.push_back(*image);
-        drawnViews.push_back(child);
+        drawn.push_back({*image, child, {}});
         return ChildImage{*image, view.projection * view.view, warped};
     }
 
@@ -1561,16 +1560,13 @@ struct Renderer::Impl {
                                       const RenderSettings& settings, FrameStats& stats) {
         const View& view = tree.views[static_cast<size_t>(index)];
         ChildImages images;
-        std::vector<PortalTarget*> drawn;
-        std::vector<int> drawnViews;
-        std::vector<std::pair<std::string, size_t>> layersDrawn; // (layer, index in drawn)
+        std::vector<DrawnChild> drawn;
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];
             for (int layer = 0; layer < 2; ++layer) {
                 const int child = layer == 0 ? draw.reflection : draw.refraction;
                 if (child >= 0) {
-                    Result<ChildImage> image =
-                        childImage(tree, child, settings, stats, drawn, drawnViews);
+                    Result<ChildImage> image = childImage(tree, child, settings, stats, drawn);
                     if (!image)
                         return image.error();
                     images[{d, layer}] = *image;
@@ -1586,7 +1582,7 @@ struct Renderer::Impl {
                     fade(key, images, {d, layer}, settings);
                     const auto image = images.find({d, layer});
                     if (image != images.end() && image->second.kept == 0)
-                        layersDrawn.emplace_back(key, drawn.size() - 1);
+                        drawn.back().layer = key;
                 }
             }
         }
@@ -1603,21 +1599,20 @@ struct Renderer::Impl {
         drawOneView(tree, index, framebuffer, settings, images, stats);
         // Children drawn fresh: kept for later frames, or back to the pool.
         const auto budget = static_cast<std::size_t>(settings.cacheMemoryMiB * 1024.0 * 1024.0);
-        for (size_t c = 0; c < drawn.size(); ++c) {
+        for (const DrawnChild& child : drawn) {
             if (!keepImages) {
-                pool.release(drawn[c]);
+                pool.release(child.target);
                 continue;
             }
-            const std::size_t bytes = static_cast<std::size_t>(drawn[c]->width) *
-                                      static_cast<std::size_t>(drawn[c]->height) *
-                                      (drawn[c]->withPoints ? 28 : 12);
+            const std::size_t bytes = static_cast<std::size_t>(child.target->width) *
+                                      static_cast<std::size_t>(child.target->height) *
+                                      (child.target->withPoints ? 28 : 12);
             for (std::unique_ptr<PortalTarget>& evicted :
-                 imageCache.insert(cacheView(tree, drawnViews[c]), bytes, frameNumber,
-                                   pool.take(drawn[c]), budget))
+                 imageCache.insert(cacheView(tree, child.view), bytes, frameNumber,
+                                   pool.take(child.target), budget))
                 pool.adopt(std::move(evicted));
-            for (const auto& [layer, index] : layersDrawn)
-                if (index == c)
-                    shown[layer].image = imageCache.lastId();
+            if (!child.layer.empty())
+                shown[child.layer].image = imageCache.lastId();
         }
         if (own && settings.keepViewImages)
             viewImages.push_back(
@@ -1681,9 +1676,7 @@ struct Renderer::Impl {
     // Whether a frame with these settings keeps its portal images: for the cache to reuse, or
     // to show where a path is cut or a portal is out of range. Projective mapping only.
     bool keepsImages(const RenderSettings& s) const {
-        const bool ranged = std::isfinite(s.portalRange) ||
-                            std::any_of(scene.instances.begin(), scene.instances.end(),
-                                        [](const Instance& i) { return i.portalSettings.range; });
+        const bool ranged = std::isfinite(s.portalRange) || portalRanges;
         return s.mapping.kind == Mapping::Kind::Projective &&
                (s.cache || s.cutFallback == RenderSettings::CutFallback::LatestImage ||
                 (ranged && s.rangeFallback == RenderSettings::RangeFallback::LatestImage));
