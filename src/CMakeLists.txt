@@ -1,4 +1,4 @@
-vitrum_room(math SOURCES math/camera_math.cpp math/log.cpp math/portal_math.cpp)
+vitrum_room(math SOURCES math/camera_math.cpp math/check.cpp math/log.cpp math/portal_math.cpp)
 
 vitrum_room(image SOURCES image/image.cpp image/metrics.cpp image/pfm.cpp
     PRIVATE_DEPS ${STB_LIBRARY} Threads::Threads)
@@ -14,7 +14,8 @@ vitrum_room(scene
 target_include_directories(vitrum_scene PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}
     ${NLOHMANN_JSON_INCLUDE_DIR})
 
-vitrum_room(plan SOURCES plan/view_tree.cpp plan/settings.cpp DEPS vitrum::scene vitrum::math)
+vitrum_room(plan SOURCES plan/view_tree.cpp plan/settings.cpp plan/draw_list.cpp plan/portal_grid.cpp
+    DEPS vitrum::scene vitrum::math)
 
 vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp
     DEPS PkgConfig::EPOXY PkgConfig::EGL)
@@ -22,7 +23,22 @@ vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp
 # The windowed context lives apart so that only programs with windows link GLFW.
 vitrum_room(window SOURCES gl/glfw_context.cpp DEPS vitrum::gl glfw)
 
-vitrum_room(render SOURCES render/renderer.cpp render/gpu_scene.cpp
+# The GLSL files, embedded into the render library as strings (render/shader_sources.h).
+set(VITRUM_SHADERS forward.vert warp.vert refracted_path.glsl warp.tesc warp.tese surface.frag)
+list(TRANSFORM VITRUM_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/render/shaders/
+    OUTPUT_VARIABLE VITRUM_SHADER_PATHS)
+string(REPLACE ";" "," VITRUM_SHADER_LIST "${VITRUM_SHADERS}") # one argument of the command
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp
+        -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/render/shaders -DSHADERS=${VITRUM_SHADER_LIST}
+        -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    DEPENDS ${VITRUM_SHADER_PATHS} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    COMMENT "Embedding the shaders")
+
+vitrum_room(render
+    SOURCES render/renderer.cpp render/gpu_scene.cpp render/programs.cpp
+            render/profiler.cpp render/shader_interface.cpp render/targets.cpp
+            ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp
     DEPS vitrum::plan vitrum::scene vitrum::gl vitrum::image)
 
 

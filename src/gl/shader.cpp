@@ -27,7 +27,8 @@ const char* stageName(GLenum type) {
     }
 }
 
-Result<Shader> compile(std::string_view name, GLenum type, std::string_view source) {
+Result<Shader> compile(std::string_view name, GLenum type, std::string_view source,
+                       std::span<const std::string_view> sourceNames) {
     Shader shader(type);
     const char* text = source.data();
     const auto length = static_cast<GLint>(source.size());
@@ -37,7 +38,8 @@ Result<Shader> compile(std::string_view name, GLenum type, std::string_view sour
     glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &ok);
     if (!ok)
         return Error{std::string(name) + ": " + stageName(type) +
-                     " shader does not compile: " + shaderLog(shader.id())};
+                     " shader does not compile: " +
+                     nameSourceLines(shaderLog(shader.id()), sourceNames)};
     return shader;
 }
 
@@ -50,7 +52,8 @@ Result<Program> linkProgram(std::string_view name, std::string_view vertexSource
 
 Result<Program> linkProgram(std::string_view name, std::string_view vertexSource,
                             std::string_view controlSource, std::string_view evaluationSource,
-                            std::string_view fragmentSource) {
+                            std::string_view fragmentSource,
+                            std::span<const std::string_view> sourceNames) {
     const std::pair<GLenum, std::string_view> stages[] = {
         {GL_VERTEX_SHADER, vertexSource},
         {GL_TESS_CONTROL_SHADER, controlSource},
@@ -60,7 +63,7 @@ Result<Program> linkProgram(std::string_view name, std::string_view vertexSource
     for (const auto& [stage, source] : stages) {
         if (source.empty())
             continue;
-        Result<Shader> shader = compile(name, stage, source);
+        Result<Shader> shader = compile(name, stage, source, sourceNames);
         if (!shader)
             return shader.error();
         shaders.push_back(std::move(shader).value());
@@ -81,6 +84,43 @@ Result<Program> linkProgram(std::string_view name, std::string_view vertexSource
         return Error{std::string(name) + ": program does not link: " + log.c_str()};
     }
     return program;
+}
+
+std::string nameSourceLines(std::string_view log, std::span<const std::string_view> names) {
+    // The number of decimal digits at `at` (at most `most`, else 0) and their value.
+    const auto number = [](std::string_view text, size_t at, size_t most) {
+        size_t digits = 0;
+        long value = 0;
+        while (at + digits < text.size() && text[at + digits] >= '0' && text[at + digits] <= '9')
+            value = value * 10 + (text[at + digits++] - '0');
+        return digits > most ? std::pair<size_t, long>{0, 0} : std::pair{digits, value};
+    };
+    std::string out;
+    size_t start = 0;
+    while (start < log.size()) {
+        size_t end = log.find('\n', start);
+        end = end == std::string_view::npos ? log.size() : end + 1;
+        const std::string_view line = log.substr(start, end - start);
+        start = end;
+        // "S:L" (Mesa) or "S(L" (NVIDIA): source string S, line L.
+        const auto [stringDigits, unused] = number(line, 0, 6);
+        if (stringDigits == 0 || stringDigits >= line.size() ||
+            (line[stringDigits] != ':' && line[stringDigits] != '(')) {
+            out.append(line);
+            continue;
+        }
+        const auto [lineDigits, lineNumber] = number(line, stringDigits + 1, 9);
+        const auto part = static_cast<size_t>(lineNumber / kLinesPerSource);
+        if (lineDigits == 0 || part >= names.size()) {
+            out.append(line);
+            continue;
+        }
+        out.append(names[part])
+            .append(1, line[stringDigits])
+            .append(std::to_string(lineNumber % kLinesPerSource))
+            .append(line.substr(stringDigits + 1 + lineDigits));
+    }
+    return out;
 }
 
 Status checkFramebuffer(const Framebuffer& framebuffer, std::string_view what) {

@@ -105,7 +105,7 @@ RefractedPath refractedPath(const WarpInterfaces& interfaces, const glm::vec3& e
 // not seen through this chain, e.g. above a pool's water line behind its side face), the result is
 // the first-interface solution with `exact` false; the renderer clips such vertices away (drawn
 // anywhere, they could hide what the chain does show). The shader's chainPath
-// (src/render/renderer.cpp) is the same in float.
+// (src/render/shaders/refracted_path.glsl) is the same in float.
 constexpr double kChainTolerance = 1e-4;
 RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, const glm::vec3& x);
 
@@ -122,7 +122,7 @@ bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const g
 // the warped curve strays less than kTessellationDeviationPixels from its chords (the
 // deviation of the warped midpoint from the chord, falling with the square of the segment
 // count), within [1, kMaxTessellationLevel]. The tessellation control shader in
-// src/render/renderer.cpp computes the same.
+// src/render/shaders/warp.tesc computes the same.
 constexpr float kTessellationSegmentPixels = 8.0f;
 constexpr float kTessellationDeviationPixels = 0.25f;
 constexpr float kMaxTessellationLevel = 64.0f;

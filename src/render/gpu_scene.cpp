@@ -1,6 +1,7 @@
 #include "render/gpu_scene.h"
 
 #include "gl/shader.h"
+#include "render/shader_interface.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@
 namespace vitrum {
 namespace {
 
-// std430 layout of one light; must match `struct Light` in the forward shader.
+// std430 layout of one light; must match `struct Light` in shaders/surface.frag.
 struct GpuLight {
     glm::vec4 positionType;   // xyz world position (m), w: 0 directional, 1 point, 2 spot
     glm::vec4 directionRange; // xyz unit direction the light points, w: range (m, 0 = none)
@@ -23,10 +24,10 @@ void bindVertexFormat(GLuint vao, const gl::Buffer& vertices) {
         GLuint location;
         GLint size;
         size_t offset;
-    } attributes[] = {{0, 3, offsetof(Vertex, position)},
-                      {1, 3, offsetof(Vertex, normal)},
-                      {2, 2, offsetof(Vertex, uv)},
-                      {3, 4, offsetof(Vertex, color)}};
+    } attributes[] = {{shader::kPositionAttribute, 3, offsetof(Vertex, position)},
+                      {shader::kNormalAttribute, 3, offsetof(Vertex, normal)},
+                      {shader::kUvAttribute, 2, offsetof(Vertex, uv)},
+                      {shader::kColorAttribute, 4, offsetof(Vertex, color)}};
     for (const auto& a : attributes) {
         glEnableVertexArrayAttrib(vao, a.location);
         glVertexArrayAttribFormat(vao, a.location, a.size, GL_FLOAT, GL_FALSE,

@@ -1,6 +1,6 @@
 // The reference tracer: Whitted-style rays through Embree's BVH, shaded by SCENES.md with the
-// formulas of the rasterizer's forward shader (src/render/renderer.cpp), so that the two differ
-// only in how mirror and glass images are formed.
+// formulas of the rasterizer's fragment shader (src/render/shaders/surface.frag), so that the
+// two differ only in how mirror and glass images are formed.
 #include "vitrum/tracer.h"
 
 #include "math/camera_math.h"

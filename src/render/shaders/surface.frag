@@ -1,0 +1,249 @@
+// The fragment stage of every program: SCENES.md "Surfaces" (base colour, lit, mirror and
+// glass with the portal images as their layers), with the variant defines of
+// render/programs.cpp.
+struct Light {
+    vec4 positionType;   // w: 0 directional, 1 point, 2 spot
+    vec4 directionRange; // w: range, 0 for none
+    vec4 colorIntensity;
+    vec4 cone;           // cos(outer), cos(inner)
+};
+// Listed lights (LIGHT_SUM) are read from a uniform block, which llvmpipe loads once for all
+// pixels; the loop over many reads a storage buffer. The same buffer, std140 = std430 here.
+#ifdef LIGHT_SUM
+layout(std140, binding = LIGHTS_BINDING) uniform Lights { Light lights[LIGHT_COUNT]; };
+#else
+layout(std430, binding = LIGHTS_BINDING) readonly buffer Lights { Light lights[]; };
+#endif
+// The paper's grid mapping: for the reflection (0) and refraction (1) image, the grid's
+// rectangle in the portal's plane and (N + 1)² texture coordinates at its corners.
+struct GridFrame {
+    vec4 origin;
+    vec4 u;
+    vec4 v;
+};
+layout(std430, binding = GRID_BINDING) readonly buffer Grid {
+    GridFrame gridFrames[2];
+    vec2 gridCoords[];
+};
+
+// The program is made for one shading (SHADING: 0 L = B, 1 lit, 2 mirror, 3 glass), with or
+// without a base colour texture (TEXTURED), world points (WRITE_POINTS) and the grid mapping
+// (GRID_MAPPING): llvmpipe runs every branch of a shader for every pixel, masked, so work a
+// material does not need is compiled out, not skipped at run time.
+layout(location = BASE_COLOR_FACTOR_LOCATION) uniform vec4 baseColorFactor;
+layout(location = AMBIENT_LOCATION) uniform vec3 ambient;
+layout(location = LIGHT_COUNT_LOCATION) uniform int lightCount;
+layout(location = DOUBLE_SIDED_LOCATION) uniform bool doubleSided;
+// World space to the reflection view's clip space; the same for the refraction view.
+layout(location = REFLECTION_MATRIX_LOCATION) uniform mat4 reflectionMatrix;
+layout(location = REFRACTION_MATRIX_LOCATION) uniform mat4 refractionMatrix;
+layout(location = HAS_REFLECTION_LOCATION) uniform bool hasReflection;
+layout(location = HAS_REFRACTION_LOCATION) uniform bool hasRefraction;
+// The portal's normal, towards the eye.
+layout(location = FACING_NORMAL_LOCATION) uniform vec3 facingNormal;
+layout(location = N_NEAR_LOCATION) uniform float nNear;
+layout(location = N_FAR_LOCATION) uniform float nFar;
+layout(location = TRANSMISSION_LOCATION) uniform float transmission;
+layout(location = FRESNEL_MODE_LOCATION) uniform int fresnelMode; // 0 Schlick, 1 exact, 2 none
+// The view's (virtual) eye, world space.
+layout(location = EYE_POSITION_LOCATION) uniform vec3 eyePosition;
+layout(location = GRID_SIZE_LOCATION) uniform int gridSize; // N of the grid mapping
+// Bit 0 (reflection), bit 1 (refraction): the child sees from this view's eye through a warp
+// (vertex mode), so its image is sampled where this point is drawn, not where it is.
+layout(location = WARPED_LOOKUP_LOCATION) uniform int warpedLookup;
+// A warped view inside a (convex) volume draws only what lies inside it: what lies beyond its
+// faces is seen through them, in their children. Without this the warp's chords would let
+// surfaces a millimetre outside a face (a pool's tiles) poke through it. Planes outwards,
+// moved out by the clip offset. Only in the warp program (WARPED_VIEW), so that the forward
+// program keeps no discard.
+#ifdef WARPED_VIEW
+layout(location = VOLUME_PLANE_COUNT_LOCATION) uniform int volumePlaneCount;
+layout(location = VOLUME_PLANES_LOCATION) uniform vec4 volumePlanes[MAX_VOLUME_PLANES];
+#endif
+layout(binding = BASE_COLOR_TEXTURE_UNIT) uniform sampler2D baseColorTexture;
+layout(binding = REFLECTION_IMAGE_UNIT) uniform sampler2D reflectionImage;
+layout(binding = REFRACTION_IMAGE_UNIT) uniform sampler2D refractionImage;
+layout(binding = REFLECTION_POINTS_UNIT) uniform sampler2D reflectionPoints;
+layout(binding = REFRACTION_POINTS_UNIT) uniform sampler2D refractionPoints;
+in vec3 worldPosition;
+in vec3 worldNormal;
+in vec2 texCoord;
+in vec4 vertexColor;
+in vec3 warpedPosition;
+in vec3 incidentDirection;
+layout(location = FRAG_COLOR_OUTPUT) out vec4 fragColor;
+#if WRITE_POINTS
+// With RenderSettings::writePoints: xyz the world point the pixel's primary path ends on; w
+// the flags kHasPoint (1) and kThroughPortal (2).
+layout(location = FRAG_POINT_OUTPUT) out vec4 fragPoint;
+#endif
+
+// One light's irradiance at this point on the normal n; `type` 0 directional, 1 point, 2 spot.
+vec3 lightIrradiance(Light light, int type, vec3 n) {
+    vec3 toLight;
+    vec3 e = light.colorIntensity.rgb * light.colorIntensity.w;
+    if (type == 0) {
+        toLight = -light.directionRange.xyz;
+    } else {
+        vec3 d = light.positionType.xyz - worldPosition;
+        float distance = length(d);
+        float range = light.directionRange.w;
+        if (range > 0.0 && distance > range)
+            return vec3(0.0);
+        toLight = d / distance;
+        e /= distance * distance;
+        if (type == 2) {
+            // KHR_lights_punctual's cone falloff between the outer and inner angles.
+            float cd = dot(light.directionRange.xyz, -toLight);
+            float t = clamp((cd - light.cone.x) / max(light.cone.y - light.cone.x, 1e-4),
+                            0.0, 1.0);
+            e *= t * t;
+        }
+    }
+    return max(dot(n, toLight), 0.0) * e;
+}
+
+// The scene's lights, each with its type known when compiling (LIGHT_SUM, made by the
+// renderer: "sum += lightIrradiance(lights[0], 1, n);" a light), so that every pixel runs only
+// its lights' own formulas; more than kMaxListedLights: a loop over them all.
+vec3 irradiance(vec3 n) {
+    vec3 sum = vec3(0.0);
+#ifdef LIGHT_SUM
+    LIGHT_SUM
+#else
+    for (int i = 0; i < lightCount; ++i)
+        sum += lightIrradiance(lights[i], int(lights[i].positionType.w), n);
+#endif
+    return sum;
+}
+
+// Where this fragment's point lands in a portal image: exactly (projective) or by the paper's
+// linear interpolation of texture coordinates over an N × N grid.
+vec2 portalCoord(mat4 toClip, int gridSet) {
+#if !GRID_MAPPING
+    vec3 x = ((warpedLookup >> gridSet) & 1) != 0 ? warpedPosition : worldPosition;
+    vec4 clip = toClip * vec4(x, 1.0);
+    return 0.5 * clip.xy / clip.w + 0.5;
+#else
+    vec3 d = worldPosition - gridFrames[gridSet].origin.xyz;
+    vec3 u = gridFrames[gridSet].u.xyz;
+    vec3 v = gridFrames[gridSet].v.xyz;
+    vec2 ab = clamp(vec2(dot(d, u) / dot(u, u), dot(d, v) / dot(v, v)), 0.0, 1.0) *
+              float(gridSize);
+    ivec2 cell = min(ivec2(ab), ivec2(gridSize - 1));
+    vec2 f = ab - vec2(cell);
+    int row = gridSize + 1;
+    int base = gridSet * row * row + cell.y * row + cell.x;
+    vec2 c00 = gridCoords[base], c10 = gridCoords[base + 1];
+    vec2 c01 = gridCoords[base + row], c11 = gridCoords[base + row + 1];
+    // Each cell is two triangles, (00, 10, 11) and (00, 11, 01), interpolated linearly.
+    if (f.x >= f.y)
+        return c00 + f.x * (c10 - c00) + f.y * (c11 - c10);
+    return c00 + f.y * (c01 - c00) + f.x * (c11 - c01);
+#endif
+}
+
+// FADE: a layer whose image changed source (a kept image giving way to a fresh one) mixes in
+// the one it showed before, by weights that fall from 1 to 0 over the fade's time.
+layout(location = PREVIOUS_REFLECTION_MATRIX_LOCATION) uniform mat4 previousReflectionMatrix;
+layout(location = PREVIOUS_REFRACTION_MATRIX_LOCATION) uniform mat4 previousRefractionMatrix;
+layout(location = PREVIOUS_WEIGHTS_LOCATION) uniform vec2 previousWeights; // reflection, refraction
+layout(binding = PREVIOUS_REFLECTION_UNIT) uniform sampler2D previousReflection;
+layout(binding = PREVIOUS_REFRACTION_UNIT) uniform sampler2D previousRefraction;
+
+// What a layer's view shows at this point; black where there is none (a path that stopped sees
+// black).
+vec3 layerColour(bool present, sampler2D image, mat4 toClip, int set, sampler2D previous,
+                 mat4 previousToClip, float previousWeight) {
+    vec3 c = present ? texture(image, portalCoord(toClip, set)).rgb : vec3(0.0);
+#if FADE
+    if (previousWeight > 0.0)
+        c = mix(c, texture(previous, portalCoord(previousToClip, set)).rgb, previousWeight);
+#endif
+    return c;
+}
+
+vec3 reflection() {
+    return layerColour(hasReflection, reflectionImage, reflectionMatrix, 0, previousReflection,
+                       previousReflectionMatrix, previousWeights.x);
+}
+
+vec3 refraction() {
+    return layerColour(hasRefraction, refractionImage, refractionMatrix, 1, previousRefraction,
+                       previousRefractionMatrix, previousWeights.y);
+}
+
+// The point a child view shows where this fragment samples it (the texel, unfiltered: a blend
+// of points across a silhouette would be a point on no surface), marked as seen through a
+// portal.
+vec4 childPoint(sampler2D points, bool present, mat4 toClip, int gridSet) {
+    if (!present)
+        return vec4(0.0, 0.0, 0.0, float(THROUGH_PORTAL_FLAG));
+    ivec2 size = textureSize(points, 0);
+    ivec2 texel = clamp(ivec2(portalCoord(toClip, gridSet) * vec2(size)), ivec2(0), size - 1);
+    vec4 p = texelFetch(points, texel, 0);
+    // Its own has-point flag kept, the through-portal flag set.
+    return vec4(p.xyz, mod(p.w, float(THROUGH_PORTAL_FLAG)) + float(THROUGH_PORTAL_FLAG));
+}
+
+float fresnel(float cos1) {
+    float eta = nNear / nFar;
+    float k = 1.0 - eta * eta * (1.0 - cos1 * cos1);
+    if (k < 0.0)
+        return 1.0;  // total internal reflection
+    float cos2 = sqrt(k);
+    if (fresnelMode == 2)
+        return 0.0;
+    if (fresnelMode == 1) {
+        float rs = (nNear * cos1 - nFar * cos2) / (nNear * cos1 + nFar * cos2);
+        float rp = (nFar * cos1 - nNear * cos2) / (nFar * cos1 + nNear * cos2);
+        return 0.5 * (rs * rs + rp * rp);
+    }
+    float c = nNear <= nFar ? cos1 : cos2;  // Schlick's cosine on the less dense side
+    float f0 = (nNear - nFar) / (nNear + nFar);
+    f0 *= f0;
+    return f0 + (1.0 - f0) * pow(1.0 - clamp(c, 0.0, 1.0), 5.0);
+}
+
+void main() {
+    vec4 base = baseColorFactor * vertexColor;
+#if TEXTURED
+    base *= texture(baseColorTexture, texCoord);
+#endif
+#ifdef WARPED_VIEW
+    for (int i = 0; i < volumePlaneCount; ++i)
+        if (dot(volumePlanes[i], vec4(worldPosition, 1.0)) > 0.0)
+            discard;
+#endif
+#if SHADING == 0
+    vec3 color = base.rgb;
+#elif SHADING == 1
+    vec3 n = normalize(worldNormal);
+    if (doubleSided && !gl_FrontFacing)
+        n = -n;
+    vec3 color = base.rgb * (ambient + irradiance(n));
+#elif SHADING == 2
+    vec3 color = baseColorFactor.rgb * reflection();
+#else
+    // Clear glass (t = 1) has no lit term: its lights are not worth evaluating.
+    vec3 lit = transmission < 1.0 ? base.rgb * (ambient + irradiance(facingNormal))
+                                  : vec3(0.0);
+    float cos1 = abs(dot(normalize(incidentDirection), facingNormal));
+    float f = fresnel(cos1);
+    vec3 reflected = reflection();
+    vec3 refracted = refraction();
+    vec3 color = (1.0 - transmission) * lit +
+                 transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
+#endif
+    fragColor = vec4(color, 1.0);
+#if WRITE_POINTS && SHADING == 2
+    fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
+#elif WRITE_POINTS && SHADING == 3
+    // Without a refraction view (total internal reflection): the reflection's point.
+    fragPoint = hasRefraction
+        ? childPoint(refractionPoints, true, refractionMatrix, 1)
+        : childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
+#elif WRITE_POINTS
+    fragPoint = vec4(worldPosition, float(HAS_POINT_FLAG));
+#endif
+}

@@ -1,0 +1,82 @@
+// Vertex mode's tessellation control stage: the levels of vertexTessellationLevel() of
+// src/math/portal_math.cpp (one segment per TESSELLATION_SEGMENT_PIXELS of the warped edge,
+// and enough that the warped curve strays under TESSELLATION_DEVIATION_PIXELS from its
+// chords), and no patch where the triangle is clipped or off screen. Follows
+// refracted_path.glsl.
+layout(vertices = 3) out;
+in vec3 vsPosition[];
+in vec3 vsNormal[];
+in vec2 vsUv[];
+in vec4 vsColor[];
+out vec3 tcPosition[];
+out vec3 tcNormal[];
+out vec2 tcUv[];
+out vec4 tcColor[];
+
+vec4 clipOf(vec3 x) { return viewProjection * vec4(warp(x), 1.0); }
+
+float level(vec4 ca, vec4 cb, vec4 cm) {
+    if (ca.w <= 1e-6 || cb.w <= 1e-6 || cm.w <= 1e-6)
+        return MAX_TESSELLATION_LEVEL;
+    vec2 halfSize = 0.5 * viewportSize;
+    vec2 pa = halfSize * ca.xy / ca.w, pb = halfSize * cb.xy / cb.w, pm = halfSize * cm.xy / cm.w;
+    float segments = max(length(pa - pb) / TESSELLATION_SEGMENT_PIXELS,
+                         sqrt(length(pm - 0.5 * (pa + pb)) / TESSELLATION_DEVIATION_PIXELS));
+    return clamp(ceil(segments), 1.0, MAX_TESSELLATION_LEVEL);
+}
+
+// True when the warped corners and edge midpoints all lie beyond one side of the frustum by
+// more than the edges bend (the midpoints' deviation from the chords, twice, in clip units).
+bool outsideFrustum(vec4 c[6]) {
+    float bend = 0.0;
+    for (int e = 0; e < 3; ++e) {
+        vec4 a = c[e], b = c[(e + 1) % 3], m = c[3 + e];
+        if (a.w <= 1e-6 || b.w <= 1e-6 || m.w <= 1e-6)
+            return false;
+        bend = max(bend, length(m.xy / m.w - 0.5 * (a.xy / a.w + b.xy / b.w)));
+    }
+    float margin = 2.0 * bend;
+    for (int axis = 0; axis < 2; ++axis)
+        for (int sign = -1; sign <= 1; sign += 2) {
+            bool all = true;
+            for (int i = 0; i < 6 && all; ++i)
+                all = sign * c[i][axis] / c[i].w > 1.0 + margin;
+            if (all)
+                return true;
+        }
+    return false;
+}
+
+void main() {
+    tcPosition[gl_InvocationID] = vsPosition[gl_InvocationID];
+    tcNormal[gl_InvocationID] = vsNormal[gl_InvocationID];
+    tcUv[gl_InvocationID] = vsUv[gl_InvocationID];
+    tcColor[gl_InvocationID] = vsColor[gl_InvocationID];
+    if (gl_InvocationID == 0) {
+        bool kept = false;
+        for (int i = 0; i < 3; ++i)
+            kept = kept || dot(clipPlane, vec4(vsPosition[i], 1.0)) >= 0.0;
+        vec4 c[6];
+        if (kept) {
+            for (int i = 0; i < 3; ++i) {
+                c[i] = clipOf(vsPosition[i]);
+                c[3 + i] = clipOf(0.5 * (vsPosition[i] + vsPosition[(i + 1) % 3]));
+            }
+            kept = !outsideFrustum(c);
+        }
+        if (!kept) {
+            // Wholly on the clipped side (clip distances are linear), or outside the frustum:
+            // no patch at all.
+            gl_TessLevelOuter[0] = gl_TessLevelOuter[1] = gl_TessLevelOuter[2] = 0.0;
+            gl_TessLevelInner[0] = 0.0;
+        } else {
+            // Outer level k belongs to the edge opposite corner k; the same formula on the
+            // same two corners on both sides of a shared edge, so no cracks.
+            gl_TessLevelOuter[0] = level(c[1], c[2], c[4]);
+            gl_TessLevelOuter[1] = level(c[2], c[0], c[5]);
+            gl_TessLevelOuter[2] = level(c[0], c[1], c[3]);
+            gl_TessLevelInner[0] =
+                max(gl_TessLevelOuter[0], max(gl_TessLevelOuter[1], gl_TessLevelOuter[2]));
+        }
+    }
+}

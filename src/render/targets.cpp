@@ -1,0 +1,120 @@
+#include "render/targets.h"
+
+#include "gl/shader.h"
+#include "math/check.h"
+
+#include <algorithm>
+#include <iterator>
+
+namespace vitrum {
+namespace {
+
+// Both colour attachments of a target with world points: colour, then points.
+constexpr GLenum kColourAndPoints[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+
+} // namespace
+
+Status FrameTarget::resize(int w, int h, int s, bool p) {
+    if (w == width && h == height && s == samples && p == withPoints)
+        return {};
+    width = w;
+    height = h;
+    samples = s;
+    withPoints = p;
+    framebuffer = gl::Framebuffer();
+    colour = gl::Renderbuffer();
+    depth = gl::Renderbuffer();
+    glNamedRenderbufferStorageMultisample(colour.id(), s, kFrameColourFormat, w, h);
+    glNamedRenderbufferStorageMultisample(depth.id(), s, GL_DEPTH_COMPONENT32F, w, h);
+    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                   colour.id());
+    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                   depth.id());
+    points = gl::Renderbuffer(gl::NoCreate);
+    if (p) {
+        points = gl::Renderbuffer();
+        glNamedRenderbufferStorage(points.id(), GL_RGBA32F, w, h);
+        glNamedFramebufferRenderbuffer(framebuffer.id(), GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER,
+                                       points.id());
+        glNamedFramebufferDrawBuffers(framebuffer.id(), 2, kColourAndPoints);
+    }
+    if (Status complete = gl::checkFramebuffer(framebuffer, "frame target"); !complete)
+        return complete;
+    if (s > 0) {
+        resolved = gl::Framebuffer();
+        resolvedColour = gl::Renderbuffer();
+        glNamedRenderbufferStorage(resolvedColour.id(), kFrameColourFormat, w, h);
+        glNamedFramebufferRenderbuffer(resolved.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                       resolvedColour.id());
+        return gl::checkFramebuffer(resolved, "resolved frame target");
+    }
+    resolved = gl::Framebuffer(gl::NoCreate);
+    return {};
+}
+
+PortalTarget::PortalTarget(int w, int h, bool p) : width(w), height(h), withPoints(p) {
+    glTextureStorage2D(colour.id(), 1, GL_RGBA16F, w, h);
+    glTextureParameteri(colour.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(colour.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(colour.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(colour.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+    glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, colour.id(), 0);
+    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                   depth.id());
+    if (withPoints) {
+        points = gl::Texture(GL_TEXTURE_2D);
+        glTextureStorage2D(points.id(), 1, GL_RGBA32F, w, h);
+        glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT1, points.id(), 0);
+        glNamedFramebufferDrawBuffers(framebuffer.id(), 2, kColourAndPoints);
+    }
+}
+
+std::size_t PortalTarget::bytes() const {
+    // RGBA16F colour and 32-bit depth; RGBA32F points.
+    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+           (withPoints ? 28 : 12);
+}
+
+Result<PortalTarget*> TargetPool::acquire(int width, int height, bool withPoints) {
+    std::vector<std::unique_ptr<PortalTarget>>& free = free_[{width, height, withPoints}];
+    if (free.empty()) {
+        auto target = std::make_unique<PortalTarget>(width, height, withPoints);
+        if (Status complete = gl::checkFramebuffer(target->framebuffer, "portal target");
+            !complete)
+            return complete.error();
+        free.push_back(std::move(target));
+    }
+    PortalTarget* target = free.back().get();
+    target->lastUsed = frame_;
+    inUse_.push_back(std::move(free.back()));
+    free.pop_back();
+    return target;
+}
+
+std::unique_ptr<PortalTarget> TargetPool::take(PortalTarget* target) {
+    const auto it = std::find_if(inUse_.begin(), inUse_.end(),
+                                 [&](const auto& t) { return t.get() == target; });
+    // Only targets acquired from this pool and not yet given back are taken.
+    VITRUM_CHECK(it != inUse_.end());
+    std::unique_ptr<PortalTarget> taken = std::move(*it);
+    inUse_.erase(it);
+    return taken;
+}
+
+void TargetPool::adopt(std::unique_ptr<PortalTarget> target) {
+    VITRUM_CHECK(target != nullptr);
+    target->lastUsed = frame_;
+    free_[{target->width, target->height, target->withPoints}].push_back(std::move(target));
+}
+
+void TargetPool::endFrame() {
+    ++frame_;
+    for (auto it = free_.begin(); it != free_.end();) {
+        std::erase_if(it->second,
+                      [&](const auto& t) { return t->lastUsed + kKeptFrames < frame_; });
+        it = it->second.empty() ? free_.erase(it) : std::next(it);
+    }
+}
+
+} // namespace vitrum
