@@ -12,11 +12,16 @@ endif()
 option(VITRUM_BUILD_TESTS "Build the tests" ON)
 option(VITRUM_WERROR "Treat warnings as errors" OFF)
 option(VITRUM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VITRUM_WITH_TRACER "Build the reference ray tracer (needs Embree); without it, tracing \
+reports that it is not built" ON)
+option(VITRUM_WITH_WINDOW "Build the GLFW window context (vitrum::window)" ON)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-find_package(glfw3 REQUIRED)
+if(VITRUM_WITH_WINDOW)
+    find_package(glfw3 REQUIRED)
+endif()
 find_package(Threads REQUIRED)
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
@@ -37,20 +42,31 @@ if(VITRUM_SANITIZE)
 endif()
 add_library(vitrum::warnings ALIAS vitrum_warnings)
 
-# One library a room (../shared/DESIGN.md), each calling only the rooms below it.
+# The rooms' private side: src/, where their own headers live. Linked privately by the rooms
+# and by the tests (which reach internals through it), never part of the public interface.
+add_library(vitrum_internal INTERFACE)
+target_include_directories(vitrum_internal INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+add_library(vitrum::internal ALIAS vitrum_internal)
+
+# One library a room (../shared/DESIGN.md), each calling only the rooms below it. Each exports
+# include/ (the public API) and keeps src/ to itself; vitrum::vitrum is all of them.
 function(vitrum_room name)
     cmake_parse_arguments(ROOM "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
     add_library(vitrum_${name} STATIC ${ROOM_SOURCES})
     add_library(vitrum::${name} ALIAS vitrum_${name})
-    target_include_directories(vitrum_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
-        ${PROJECT_SOURCE_DIR}/src ${GLM_INCLUDE_DIR})
-    target_link_libraries(vitrum_${name} PUBLIC ${ROOM_DEPS} PRIVATE vitrum::warnings
-        ${ROOM_PRIVATE_DEPS})
+    set_target_properties(vitrum_${name} PROPERTIES EXPORT_NAME ${name})
+    target_include_directories(vitrum_${name}
+        PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+               $<BUILD_INTERFACE:${GLM_INCLUDE_DIR}>)
+    target_link_libraries(vitrum_${name} PUBLIC ${ROOM_DEPS}
+        PRIVATE vitrum::warnings vitrum::internal ${ROOM_PRIVATE_DEPS})
+    set_property(GLOBAL APPEND PROPERTY VITRUM_ROOMS vitrum_${name})
 endfunction()
 
 add_subdirectory(src)
-add_subdirectory(apps/vitrum)
 add_subdirectory(bench)
+add_subdirectory(apps/vitrum)
+include(cmake/install.cmake)
 
 if(VITRUM_BUILD_TESTS)
     enable_testing()

@@ -5,9 +5,10 @@ JOBS ?= 2
 MAKEFLAGS += --no-print-directory
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+MINIMAL_BUILD ?= build-minimal
 VITRUM = $(BUILD)/apps/vitrum/vitrum
 
-.PHONY: all demo test bench setup build test-release test-sanitizers clean
+.PHONY: all demo test bench setup build test-release test-sanitizers test-minimal clean
 
 all: build
 
@@ -23,8 +24,9 @@ demo: build
 	@$(VITRUM) render --out out/demo.png
 
 # Builds everything and runs every test: a Release build with warnings as errors, then the
-# tests again under AddressSanitizer and UndefinedBehaviorSanitizer.
-test: test-release test-sanitizers
+# tests again under AddressSanitizer and UndefinedBehaviorSanitizer, then the program built
+# without the tracer (Embree) and the window (GLFW).
+test: test-release test-sanitizers test-minimal
 
 test-release: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -35,9 +37,17 @@ test-sanitizers: setup
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The build options: the program without the tracer and the window renders, and says in one
+# line that it cannot trace.
+test-minimal: setup
+	@cmake -S . -B $(MINIMAL_BUILD) -DCMAKE_BUILD_TYPE=Release -DVITRUM_WERROR=ON \
+		-DVITRUM_WITH_TRACER=OFF -DVITRUM_WITH_WINDOW=OFF -DVITRUM_BUILD_TESTS=OFF >/dev/null
+	@cmake --build $(MINIMAL_BUILD) -j $(JOBS) --target vitrum
+	@scripts/check_minimal_build.sh $(MINIMAL_BUILD)/apps/vitrum/vitrum
+
 # Regenerates BENCHMARKS.md, its charts (docs/bench) and bench/results: about 10 minutes.
 bench: build
 	@bench/run.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) out
+	rm -rf $(BUILD) $(ASAN_BUILD) $(MINIMAL_BUILD) out

@@ -1,7 +1,11 @@
-# CPU micro-benchmarks: built with everything, run on purpose (never by ctest); the frame
-# benchmarks are `vitrum bench`. See BENCHMARKS.md.
+# The scenes the frame benchmarks (`vitrum bench`) time, built with the public API.
+add_library(vitrum_bench_scenes STATIC scenes.cpp)
+target_include_directories(vitrum_bench_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vitrum_bench_scenes PUBLIC vitrum::scene PRIVATE vitrum::warnings)
 
+# CPU micro-benchmarks of the planner's internals: built with everything, run on purpose
+# (never by ctest). See BENCHMARKS.md.
 find_package(benchmark REQUIRED)
 add_executable(vitrum_cpu_bench cpu_bench.cpp)
 target_link_libraries(vitrum_cpu_bench PRIVATE vitrum::plan vitrum::scene vitrum::math
-    vitrum::warnings benchmark::benchmark)
+    vitrum::internal vitrum::warnings benchmark::benchmark)

@@ -2,7 +2,7 @@
 // Run: build/bench/vitrum_cpu_bench  (see BENCHMARKS.md)
 #include "math/portal_math.h"
 #include "plan/view_tree.h"
-#include "scene/shapes.h"
+#include "vitrum/shapes.h"
 #include "vitrum/scene_io.h"
 
 #include <benchmark/benchmark.h>

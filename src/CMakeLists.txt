@@ -8,20 +8,24 @@ vitrum_room(scene
     SOURCES scene/scene.cpp scene/tinygltf_impl.cpp scene/gltf_loader.cpp scene/portals.cpp
             scene/gltf_container.cpp scene/gltf_validate.cpp
             scene/default_scene.cpp scene/gltf_writer.cpp scene/shapes.cpp
-            scene/benchmark_scenes.cpp scene/media.cpp scene/camera_path.cpp
+            scene/media.cpp scene/camera_path.cpp
     DEPS vitrum::math vitrum::image
     PRIVATE_DEPS ${STB_LIBRARY})
 target_include_directories(vitrum_scene PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}
     ${NLOHMANN_JSON_INCLUDE_DIR})
 
-vitrum_room(plan SOURCES plan/view_tree.cpp plan/settings.cpp plan/draw_list.cpp plan/portal_grid.cpp
+vitrum_room(plan
+    SOURCES plan/view_tree.cpp plan/settings.cpp plan/draw_list.cpp plan/portal_grid.cpp
+            plan/frame_plan.cpp
     DEPS vitrum::scene vitrum::math)
 
 vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp
     DEPS PkgConfig::EPOXY PkgConfig::EGL)
 
 # The windowed context lives apart so that only programs with windows link GLFW.
-vitrum_room(window SOURCES gl/glfw_context.cpp DEPS vitrum::gl glfw)
+if(VITRUM_WITH_WINDOW)
+    vitrum_room(window SOURCES gl/glfw_context.cpp DEPS vitrum::gl PRIVATE_DEPS glfw)
+endif()
 
 # The GLSL files, embedded into the render library as strings (render/shader_sources.h).
 set(VITRUM_SHADERS forward.vert warp.vert refracted_path.glsl warp.tesc warp.tese surface.frag)
@@ -43,7 +47,19 @@ vitrum_room(render
 
 
 # The reference ray tracer (Embree), beside the renderer: the same scene by the same rules.
-find_package(embree 3 REQUIRED)
-vitrum_room(trace SOURCES trace/tracer.cpp trace/texture_filter.cpp
-    DEPS vitrum::scene vitrum::math vitrum::image
-    PRIVATE_DEPS embree Threads::Threads)
+# Without it, traceFrame says so.
+if(VITRUM_WITH_TRACER)
+    find_package(embree 3 REQUIRED)
+    vitrum_room(trace SOURCES trace/tracer.cpp trace/texture_filter.cpp
+        DEPS vitrum::scene vitrum::math vitrum::image
+        PRIVATE_DEPS embree Threads::Threads)
+else()
+    vitrum_room(trace SOURCES trace/no_tracer.cpp DEPS vitrum::scene vitrum::image)
+endif()
+
+# vitrum::vitrum: every room but the window, for programs that use the library.
+add_library(vitrum_vitrum INTERFACE)
+add_library(vitrum::vitrum ALIAS vitrum_vitrum)
+set_target_properties(vitrum_vitrum PROPERTIES EXPORT_NAME vitrum)
+target_link_libraries(vitrum_vitrum INTERFACE vitrum::render vitrum::trace vitrum::plan
+    vitrum::scene vitrum::gl vitrum::image vitrum::math)

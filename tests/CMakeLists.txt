@@ -6,8 +6,8 @@ file(GLOB VITRUM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS
     math/*_test.cpp image/*_test.cpp scene/*_test.cpp plan/*_test.cpp trace/*_test.cpp
     render/*_test.cpp)
 add_executable(vitrum_unit_tests ${VITRUM_UNIT_TEST_SOURCES} support/test_files.cpp)
-target_link_libraries(vitrum_unit_tests PRIVATE vitrum::trace vitrum::plan vitrum::scene vitrum::math vitrum::image
-    vitrum::warnings GTest::gtest_main)
+target_link_libraries(vitrum_unit_tests PRIVATE vitrum::trace vitrum::plan vitrum::scene
+    vitrum::math vitrum::image vitrum::internal vitrum::warnings GTest::gtest_main)
 target_include_directories(vitrum_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
     ${NLOHMANN_JSON_INCLUDE_DIR})
 target_compile_definitions(vitrum_unit_tests PRIVATE
@@ -19,7 +19,8 @@ file(GLOB VITRUM_GL_TEST_SOURCES CONFIGURE_DEPENDS gl/*_test.cpp)
 add_executable(vitrum_gl_tests ${VITRUM_GL_TEST_SOURCES} gl/gl_environment.cpp
     support/test_files.cpp)
 target_link_libraries(vitrum_gl_tests PRIVATE vitrum::render vitrum::trace vitrum::gl
-    vitrum::scene vitrum::image vitrum::warnings GTest::gtest_main)
+    vitrum::scene vitrum::image vitrum::internal vitrum::warnings
+    GTest::gtest_main)
 target_include_directories(vitrum_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(vitrum_gl_tests PRIVATE VITRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set(VITRUM_GL_TEST_ENVIRONMENT "")
@@ -48,3 +49,11 @@ add_test(NAME gltf_validator_default_scene
     COMMAND ${CMAKE_COMMAND} -DVITRUM=$<TARGET_FILE:vitrum> -DSOURCE=${PROJECT_SOURCE_DIR}
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validator -P ${PROJECT_SOURCE_DIR}/tests/validate_gltf.cmake)
 set_tests_properties(gltf_validator_default_scene PROPERTIES LABELS "validator" TIMEOUT 120)
+
+# The installed package: examples/embed built by a project of its own with find_package(vitrum).
+add_test(NAME install_and_embed
+    COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=${CMAKE_BUILD_TYPE}
+            -P ${PROJECT_SOURCE_DIR}/tests/install_test.cmake)
+set_tests_properties(install_and_embed PROPERTIES LABELS "install;gl" TIMEOUT 300
+    ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT}")

@@ -1,7 +1,7 @@
 #include "bench.h"
 
-#include "gl/context.h"
-#include "scene/benchmark_scenes.h"
+#include "vitrum/context.h"
+#include "scenes.h"
 #include "vitrum/renderer.h"
 
 #include <nlohmann/json.hpp>
@@ -106,7 +106,7 @@ struct Machine {
     unsigned cores = 0;
 };
 
-Machine describeMachine(const gl::Context& context) {
+Machine describeMachine(const Context& context) {
     Machine machine;
     std::ifstream cpuinfo("/proc/cpuinfo");
     for (std::string line; std::getline(cpuinfo, line);)
@@ -365,7 +365,7 @@ int runBenchTable1(const BenchOptions& options) {
     Result<std::pair<int, int>> size = parseSize(options.size);
     if (!size)
         return fail(size.error().message);
-    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    Result<std::unique_ptr<Context>> context = createHeadlessContext();
     if (!context)
         return fail(context.error().message);
     const Machine machine = describeMachine(**context);
@@ -479,7 +479,7 @@ int runBenchScene(const BenchOptions& options) {
         return fail(opened.error().message);
     const Scene* scene = &opened->scene;
     const Camera* camera = &opened->camera;
-    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    Result<std::unique_ptr<Context>> context = createHeadlessContext();
     if (!context)
         return fail(context.error().message);
     const Machine machine = describeMachine(**context);
@@ -591,7 +591,7 @@ int runBenchScaling(const BenchOptions& options) {
     std::filesystem::create_directories(options.outDir, error);
     if (error)
         return fail(options.outDir + ": cannot create the folder (" + error.message() + ")");
-    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    Result<std::unique_ptr<Context>> context = createHeadlessContext();
     if (!context)
         return fail(context.error().message);
     const Machine machine = describeMachine(**context);
@@ -770,7 +770,7 @@ int runBenchPath(const BenchOptions& options) {
     Result<PathFrames> frames = openPath(options.path, *scene, *lens);
     if (!frames)
         return fail(frames.error().message);
-    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    Result<std::unique_ptr<Context>> context = createHeadlessContext();
     if (!context)
         return fail(context.error().message);
     const Machine machine = describeMachine(**context);

@@ -1,7 +1,7 @@
 #include "commands.h"
 
-#include "gl/context.h"
-#include "plan/view_tree.h"
+#include "vitrum/context.h"
+#include "vitrum/frame_plan.h"
 #include "vitrum/metrics.h"
 #include "vitrum/pfm.h"
 #include "vitrum/renderer.h"
@@ -25,6 +25,20 @@
 #include <unistd.h>
 
 namespace vitrum::app {
+
+std::string commandLineError(const std::string& message) {
+    std::string line;
+    for (const char c : message)
+        if (c == '\n') {
+            if (!line.empty() && line.back() != ' ')
+                line += "; ";
+        } else {
+            line += c;
+        }
+    while (!line.empty() && (line.back() == ' ' || line.back() == ';'))
+        line.pop_back();
+    return line + " (vitrum --help lists the commands, vitrum COMMAND --help their options)";
+}
 
 int fail(const std::string& message) {
     std::fprintf(stderr, "vitrum: error: %s\n", message.c_str());
@@ -442,7 +456,7 @@ int runRender(const RenderOptions& options) {
     const Scene* scene = &opened->scene;
     const Camera* camera = &opened->camera;
 
-    Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+    Result<std::unique_ptr<Context>> context = createHeadlessContext();
     if (!context)
         return fail(context.error().message);
     Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
@@ -578,10 +592,10 @@ int runTrace(const TraceOptions& options) {
 
 int runInfo(const InfoOptions& options) {
     if (options.gl) {
-        Result<std::unique_ptr<gl::Context>> context = gl::createHeadlessContext();
+        Result<std::unique_ptr<Context>> context = createHeadlessContext();
         if (!context)
             return fail(context.error().message);
-        const gl::ContextInfo& info = (*context)->info();
+        const ContextInfo& info = (*context)->info();
         std::printf("platform:  %s\nvendor:    %s\nrenderer:  %s\nversion:   %s\nGLSL:      %s\n"
                     "max texture size %d, max renderbuffer size %d, max samples %d\n",
                     info.platform.c_str(), info.vendor.c_str(), info.renderer.c_str(),
@@ -600,10 +614,10 @@ int runInfo(const InfoOptions& options) {
         Result<Camera> camera = chooseCamera(s, options.camera);
         if (!camera)
             return fail(camera.error().message);
-        const ViewTree tree = planViews(s, *camera, *settings);
+        const FramePlan plan = planFrame(s, *camera, *settings);
         std::printf("view tree of %s from camera '%s' at %dx%d: %zu views\n%s", s.source.c_str(),
-                    camera->name.c_str(), settings->width, settings->height, tree.views.size(),
-                    describe(tree, s).c_str());
+                    camera->name.c_str(), settings->width, settings->height, plan.views.size(),
+                    plan.description.c_str());
         return 0;
     }
     std::printf("scene %s\n", s.source.c_str());

@@ -77,6 +77,8 @@ struct InfoOptions {
 
 // Shared by the commands. Errors name the option and the value as typed.
 int fail(const std::string& message);             // prints "vitrum: error: ..." and returns 1
+// A command-line parser's message as one line, with where to look for the options.
+std::string commandLineError(const std::string& message);
 Result<Scene> openScene(const std::string& path); // empty: the built-in default scene
 Result<std::pair<int, int>> parseSize(const std::string& text);
 Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalOptions& portals);

@@ -240,7 +240,23 @@ int main(int argc, char** argv) {
         "points (with --points): drawn, truth, searchRadius, measured, unmatched, missing, mean,\n"
         "p95, max (pixels). Undefined values (an infinite PSNR, nothing to measure) are null.\n");
 
-    CLI11_PARSE(app, argc, argv);
+    // CLI11's errors in vitrum's one-line form and exit code; help is printed as CLI11 does.
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& error) {
+        if (error.get_exit_code() == 0)
+            return app.exit(error);
+        // A first word that names no command: say so, with the commands there are.
+        if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+            std::string names;
+            for (const CLI::App* command :
+                 app.get_subcommands([](const CLI::App*) { return true; }))
+                names += (names.empty() ? "" : ", ") + command->get_name();
+            return fail(std::string("'") + argv[1] + "' is not a command; the commands are " +
+                        names + " (vitrum COMMAND --help for one)");
+        }
+        return fail(commandLineError(error.what()));
+    }
     if (table1Command->parsed())
         return runBenchTable1(table1);
     if (sceneBenchCommand->parsed())

@@ -1,4 +1,4 @@
-#include "gl/context.h"
+#include "vitrum/context.h"
 
 #include "vitrum/log.h"
 
@@ -6,7 +6,7 @@
 
 #include <string>
 
-namespace vitrum::gl {
+namespace vitrum {
 namespace {
 
 void GLAPIENTRY onDebugMessage(GLenum source, GLenum type, GLuint id, GLenum severity,
@@ -59,4 +59,4 @@ Status Context::initialise(std::string platform, const ContextOptions& options) 
     return {};
 }
 
-} // namespace vitrum::gl
+} // namespace vitrum

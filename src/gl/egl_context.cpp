@@ -1,5 +1,5 @@
 // Headless OpenGL through EGL, without any window system.
-#include "gl/context.h"
+#include "vitrum/context.h"
 
 #include <epoxy/egl.h>
 
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-namespace vitrum::gl {
+namespace vitrum {
 namespace {
 
 bool hasExtension(const char* list, const char* name) {
@@ -135,4 +135,4 @@ Result<std::unique_ptr<Context>> createHeadlessContext(const ContextOptions& opt
     return std::unique_ptr<Context>(std::move(result));
 }
 
-} // namespace vitrum::gl
+} // namespace vitrum

@@ -1,10 +1,10 @@
-#include "gl/glfw_context.h"
+#include "vitrum/window.h"
 
 #include <epoxy/gl.h>
 
 #include <GLFW/glfw3.h>
 
-namespace vitrum::gl {
+namespace vitrum {
 
 Result<std::unique_ptr<WindowContext>> WindowContext::create(const WindowOptions& window,
                                                              const ContextOptions& options) {
@@ -45,4 +45,4 @@ void WindowContext::makeCurrent() { glfwMakeContextCurrent(window_); }
 void WindowContext::swapBuffers() { glfwSwapBuffers(window_); }
 bool WindowContext::shouldClose() const { return glfwWindowShouldClose(window_) != 0; }
 
-} // namespace vitrum::gl
+} // namespace vitrum

@@ -3,7 +3,7 @@
 // a few lit objects, a glass cube (a closed volume, n = 1.5) on a pedestal and a wall mirror.
 #include "vitrum/scene_io.h"
 
-#include "scene/shapes.h"
+#include "vitrum/shapes.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 

@@ -1,4 +1,4 @@
-#include "scene/shapes.h"
+#include "vitrum/shapes.h"
 
 #include <glm/gtc/constants.hpp>
 

@@ -119,6 +119,17 @@ expect_refusal "texels per pixel 0" "^vitrum: error: --texels-per-pixel 0: must 
 expect_refusal "range 0 is refused, negative too" "^vitrum: error: --range -2: must be a distance in metres above 0 and at most 1e9 \(0: none\)" render --range -2 "${out[@]}"
 expect_refusal "unknown range fallback" "^vitrum: error: --range-fallback 'grey': expected latest or transparent" render --range-fallback grey "${out[@]}"
 expect_refusal "unknown cut fallback" "^vitrum: error: --cut-fallback 'white': expected black or latest" render --cut-fallback white "${out[@]}"
+# The parser's own errors: one line in vitrum's form, exit 1, like every other refusal.
+expect_refusal "unknown option" "^vitrum: error: The following argument was not expected: --nonsense \(vitrum --help" render --nonsense "${out[@]}"
+expect_refusal "option without its value" "^vitrum: error: .*--size.*\(vitrum --help" render --size
+expect_refusal "unknown command" "^vitrum: error: 'paint' is not a command; the commands are .*render" paint
+expect_refusal "value of the wrong type" "^vitrum: error: .*--frames.*\(vitrum --help" bench table1 --frames many
+for args in "render --nonsense" "bench table1 --frames many"; do
+    # shellcheck disable=SC2086 # the words are the arguments
+    "$vitrum" $args >/dev/null 2>&1
+    rc=$?
+    if [[ $rc -eq 1 ]]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL exit code of '$args': $rc, not 1"; fi
+done
 expect_refusal "cache error NaN" "^vitrum: error: --cache-error nan: must be 0 to 1000 pixels" render --cache-error nan "${out[@]}"
 expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': expected paper, paper-center, axis, apparent-depth, vertex or none" render --refraction bent "${out[@]}"
 expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" render --max-depth -1 "${out[@]}"

@@ -9,12 +9,12 @@
 namespace vitrum::test {
 namespace {
 
-std::unique_ptr<gl::Context> context;
+std::unique_ptr<Context> context;
 
 class GlEnvironment : public ::testing::Environment {
 public:
     void SetUp() override {
-        Result<std::unique_ptr<gl::Context>> created = gl::createHeadlessContext();
+        Result<std::unique_ptr<Context>> created = createHeadlessContext();
         if (!created) {
             std::fprintf(stderr, "GL tests need a headless OpenGL 4.5 context: %s\n",
                          created.error().message.c_str());
@@ -37,6 +37,6 @@ const auto* registered = ::testing::AddGlobalTestEnvironment(new GlEnvironment);
 
 } // namespace
 
-gl::Context& glContext() { return *context; }
+Context& glContext() { return *context; }
 
 } // namespace vitrum::test

@@ -2,14 +2,14 @@
 // test and destroyed after the last. Tests call `glErrors()` after each step that touches GL.
 #pragma once
 
-#include "gl/context.h"
+#include "vitrum/context.h"
 #include "gl/shader.h"
 
 #include <gtest/gtest.h>
 
 namespace vitrum::test {
 
-gl::Context& glContext();
+Context& glContext();
 
 #define EXPECT_NO_GL_ERROR() EXPECT_EQ(::vitrum::gl::takeGlErrors(), "")
 

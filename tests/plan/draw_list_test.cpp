@@ -1,7 +1,7 @@
 #include "plan/draw_list.h"
 
 #include "plan/portal_grid.h"
-#include "scene/shapes.h"
+#include "vitrum/shapes.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "scene/shapes.h"
+#include "vitrum/shapes.h"
 #include "support/test_scenes.h"
 #include "vitrum/log.h"
 #include "vitrum/scene_io.h"

@@ -1,7 +1,7 @@
 // Small scenes made in code for tests: materials of each kind and a way to place shapes.
 #pragma once
 
-#include "scene/shapes.h"
+#include "vitrum/shapes.h"
 #include "vitrum/scene.h"
 #include "vitrum/scene_io.h"
 #include "vitrum/settings.h"

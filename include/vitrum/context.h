@@ -1,5 +1,6 @@
-// The small context interface the library renders through. Headless contexts come from EGL
-// (here); windows from GLFW (gl/glfw_context.h, linked only by programs that open windows).
+// The OpenGL context the library renders through: a small interface with a headless
+// implementation (EGL, here) and a window (GLFW, vitrum/window.h, in the vitrum::window library
+// that only programs with windows link). The renderer draws into whatever context is current.
 #pragma once
 
 #include "vitrum/error.h"
@@ -7,7 +8,7 @@
 #include <memory>
 #include <string>
 
-namespace vitrum::gl {
+namespace vitrum {
 
 struct ContextInfo {
     std::string platform; // "EGL device", "EGL surfaceless", "GLFW window"
@@ -46,4 +47,4 @@ private:
 // to Mesa's surfaceless platform (llvmpipe). VITRUM_EGL_PLATFORM=device|surfaceless forces one.
 Result<std::unique_ptr<Context>> createHeadlessContext(const ContextOptions& options = {});
 
-} // namespace vitrum::gl
+} // namespace vitrum

@@ -1,12 +1,16 @@
 // A window with an OpenGL 4.5 core context, through GLFW. Only programs that open windows link
-// this (vitrum::window); the renderer sees the Context interface alone.
+// this (vitrum::window, absent when built with VITRUM_WITH_WINDOW=OFF); the renderer sees the
+// Context interface alone. window() is for the program's own input handling.
 #pragma once
 
-#include "gl/context.h"
+#include "vitrum/context.h"
+
+#include <memory>
+#include <string>
 
 struct GLFWwindow;
 
-namespace vitrum::gl {
+namespace vitrum {
 
 struct WindowOptions {
     int width = 1280;
@@ -30,4 +34,4 @@ private:
     GLFWwindow* window_;
 };
 
-} // namespace vitrum::gl
+} // namespace vitrum

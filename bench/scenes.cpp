@@ -1,6 +1,6 @@
-#include "scene/benchmark_scenes.h"
+#include "scenes.h"
 
-#include "scene/shapes.h"
+#include "vitrum/shapes.h"
 #include "vitrum/scene_io.h"
 
 #include <glm/gtc/matrix_transform.hpp>
