@@ -2,6 +2,7 @@
 
 #include "vitrum/context.h"
 #include "vitrum/frame_plan.h"
+#include "vitrum/limits.h"
 #include "vitrum/metrics.h"
 #include "vitrum/pfm.h"
 #include "vitrum/renderer.h"
@@ -51,7 +52,7 @@ Result<Scene> openScene(const std::string& path) {
     return loadScene(path);
 }
 
-// "WIDTHxHEIGHT", each 1 to 16384 (GL limits are checked again when rendering).
+// "WIDTHxHEIGHT", each 1 to kMaxImageSide (GL limits are checked again when rendering).
 Result<std::pair<int, int>> parseSize(const std::string& text) {
     const size_t x = text.find('x');
     auto digits = [](std::string_view s) {
@@ -62,7 +63,7 @@ Result<std::pair<int, int>> parseSize(const std::string& text) {
         !digits(std::string_view(text).substr(x + 1)))
         return Error{"--size '" + text + "': expected WIDTHxHEIGHT, for example 1280x720"};
     const int width = std::stoi(text.substr(0, x)), height = std::stoi(text.substr(x + 1));
-    constexpr int kMax = 16384;
+    constexpr int kMax = kMaxImageSide;
     if (width < 1 || height < 1 || width > kMax || height > kMax)
         return Error{"--size '" + text + "': width and height must be 1 to " +
                      std::to_string(kMax)};
@@ -111,8 +112,9 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         const bool digits =
             !n.empty() && n.size() <= 5 &&
             std::all_of(n.begin(), n.end(), [](char c) { return c >= '0' && c <= '9'; });
-        if (!digits || std::stoi(n) < 1 || std::stoi(n) > 16384)
-            return Error{"--portal-res '" + n + "': expected adaptive or N from 1 to 16384"};
+        if (!digits || std::stoi(n) < 1 || std::stoi(n) > kMaxImageSide)
+            return Error{"--portal-res '" + n + "': expected adaptive or N from 1 to " +
+                         std::to_string(kMaxImageSide)};
         settings.portalResolution = std::stoi(n);
     }
     if (!(options.texelsPerPixel >= 0.0625 && options.texelsPerPixel <= 16.0))

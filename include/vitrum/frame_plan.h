@@ -3,6 +3,7 @@
 // drawing anything and without a GL context.
 #pragma once
 
+#include "vitrum/limits.h"
 #include "vitrum/scene.h"
 #include "vitrum/settings.h"
 
@@ -28,7 +29,7 @@ struct FramePlan {
 };
 
 // Plans a frame of `scene` seen by `camera` with `settings`, as Renderer::renderFrame would
-// (with the GL's largest image side taken as 16384 texels). Settings must be valid
+// (with the GL's largest image side taken as kMaxImageSide texels). Settings must be valid
 // (validate()); invalid ones give an empty plan.
 FramePlan planFrame(const Scene& scene, const Camera& camera, const RenderSettings& settings);
 

@@ -5,13 +5,14 @@
 
 #include "vitrum/error.h"
 #include "vitrum/image.h"
+#include "vitrum/limits.h"
 
 #include <filesystem>
 
 namespace vitrum {
 
 // The largest width and height readPfm accepts, as for renders.
-constexpr int kMaxPfmSide = 16384;
+constexpr int kMaxPfmSide = kMaxImageSide;
 
 // Writes little-endian (scale -1.0), the whole file or nothing; the error names the file.
 Status writePfm(const std::filesystem::path& path, const PointImage& points);

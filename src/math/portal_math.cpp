@@ -409,6 +409,15 @@ float exactFresnel(float cosIncident, float n1, float n2) {
     return 0.5f * (rs * rs + rp * rp);
 }
 
+float fresnelReflectance(FresnelMode mode, float cosIncident, float n1, float n2) {
+    switch (mode) {
+    case FresnelMode::Schlick: return schlickFresnel(cosIncident, n1, n2);
+    case FresnelMode::Exact: return exactFresnel(cosIncident, n1, n2);
+    case FresnelMode::None: break;
+    }
+    return totalInternalReflection(cosIncident, n1, n2) ? 1.0f : 0.0f;
+}
+
 std::vector<glm::vec3> clipPolygon(const std::vector<glm::vec3>& polygon, const glm::vec4& plane) {
     std::vector<glm::vec3> out;
     const size_t n = polygon.size();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "vitrum/geometry.h"
+#include "vitrum/scene.h"
 
 #include <glm/glm.hpp>
 
@@ -136,6 +137,10 @@ float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3&
 float schlickFresnel(float cosIncident, float n1, float n2);
 bool totalInternalReflection(float cosIncident, float n1, float n2);
 float exactFresnel(float cosIncident, float n1, float n2);
+// The one Fresnel reflectance of vitrum, by mode, from either side: Schlick's or the exact
+// one, or none (0; still 1 under total internal reflection, where there is no transmitted
+// ray). The planner, the tracer and, in float, surface.frag's fresnel() compute it.
+float fresnelReflectance(FresnelMode mode, float cosIncident, float n1, float n2);
 
 // Clips a convex polygon to the half-space dot(plane, (x, 1)) >= 0 (Sutherland-Hodgman).
 std::vector<glm::vec3> clipPolygon(const std::vector<glm::vec3>& polygon, const glm::vec4& plane);

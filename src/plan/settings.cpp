@@ -1,6 +1,7 @@
 #include "vitrum/settings.h"
 
 #include "vitrum/geometry.h"
+#include "vitrum/limits.h"
 
 #include <string>
 
@@ -8,7 +9,7 @@ namespace vitrum {
 
 Status validate(const RenderSettings& s) {
     // GL limits are checked again when rendering; these are the bounds every GL has.
-    constexpr int kMaxImage = 16384;
+    constexpr int kMaxImage = kMaxImageSide;
     constexpr std::int64_t kMaxPortalPixels = std::int64_t{1} << 34; // 64 GiB of half floats
     if (s.width < 1 || s.height < 1 || s.width > kMaxImage || s.height > kMaxImage)
         return Error{"size " + std::to_string(s.width) + "x" + std::to_string(s.height) +

@@ -150,13 +150,7 @@ private:
     FresnelMode fresnelMode() const { return settings_.fresnel.value_or(scene_.settings.fresnel); }
 
     float fresnel(float cosIncident, float nNear, float nFar) const {
-        switch (fresnelMode()) {
-        case FresnelMode::Schlick: return schlickFresnel(cosIncident, nNear, nFar);
-        case FresnelMode::Exact: return exactFresnel(cosIncident, nNear, nFar);
-        case FresnelMode::None:
-            return totalInternalReflection(cosIncident, nNear, nFar) ? 1.0f : 0.0f;
-        }
-        return 0.0f;
+        return fresnelReflectance(fresnelMode(), cosIncident, nNear, nFar);
     }
 
     void expand(int index) {

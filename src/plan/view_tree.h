@@ -3,6 +3,7 @@
 #pragma once
 
 #include "math/portal_math.h"
+#include "vitrum/limits.h"
 #include "vitrum/settings.h"
 
 #include <glm/glm.hpp>
@@ -115,7 +116,7 @@ struct ViewTree {
 
 // The largest portal image side the planner gives an adaptive view when the caller does not
 // know the GL's (the renderer passes GL_MAX_TEXTURE_SIZE).
-constexpr int kDefaultMaxImageSide = 16384;
+constexpr int kDefaultMaxImageSide = kMaxImageSide;
 
 // Plans one frame. Never recurses endlessly: depth, weight, size and the budgets bound it.
 ViewTree planViews(const Scene& scene, const Camera& camera, const RenderSettings& settings,

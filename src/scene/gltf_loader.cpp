@@ -20,6 +20,7 @@
 #include "scene/gltf_container.h"
 #include "scene/gltf_refusal.h"
 #include "scene/gltf_validate.h"
+#include "vitrum/limits.h"
 
 #include <stb_image.h>
 
@@ -49,11 +50,11 @@ namespace fs = std::filesystem;
 
 // Limits on what a file may make the loader allocate, whatever its size: accessors may share
 // one buffer view, so a small file can name a huge mesh many times over.
-constexpr int maxImageSide = 16384;                           // 16384² RGBA8 is 1 GiB
+constexpr int maxImageSide = kMaxImageSide;
 constexpr std::uint64_t maxPixels = std::uint64_t{1} << 30;   // decoded, all images together
 constexpr std::uint64_t maxElements = std::uint64_t{1} << 28; // vertices and indices together
-// extras.vitrum.resolution: GL 4.5 guarantees textures of 16384 a side, no more.
-constexpr int maxPortalResolution = 16384;
+// extras.vitrum.resolution: GL 4.5 guarantees textures of kMaxImageSide a side, no more.
+constexpr int maxPortalResolution = kMaxImageSide;
 
 // ---- What tinygltf may read ----
 
@@ -318,7 +319,8 @@ private:
                 refuse(object, "cannot be decoded: " + stbReason());
             if (w > maxImageSide || h > maxImageSide)
                 refuse(object, std::to_string(w) + "×" + std::to_string(h) +
-                                   " pixels is more than the limit of 16384 a side");
+                                   " pixels is more than the limit of " +
+                                   std::to_string(maxImageSide) + " a side");
             pixels_ += static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
             if (pixels_ > maxPixels)
                 refuse(object, "the images hold more than the limit of 2^30 pixels in all");
@@ -328,7 +330,8 @@ private:
             // stb may decode a size other than the one its header gave.
             if (w > maxImageSide || h > maxImageSide) {
                 stbi_image_free(pixels);
-                refuse(object, "decoded to more than 16384 pixels a side");
+                refuse(object, "decoded to more than " + std::to_string(maxImageSide) +
+                                   " pixels a side");
             }
             TextureImage decoded;
             decoded.name = !image.name.empty()  ? image.name

@@ -4,8 +4,10 @@
 #include "vitrum/tracer.h"
 
 #include "math/camera_math.h"
+#include "math/portal_math.h"
 #include "scene/media.h"
 #include "trace/texture_filter.h"
+#include "vitrum/limits.h"
 
 #include <embree3/rtcore.h>
 
@@ -63,26 +65,6 @@ void cullBackFaces(const RTCFilterFunctionNArguments* args) {
 }
 
 float maxComponent(const glm::vec3& v) { return std::max({v.x, v.y, v.z}); }
-
-// The forward shader's fresnel(): light from index n1 into n2 at cos θ1 = `cos1`.
-float fresnel(float cos1, float n1, float n2, FresnelMode mode) {
-    const float eta = n1 / n2;
-    const float k = 1.0f - eta * eta * (1.0f - cos1 * cos1);
-    if (k < 0.0f)
-        return 1.0f; // total internal reflection
-    const float cos2 = std::sqrt(k);
-    if (mode == FresnelMode::None)
-        return 0.0f;
-    if (mode == FresnelMode::Exact) {
-        const float rs = (n1 * cos1 - n2 * cos2) / (n1 * cos1 + n2 * cos2);
-        const float rp = (n2 * cos1 - n1 * cos2) / (n2 * cos1 + n1 * cos2);
-        return 0.5f * (rs * rs + rp * rp);
-    }
-    const float c = n1 <= n2 ? cos1 : cos2; // Schlick's cosine on the less dense side
-    float f0 = (n1 - n2) / (n1 + n2);
-    f0 *= f0;
-    return f0 + (1.0f - f0) * std::pow(1.0f - std::clamp(c, 0.0f, 1.0f), 5.0f);
-}
 
 struct Hit {
     const Geometry* geometry = nullptr;
@@ -157,7 +139,7 @@ public:
         case MaterialKind::Glass: {
             const Crossing c = crossing(hit, d, medium);
             const float t = material.transmission;
-            const float f = fresnel(c.cos1, c.n1, c.n2, fresnel_);
+            const float f = fresnelReflectance(fresnel_, c.cos1, c.n1, c.n2);
             glm::vec3 colour(0.0f);
             if (t < 1.0f)
                 colour += (1.0f - t) *
@@ -359,7 +341,7 @@ private:
 };
 
 Status validate(const TraceSettings& s) {
-    constexpr int kMaxSize = 16384;
+    constexpr int kMaxSize = kMaxImageSide;
     if (s.width < 1 || s.height < 1 || s.width > kMaxSize || s.height > kMaxSize)
         return Error{"size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                      ": width and height must be 1 to " + std::to_string(kMaxSize)};

@@ -169,6 +169,19 @@ TEST(Fresnel, KnownValues) {
     EXPECT_NEAR(exactFresnel(std::cos(glm::radians(45.0f)), 1.0f, 1.5f), 0.0502f, 1e-3f);
 }
 
+TEST(Fresnel, OneFunctionForEveryModeAndSide) {
+    const float cos45 = std::cos(glm::radians(45.0f)), cos50 = std::cos(glm::radians(50.0f));
+    EXPECT_EQ(fresnelReflectance(FresnelMode::Schlick, cos45, 1.0f, 1.5f),
+              schlickFresnel(cos45, 1.0f, 1.5f));
+    EXPECT_EQ(fresnelReflectance(FresnelMode::Exact, cos45, 1.5f, 1.0f),
+              exactFresnel(cos45, 1.5f, 1.0f));
+    // None: all light passes, except where none can (total internal reflection).
+    EXPECT_EQ(fresnelReflectance(FresnelMode::None, cos45, 1.0f, 1.5f), 0.0f);
+    EXPECT_EQ(fresnelReflectance(FresnelMode::None, cos50, 1.5f, 1.0f), 1.0f);
+    for (const FresnelMode mode : {FresnelMode::Schlick, FresnelMode::Exact})
+        EXPECT_EQ(fresnelReflectance(mode, cos50, 1.5f, 1.0f), 1.0f);
+}
+
 TEST(ClipPolygon, HalvesASquareAndKeepsTheRightSide) {
     const std::vector<glm::vec3> square = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
     const std::vector<glm::vec3> half = clipPolygon(square, {1.0f, 0.0f, 0.0f, -1.0f}); // x >= 1

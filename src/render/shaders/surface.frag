@@ -186,6 +186,7 @@ vec4 childPoint(sampler2D points, bool present, mat4 toClip, int gridSet) {
     return vec4(p.xyz, mod(p.w, float(THROUGH_PORTAL_FLAG)) + float(THROUGH_PORTAL_FLAG));
 }
 
+// fresnelReflectance() of src/math/portal_math.cpp in the view's media, by fresnelMode.
 float fresnel(float cos1) {
     float eta = nNear / nFar;
     float k = 1.0 - eta * eta * (1.0 - cos1 * cos1);
