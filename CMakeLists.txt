@@ -69,6 +69,10 @@ add_subdirectory(apps/vitrum)
 include(cmake/install.cmake)
 
 if(VITRUM_BUILD_TESTS)
+    if(NOT VITRUM_WITH_TRACER)
+        message(FATAL_ERROR "the tests compare against the reference tracer: configure with "
+                            "-DVITRUM_BUILD_TESTS=OFF to build without it (VITRUM_WITH_TRACER=OFF)")
+    endif()
     enable_testing()
     add_subdirectory(tests)
 endif()

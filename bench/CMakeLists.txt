@@ -1,7 +1,8 @@
-# The scenes the frame benchmarks (`vitrum bench`) time, built with the public API.
+# The scenes the frame benchmarks (`vitrum bench`) time, built with the public API (and the
+# invariant check of math/check.h).
 add_library(vitrum_bench_scenes STATIC scenes.cpp)
 target_include_directories(vitrum_bench_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vitrum_bench_scenes PUBLIC vitrum::scene PRIVATE vitrum::warnings)
+target_link_libraries(vitrum_bench_scenes PUBLIC vitrum::scene PRIVATE vitrum::internal vitrum::warnings)
 
 # CPU micro-benchmarks of the planner's internals: built with everything, run on purpose
 # (never by ctest). See BENCHMARKS.md.

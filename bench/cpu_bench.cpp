@@ -1,9 +1,10 @@
 // CPU-side micro-benchmarks (Google Benchmark): planning a frame, the portal math, loading.
 // Run: build/bench/vitrum_cpu_bench  (see BENCHMARKS.md)
+#include "math/check.h"
 #include "math/portal_math.h"
 #include "plan/view_tree.h"
-#include "vitrum/shapes.h"
 #include "vitrum/scene_io.h"
+#include "vitrum/shapes.h"
 
 #include <benchmark/benchmark.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -32,7 +33,7 @@ Scene mirrorWall(int count) {
                                    0,
                                    {}});
     }
-    (void)finalizeScene(scene);
+    VITRUM_CHECK_OK(finalizeScene(scene)); // made in code: within the contract
     return scene;
 }
 

@@ -43,7 +43,7 @@ $("$vitrum" info --gl | sed 's/^/- GL /')
 The paper's experiment (METHOD.md, Section 6): the default room at 1280x720 with 0 to 12
 refraction portals in view, at 256² and 128² portal images. The benchmark places thin glass
 panes (one portal each, n = 1.5) in a grid 2.2 m in front of the \`overview\` camera, with the
-room's own cube and mirror removed (\`src/scene/benchmark_scenes.cpp\`); depth 1 and no Fresnel
+room's own cube and mirror removed (\`bench/scenes.cpp\`); depth 1 and no Fresnel
 reflection view, so each portal costs exactly one view, as in the paper. *Ideal* is the frame
 without portals plus each portal's view drawn alone at its resolution: what no scheme can
 avoid without reusing images.

@@ -1,7 +1,8 @@
 #include "scenes.h"
 
-#include "vitrum/shapes.h"
+#include "math/check.h"
 #include "vitrum/scene_io.h"
+#include "vitrum/shapes.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -55,7 +56,7 @@ Scene makePaneRoom(int panes, int extraTriangles) {
                                    0,
                                    {}});
     }
-    (void)finalizeScene(scene);
+    VITRUM_CHECK_OK(finalizeScene(scene)); // made in code: within the contract
     return scene;
 }
 
@@ -89,7 +90,7 @@ Scene makeFacingMirrorsRoom() {
     light.position = glm::vec3(0.0f, 1.0f, 0.0f);
     light.intensity = 2.0f;
     scene.lights.push_back(light);
-    (void)finalizeScene(scene);
+    VITRUM_CHECK_OK(finalizeScene(scene)); // made in code: within the contract
     return scene;
 }
 

@@ -28,7 +28,8 @@ if(VITRUM_WITH_WINDOW)
 endif()
 
 # The GLSL files, embedded into the render library as strings (render/shader_sources.h).
-set(VITRUM_SHADERS forward.vert warp.vert refracted_path.glsl warp.tesc warp.tese surface.frag)
+set(VITRUM_SHADERS forward.vert warp.vert refracted_path.glsl warp.tesc warp.tese fresnel.glsl
+    surface.frag present.vert present.frag)
 list(TRANSFORM VITRUM_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/render/shaders/
     OUTPUT_VARIABLE VITRUM_SHADER_PATHS)
 string(REPLACE ";" "," VITRUM_SHADER_LIST "${VITRUM_SHADERS}") # one argument of the command
@@ -50,11 +51,12 @@ vitrum_room(render
 # Without it, traceFrame says so.
 if(VITRUM_WITH_TRACER)
     find_package(embree 3 REQUIRED)
-    vitrum_room(trace SOURCES trace/tracer.cpp trace/texture_filter.cpp
+    vitrum_room(trace SOURCES trace/tracer.cpp trace/texture_filter.cpp trace/trace_settings.cpp
         DEPS vitrum::scene vitrum::math vitrum::image
         PRIVATE_DEPS embree Threads::Threads)
 else()
-    vitrum_room(trace SOURCES trace/no_tracer.cpp DEPS vitrum::scene vitrum::image)
+    vitrum_room(trace SOURCES trace/no_tracer.cpp trace/trace_settings.cpp
+        DEPS vitrum::scene vitrum::image)
 endif()
 
 # vitrum::vitrum: every room but the window, for programs that use the library.

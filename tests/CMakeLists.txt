@@ -55,5 +55,7 @@ add_test(NAME install_and_embed
     COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=${CMAKE_BUILD_TYPE}
             -P ${PROJECT_SOURCE_DIR}/tests/install_test.cmake)
+# Under the sanitizers, cmake itself runs with the ASan runtime preloaded: no leak checks here
+# (the GL and CLI tests check the library's).
 set_tests_properties(install_and_embed PROPERTIES LABELS "install;gl" TIMEOUT 300
-    ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT}")
+    ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT};ASAN_OPTIONS=detect_leaks=0")

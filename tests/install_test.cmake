@@ -10,7 +10,10 @@ function(run)
         message(FATAL_ERROR "failed (${rc}): ${command}\n${out}")
     endif()
 endfunction()
-run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${OUT}/prefix)
+# The sanitizer build's tests preload the ASan runtime (tests/CMakeLists.txt); the compiler and
+# the build tools run without it, the programs built with it keep it.
+set(tools ${CMAKE_COMMAND} -E env --unset=LD_PRELOAD)
+run(${tools} ${CMAKE_COMMAND} --install ${BUILD} --prefix ${OUT}/prefix)
 foreach(file lib/cmake/vitrum/vitrumConfig.cmake lib/cmake/vitrum/vitrumConfigVersion.cmake
         include/vitrum/renderer.h include/vitrum/context.h bin/vitrum)
     if(NOT EXISTS ${OUT}/prefix/${file})
@@ -20,9 +23,9 @@ endforeach()
 if(EXISTS ${OUT}/prefix/include/render OR EXISTS ${OUT}/prefix/include/plan)
     message(FATAL_ERROR "the install holds private headers")
 endif()
-run(${CMAKE_COMMAND} -S ${SOURCE}/examples/embed -B ${OUT}/embed
+run(${tools} ${CMAKE_COMMAND} -S ${SOURCE}/examples/embed -B ${OUT}/embed
     -DCMAKE_PREFIX_PATH=${OUT}/prefix -DCMAKE_BUILD_TYPE=${CONFIG})
-run(${CMAKE_COMMAND} --build ${OUT}/embed)
+run(${tools} ${CMAKE_COMMAND} --build ${OUT}/embed)
 run(${OUT}/embed/vitrum_embed ${OUT}/embed.png)
 run(${OUT}/prefix/bin/vitrum render --out ${OUT}/render.png)
 file(SHA256 ${OUT}/embed.png embedded)

@@ -1,4 +1,5 @@
-# The command-line program: the public API alone (vitrum::vitrum), as any outside program.
+# The command-line program: the public API (vitrum::vitrum), as any outside program, and the
+# benchmark scenes of bench/.
 add_executable(vitrum main.cpp commands.cpp bench.cpp)
 target_include_directories(vitrum PRIVATE ${CLI11_INCLUDE_DIR} ${NLOHMANN_JSON_INCLUDE_DIR})
 target_link_libraries(vitrum PRIVATE vitrum::vitrum vitrum_bench_scenes vitrum::warnings)

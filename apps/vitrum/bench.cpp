@@ -1,7 +1,7 @@
 #include "bench.h"
 
-#include "vitrum/context.h"
 #include "scenes.h"
+#include "vitrum/context.h"
 #include "vitrum/renderer.h"
 
 #include <nlohmann/json.hpp>
@@ -362,7 +362,7 @@ constexpr int kPaperFps128[] = {50, 49, 30, 24, 18, 4};
 int runBenchTable1(const BenchOptions& options) {
     if (Status counts = checkCounts(options); !counts)
         return fail(counts.error().message);
-    Result<std::pair<int, int>> size = parseSize(options.size);
+    Result<std::pair<int, int>> size = frameSize(options.size);
     if (!size)
         return fail(size.error().message);
     Result<std::unique_ptr<Context>> context = createHeadlessContext();
@@ -474,15 +474,14 @@ int runBenchScene(const BenchOptions& options) {
     Result<RenderSettings> settings = renderSettings(options.size, options.portals);
     if (!settings)
         return fail(settings.error().message);
-    Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);
-    if (!opened)
-        return fail(opened.error().message);
-    const Scene* scene = &opened->scene;
-    const Camera* camera = &opened->camera;
-    Result<std::unique_ptr<Context>> context = createHeadlessContext();
-    if (!context)
-        return fail(context.error().message);
-    const Machine machine = describeMachine(**context);
+    // The benches make their own renderers.
+    Result<std::unique_ptr<DrawingSession>> session =
+        openSession(options.scene, options.camera, false);
+    if (!session)
+        return fail(session.error().message);
+    const Scene* scene = &(*session)->scene;
+    const Camera* camera = &(*session)->camera;
+    const Machine machine = describeMachine(*(*session)->context);
 
     std::vector<std::unique_ptr<Bench>> benches;
     benches.push_back(std::make_unique<Bench>(*scene, *camera, *settings));
@@ -584,7 +583,7 @@ int runBenchScaling(const BenchOptions& options) {
     if (options.axis != "all" && std::find(axes.begin(), axes.end(), options.axis) == axes.end())
         return fail("--axis '" + options.axis +
                     "': expected all, triangles, portals, depth, resolution or size");
-    Result<std::pair<int, int>> size = parseSize(options.size);
+    Result<std::pair<int, int>> size = frameSize(options.size);
     if (!size)
         return fail(size.error().message);
     std::error_code error;
@@ -762,30 +761,30 @@ int runBenchPath(const BenchOptions& options) {
     Result<RenderSettings> settings = renderSettings(options.size, options.portals);
     if (!settings)
         return fail(settings.error().message);
-    Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);
-    if (!opened)
-        return fail(opened.error().message);
-    const Scene* scene = &opened->scene;
-    const Camera* lens = &opened->camera;
-    Result<PathFrames> frames = openPath(options.path, *scene, *lens);
-    if (!frames)
-        return fail(frames.error().message);
-    Result<std::unique_ptr<Context>> context = createHeadlessContext();
-    if (!context)
-        return fail(context.error().message);
-    const Machine machine = describeMachine(**context);
-    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
-    if (!renderer)
-        return fail(renderer.error().message);
+    // The path is read (and refused) before GL is touched.
+    std::optional<PathFrames> frames;
+    Result<std::unique_ptr<DrawingSession>> session = openSession(
+        options.scene, options.camera, true, [&](const Scene& scene, const Camera& lens) -> Status {
+            Result<PathFrames> opened = openPath(options.path, scene, lens);
+            if (!opened)
+                return opened.error();
+            frames = std::move(opened).value();
+            return {};
+        });
+    if (!session)
+        return fail(session.error().message);
+    const Scene* scene = &(*session)->scene;
+    const Machine machine = describeMachine(*(*session)->context);
+    const std::unique_ptr<Renderer>& renderer = (*session)->renderer;
 
     // The first frames again and again first: programs compiled, targets made.
     for (int i = 0; i < options.warmup; ++i) {
         const double t = frames->times[static_cast<size_t>(i) % frames->times.size()];
         if (Result<FrameStats> drawn =
-                (*renderer)->renderFrame(cameraOnPath(frames->path, frames->lens, t), *settings);
+                renderer->renderFrame(cameraOnPath(frames->path, frames->lens, t), *settings);
             !drawn)
             return fail(drawn.error().message);
-        (*renderer)->finish();
+        renderer->finish();
     }
     std::vector<double> ms, views, pixels, plan;
     std::size_t hits = 0, misses = 0, evictions = 0, fallbacks = 0;
@@ -798,10 +797,10 @@ int runBenchPath(const BenchOptions& options) {
         RenderSettings atTime = *settings;
         atTime.time = frames->times[i]; // fades follow the path's clock
         const auto start = Clock::now();
-        Result<FrameStats> drawn = (*renderer)->renderFrame(camera, atTime);
+        Result<FrameStats> drawn = renderer->renderFrame(camera, atTime);
         if (!drawn)
             return fail(drawn.error().message);
-        (*renderer)->finish();
+        renderer->finish();
         ms.push_back(millisecondsSince(start));
         views.push_back(static_cast<double>(drawn->views));
         pixels.push_back(static_cast<double>(drawn->portalPixels));

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string_view>
@@ -52,7 +53,7 @@ Result<Scene> openScene(const std::string& path) {
     return loadScene(path);
 }
 
-// "WIDTHxHEIGHT", each 1 to kMaxImageSide (GL limits are checked again when rendering).
+// "WIDTHxHEIGHT" as two numbers; their range is the library's to check (findProblem).
 Result<std::pair<int, int>> parseSize(const std::string& text) {
     const size_t x = text.find('x');
     auto digits = [](std::string_view s) {
@@ -62,12 +63,51 @@ Result<std::pair<int, int>> parseSize(const std::string& text) {
     if (x == std::string::npos || !digits(std::string_view(text).substr(0, x)) ||
         !digits(std::string_view(text).substr(x + 1)))
         return Error{"--size '" + text + "': expected WIDTHxHEIGHT, for example 1280x720"};
-    const int width = std::stoi(text.substr(0, x)), height = std::stoi(text.substr(x + 1));
-    constexpr int kMax = kMaxImageSide;
-    if (width < 1 || height < 1 || width > kMax || height > kMax)
-        return Error{"--size '" + text + "': width and height must be 1 to " +
-                     std::to_string(kMax)};
-    return std::pair{width, height};
+    return std::pair{std::stoi(text.substr(0, x)), std::stoi(text.substr(x + 1))};
+}
+
+Result<std::pair<int, int>> frameSize(const std::string& text) {
+    Result<std::pair<int, int>> size = parseSize(text);
+    if (!size)
+        return size;
+    RenderSettings settings;
+    settings.width = size->first;
+    settings.height = size->second;
+    if (const std::optional<SettingProblem> problem = findProblem(settings))
+        return Error{optionProblem(*problem, text)};
+    return size;
+}
+
+std::string optionProblem(const SettingProblem& problem, const std::string& typed) {
+    // The options that set each member the library checks, and what the command line adds.
+    struct Option {
+        const char* setting;
+        const char* option;
+        const char* hint;
+    };
+    static constexpr Option options[] = {
+        {"size", "--size", ""},
+        {"msaaSamples", "--msaa", ""},
+        {"samplesPerPixel", "--spp", ""},
+        {"threads", "--threads", ""},
+        {"portalResolution", "--portal-res", ""},
+        {"portalTexelsPerPixel", "--texels-per-pixel", ""},
+        {"maxPortalPixels", "--max-portal-pixels", ""},
+        {"vertexMinWorth", "--vertex-min-worth", ""},
+        {"cacheMaxErrorPixels", "--cache-error", ""},
+        {"cacheMemoryMiB", "--cache-mib", ""},
+        {"fadeSeconds", "--fade", ""},
+        {"portalRange", "--range", " (0: no range)"},
+        {"maxDepth", "--max-depth", ""},
+        {"maxViews", "--max-views", ""},
+        {"mapping", "--mapping", ""},
+    };
+    for (const Option& o : options)
+        if (problem.setting == o.setting)
+            return std::string(o.option) + " " +
+                   (typed.empty() ? problem.value : "'" + typed + "'") + ": " + problem.reason +
+                   o.hint;
+    return describe(problem);
 }
 
 namespace {
@@ -85,6 +125,17 @@ Status parseFresnel(const std::string& text, std::optional<FresnelMode>& mode) {
     return {};
 }
 
+// A number typed as a double, as a setting's float: beyond float's range infinite (the
+// library then refuses it by name), not undefined behaviour.
+float toFloat(double value) {
+    constexpr double kLargest = std::numeric_limits<float>::max();
+    if (value > kLargest)
+        return std::numeric_limits<float>::infinity();
+    if (value < -kLargest)
+        return -std::numeric_limits<float>::infinity();
+    return static_cast<float>(value);
+}
+
 // The portal options as RenderSettings; the message names the option and the value.
 Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings) {
     if (!parseRefractionMode(options.refraction, settings.refraction))
@@ -99,10 +150,8 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         const bool digits =
             !n.empty() && n.size() <= 3 &&
             std::all_of(n.begin(), n.end(), [](char c) { return c >= '0' && c <= '9'; });
-        if (options.mapping.rfind(prefix, 0) != 0 || !digits || std::stoi(n) < 1 ||
-            std::stoi(n) > 64)
-            return Error{"--mapping '" + options.mapping +
-                         "': expected projective or grid:N with N from 1 to 64"};
+        if (options.mapping.rfind(prefix, 0) != 0 || !digits)
+            return Error{"--mapping '" + options.mapping + "': expected projective or grid:N"};
         settings.mapping = {Mapping::Kind::Grid, std::stoi(n)};
     }
     if (options.portalResolution == "adaptive") {
@@ -112,31 +161,15 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         const bool digits =
             !n.empty() && n.size() <= 5 &&
             std::all_of(n.begin(), n.end(), [](char c) { return c >= '0' && c <= '9'; });
-        if (!digits || std::stoi(n) < 1 || std::stoi(n) > kMaxImageSide)
-            return Error{"--portal-res '" + n + "': expected adaptive or N from 1 to " +
-                         std::to_string(kMaxImageSide)};
+        if (!digits)
+            return Error{"--portal-res '" + n + "': expected adaptive or a number N (N x N)"};
         settings.portalResolution = std::stoi(n);
     }
-    if (!(options.texelsPerPixel >= 0.0625 && options.texelsPerPixel <= 16.0))
-        return Error{"--texels-per-pixel " + formatNumber(options.texelsPerPixel) +
-                     ": must be 0.0625 to 16"};
-    settings.portalTexelsPerPixel = static_cast<float>(options.texelsPerPixel);
-    if (!(options.vertexMinWorth >= 0.0 && options.vertexMinWorth <= 1.0))
-        return Error{"--vertex-min-worth " + formatNumber(options.vertexMinWorth) +
-                     ": must be 0 to 1 (a share of the frame's pixels)"};
-    settings.vertexMinWorth = static_cast<float>(options.vertexMinWorth);
-    if (options.maxPortalPixels < 1 || options.maxPortalPixels > (std::int64_t{1} << 34))
-        return Error{"--max-portal-pixels " + std::to_string(options.maxPortalPixels) +
-                     ": must be 1 to " + std::to_string(std::int64_t{1} << 34) +
-                     " (for no portal views: --max-views 0)"};
+    settings.portalTexelsPerPixel = toFloat(options.texelsPerPixel);
+    settings.vertexMinWorth = toFloat(options.vertexMinWorth);
     settings.maxPortalPixels = options.maxPortalPixels;
     settings.cache = options.cache;
-    if (!(options.cacheErrorPixels >= 0.0 && options.cacheErrorPixels <= 1000.0))
-        return Error{"--cache-error " + formatNumber(options.cacheErrorPixels) +
-                     ": must be 0 to 1000 pixels"};
-    settings.cacheMaxErrorPixels = static_cast<float>(options.cacheErrorPixels);
-    if (!(options.cacheMiB >= 1.0 && options.cacheMiB <= 65536.0))
-        return Error{"--cache-mib " + formatNumber(options.cacheMiB) + ": must be 1 to 65536"};
+    settings.cacheMaxErrorPixels = toFloat(options.cacheErrorPixels);
     settings.cacheMemoryMiB = options.cacheMiB;
     if (options.cutFallback == "black")
         settings.cutFallback = RenderSettings::CutFallback::Black;
@@ -144,15 +177,9 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         settings.cutFallback = RenderSettings::CutFallback::LatestImage;
     else
         return Error{"--cut-fallback '" + options.cutFallback + "': expected black or latest"};
-    if (options.range != 0.0) {
-        if (!(options.range > 0.0 && options.range <= 1e9))
-            return Error{"--range " + formatNumber(options.range) +
-                         ": must be a distance in metres above 0 and at most 1e9 (0: none)"};
-        settings.portalRange = static_cast<float>(options.range);
-    }
-    if (!(options.fadeSeconds >= 0.0 && options.fadeSeconds <= 60.0))
-        return Error{"--fade " + formatNumber(options.fadeSeconds) + ": must be 0 to 60 seconds"};
-    settings.fadeSeconds = static_cast<float>(options.fadeSeconds);
+    if (options.range != 0.0) // 0: no range
+        settings.portalRange = toFloat(options.range);
+    settings.fadeSeconds = toFloat(options.fadeSeconds);
     if (options.rangeFallback == "latest")
         settings.rangeFallback = RenderSettings::RangeFallback::LatestImage;
     else if (options.rangeFallback == "transparent")
@@ -161,11 +188,7 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         return Error{"--range-fallback '" + options.rangeFallback +
                      "': expected latest or transparent"};
     settings.warpReflections = options.warpReflections;
-    if (options.maxDepth < 0 || options.maxDepth > 64)
-        return Error{"--max-depth " + std::to_string(options.maxDepth) + ": must be 0 to 64"};
     settings.maxDepth = options.maxDepth;
-    if (options.maxViews < 0 || options.maxViews > 100000)
-        return Error{"--max-views " + std::to_string(options.maxViews) + ": must be 0 to 100000"};
     settings.maxViews = options.maxViews;
     return parseFresnel(options.fresnel, settings.fresnel);
 }
@@ -174,7 +197,7 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
 
 // The frame size and portal options as typed, as RenderSettings.
 Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalOptions& portals) {
-    Result<std::pair<int, int>> size = parseSize(sizeText);
+    Result<std::pair<int, int>> size = frameSize(sizeText);
     if (!size)
         return size.error();
     RenderSettings settings;
@@ -182,6 +205,13 @@ Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalO
     settings.height = size->second;
     if (Status applied = applyPortalOptions(portals, settings); !applied)
         return applied.error();
+    // The ranges are the library's; the message names the option as the user typed it.
+    if (const std::optional<SettingProblem> problem = findProblem(settings))
+        return Error{optionProblem(*problem, problem->setting == "size"      ? sizeText
+                                             : problem->setting == "mapping" ? portals.mapping
+                                             : problem->setting == "portalResolution"
+                                                 ? portals.portalResolution
+                                                 : "")};
     return settings;
 }
 
@@ -241,6 +271,31 @@ Result<Camera> chooseCamera(const Scene& scene, const CameraOptions& options) {
         camera.yfov = glm::radians(static_cast<float>(options.fovDegrees));
     }
     return camera;
+}
+
+Result<std::unique_ptr<DrawingSession>>
+openSession(const std::string& path, const CameraOptions& options, bool withRenderer,
+            const std::function<Status(const Scene&, const Camera&)>& check) {
+    Result<SceneAndCamera> opened = openSceneAndCamera(path, options);
+    if (!opened)
+        return opened.error();
+    if (check)
+        if (Status checked = check(opened->scene, opened->camera); !checked)
+            return checked.error();
+    auto session = std::make_unique<DrawingSession>();
+    session->scene = std::move(opened->scene);
+    session->camera = std::move(opened->camera);
+    Result<std::unique_ptr<Context>> context = createHeadlessContext();
+    if (!context)
+        return context.error();
+    session->context = std::move(context).value();
+    if (withRenderer) {
+        Result<std::unique_ptr<Renderer>> renderer = Renderer::create(session->scene);
+        if (!renderer)
+            return renderer.error();
+        session->renderer = std::move(renderer).value();
+    }
+    return session;
 }
 
 Result<SceneAndCamera> openSceneAndCamera(const std::string& path, const CameraOptions& options) {
@@ -452,42 +507,38 @@ int runRender(const RenderOptions& options) {
     settings.msaaSamples = options.msaa;
     settings.keepViewImages = !options.debugViews.empty();
     settings.writePoints = !options.maskOut.empty() || !options.pointsOut.empty();
-    Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);
-    if (!opened)
-        return fail(opened.error().message);
-    const Scene* scene = &opened->scene;
-    const Camera* camera = &opened->camera;
-
-    Result<std::unique_ptr<Context>> context = createHeadlessContext();
-    if (!context)
-        return fail(context.error().message);
-    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
-    if (!renderer)
-        return fail(renderer.error().message);
+    if (const std::optional<SettingProblem> problem = findProblem(settings))
+        return fail(optionProblem(*problem));
+    Result<std::unique_ptr<DrawingSession>> session = openSession(options.scene, options.camera);
+    if (!session)
+        return fail(session.error().message);
+    const Scene* scene = &(*session)->scene;
+    const Camera* camera = &(*session)->camera;
+    const std::unique_ptr<Context>& context = (*session)->context;
+    const std::unique_ptr<Renderer>& renderer = (*session)->renderer;
     if (!options.path.path.empty()) {
         if (!options.maskOut.empty() || !options.pointsOut.empty() || !options.debugViews.empty())
             return fail("--path writes frames only: no --mask-out, --points-out or --debug-views");
-        return renderPath(options, *scene, *camera, settings, (*context)->info().renderer,
-                          **renderer);
+        return renderPath(options, *scene, *camera, settings, context->info().renderer, *renderer);
     }
 
     std::vector<double> milliseconds, planMilliseconds;
     FrameStats stats;
     for (int frame = 0; frame < options.frames; ++frame) {
         const auto start = std::chrono::steady_clock::now();
-        Result<FrameStats> drawn = (*renderer)->renderFrame(*camera, settings);
+        Result<FrameStats> drawn = renderer->renderFrame(*camera, settings);
         if (!drawn)
             return fail(drawn.error().message);
-        (*renderer)->finish();
+        renderer->finish();
         const auto end = std::chrono::steady_clock::now();
         milliseconds.push_back(std::chrono::duration<double, std::milli>(end - start).count());
         stats = drawn.value();
         planMilliseconds.push_back(stats.planMilliseconds);
     }
-    const Image8 image = toSrgb8((*renderer)->readFrame());
+    const Image8 image = toSrgb8(renderer->readFrame());
     std::optional<FramePoints> points;
     if (settings.writePoints) {
-        Result<FramePoints> read = (*renderer)->readPoints();
+        Result<FramePoints> read = renderer->readPoints();
         if (!read)
             return fail(read.error().message);
         points = std::move(read).value();
@@ -500,7 +551,7 @@ int runRender(const RenderOptions& options) {
     if (!options.debugViews.empty()) {
         std::error_code ignored;
         std::filesystem::create_directories(options.debugViews, ignored);
-        for (const ViewImage& view : (*renderer)->viewImages())
+        for (const ViewImage& view : renderer->viewImages())
             if (Status written =
                     writePng(std::filesystem::path(options.debugViews) / (view.name + ".png"),
                              toSrgb8(view.image));
@@ -511,7 +562,7 @@ int runRender(const RenderOptions& options) {
     std::printf("rendered %s, camera '%s', %dx%d -> %s\n", scene->source.c_str(),
                 camera->name.c_str(), settings.width, settings.height, options.out.c_str());
     std::printf("  %.2f ms per frame (median of %d, %s), planning %.3f ms of it\n",
-                median(milliseconds), options.frames, (*context)->info().renderer.c_str(),
+                median(milliseconds), options.frames, context->info().renderer.c_str(),
                 median(planMilliseconds));
     std::printf("  %zu views (%s refraction, %s mapping, %s, depth <= %d)\n", stats.views,
                 options.portals.refraction.c_str(), options.portals.mapping.c_str(),
@@ -520,7 +571,7 @@ int runRender(const RenderOptions& options) {
                 stats.drawCalls, portalSummary(*scene).c_str());
     printFrameFiles({options.out, options.maskOut, options.pointsOut});
     if (!options.debugViews.empty())
-        std::printf("  wrote %zu view images to %s\n", (*renderer)->viewImages().size(),
+        std::printf("  wrote %zu view images to %s\n", renderer->viewImages().size(),
                     options.debugViews.c_str());
     return 0;
 }
@@ -533,16 +584,11 @@ int runTrace(const TraceOptions& options) {
         return fail(size.error().message);
     settings.width = size->first;
     settings.height = size->second;
-    if (options.spp < 1 || options.spp > 65536)
-        return fail("--spp " + std::to_string(options.spp) + ": must be 1 to 65536");
     settings.samplesPerPixel = options.spp;
-    if (options.maxDepth < 0 || options.maxDepth > 64)
-        return fail("--max-depth " + std::to_string(options.maxDepth) + ": must be 0 to 64");
     settings.maxDepth = options.maxDepth;
-    if (options.threads < 0 || options.threads > 1024)
-        return fail("--threads " + std::to_string(options.threads) +
-                    ": must be 0 (all cores) to 1024");
     settings.threads = options.threads;
+    if (const std::optional<SettingProblem> problem = findProblem(settings))
+        return fail(optionProblem(*problem, problem->setting == "size" ? options.size : ""));
     if (Status parsed = parseFresnel(options.fresnel, settings.fresnel); !parsed)
         return fail(parsed.error().message);
     Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);

@@ -3,12 +3,15 @@
 #pragma once
 
 #include "vitrum/camera_path.h"
+#include "vitrum/context.h"
 #include "vitrum/error.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene.h"
 #include "vitrum/settings.h"
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -76,11 +79,17 @@ struct InfoOptions {
 };
 
 // Shared by the commands. Errors name the option and the value as typed.
-int fail(const std::string& message);             // prints "vitrum: error: ..." and returns 1
+int fail(const std::string& message); // prints "vitrum: error: ..." and returns 1
+// A library's setting problem in the command line's words: the option that set it, the value
+// as typed where `typed` is given (text the user wrote: a size, a mode), else as read.
+std::string optionProblem(const SettingProblem& problem, const std::string& typed = {});
 // A command-line parser's message as one line, with where to look for the options.
 std::string commandLineError(const std::string& message);
 Result<Scene> openScene(const std::string& path); // empty: the built-in default scene
+// "WIDTHxHEIGHT": parseSize reads the two numbers, frameSize also checks them against the
+// library's range for a frame (the message names --size as typed).
 Result<std::pair<int, int>> parseSize(const std::string& text);
+Result<std::pair<int, int>> frameSize(const std::string& text);
 Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalOptions& portals);
 Result<Camera> chooseCamera(const Scene& scene, const CameraOptions& options);
 // What every drawing command opens first: the scene (a file, or the built-in one when `path`
@@ -90,6 +99,20 @@ struct SceneAndCamera {
     Camera camera;
 };
 Result<SceneAndCamera> openSceneAndCamera(const std::string& path, const CameraOptions& options);
+// What the commands that draw open, in this order, each failing with its message: the scene
+// and camera (openSceneAndCamera), a headless GL context and, with `withRenderer`, a renderer
+// of the scene. Held together because the renderer refers to the scene and needs the context.
+struct DrawingSession {
+    Scene scene;
+    Camera camera;
+    std::unique_ptr<Context> context;
+    std::unique_ptr<Renderer> renderer; // null without withRenderer
+};
+// `check` (optional) runs on the scene and camera before the context is made: the command's
+// own checks of what it read, so that bad input is refused before GL is touched.
+Result<std::unique_ptr<DrawingSession>>
+openSession(const std::string& path, const CameraOptions& options, bool withRenderer = true,
+            const std::function<Status(const Scene&, const Camera&)>& check = {});
 double median(std::vector<double> values);
 double percentile(std::vector<double> values, double q); // q in [0, 1], nearest rank
 std::string portalSummary(const Scene& scene);

@@ -1,6 +1,7 @@
 // The smallest host program: open a glTF scene (or the built-in one), render one frame
 // headless with mirrors and glass, and write it as a PNG. Built against an installed vitrum:
-//   cmake -S examples/embed -B build-embed -DCMAKE_PREFIX_PATH=<prefix> && cmake --build build-embed
+//   cmake -S examples/embed -B build-embed -DCMAKE_PREFIX_PATH=<prefix>
+//   cmake --build build-embed
 //   build-embed/vitrum_embed [scene.glb] out.png
 #include <vitrum/context.h>
 #include <vitrum/renderer.h>
@@ -31,8 +32,7 @@ int main(int argc, char** argv) {
     vitrum::Result<std::unique_ptr<vitrum::Context>> context = vitrum::createHeadlessContext();
     if (!context)
         return fail(context.error());
-    vitrum::Result<std::unique_ptr<vitrum::Renderer>> renderer =
-        vitrum::Renderer::create(*scene);
+    vitrum::Result<std::unique_ptr<vitrum::Renderer>> renderer = vitrum::Renderer::create(*scene);
     if (!renderer)
         return fail(renderer.error());
 
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     const vitrum::LinearImage frame = (*renderer)->readFrame();
     if (vitrum::Status written = vitrum::writePng(output, vitrum::toSrgb8(frame)); !written)
         return fail(written.error());
-    std::printf("%s: %zu views, %dx%d -> %s\n", scene->source.c_str(), stats->views,
-                frame.width, frame.height, output);
+    std::printf("%s: %zu views, %dx%d -> %s\n", scene->source.c_str(), stats->views, frame.width,
+                frame.height, output);
     return 0;
 }

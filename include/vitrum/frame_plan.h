@@ -14,12 +14,12 @@
 namespace vitrum {
 
 struct PlannedView {
-    int parent = -1;     // index in FramePlan::views; -1 for the root
-    std::string kind;    // "root", "reflection" or "refraction"
-    std::string portal;  // the portal it is seen through ("<instance>#<k>"); empty for the root
-    int depth = 0;       // portals along its path from the root
+    int parent = -1;    // index in FramePlan::views; -1 for the root
+    std::string kind;   // "root", "reflection" or "refraction"
+    std::string portal; // the portal it is seen through ("<instance>#<k>"); empty for the root
+    int depth = 0;      // portals along its path from the root
     int width = 0, height = 0; // its image, texels
-    double worth = 0.0;  // final-image pixels its portal covers times its path weight
+    double worth = 0.0;        // final-image pixels its portal covers times its path weight
 };
 
 struct FramePlan {

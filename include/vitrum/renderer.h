@@ -92,14 +92,27 @@ public:
     // Waits for the last frame and reads it back, linear RGB with alpha 1, row 0 at the top.
     LinearImage readFrame();
 
+    // For a host that draws the frame itself: the last frame as a texture of the current
+    // context (GL_TEXTURE_2D, GL_RGBA16F, linear RGB, the settings' size, row 0 at the bottom,
+    // as GL has it); 0 before the first frame. The renderer owns it; a renderFrame at another
+    // size (or sample count, or with points) replaces it.
+    unsigned frameTexture() const;
+
+    // Draws the last frame into the host's framebuffer `framebuffer` (0: the window's default
+    // one) over its rectangle at (x, y), width × height pixels (scaled with linear filtering),
+    // encoded to sRGB as readFrame's pixels would be by toSrgb8, whatever that framebuffer's
+    // format. Leaves that framebuffer bound as the draw framebuffer, the viewport set to the
+    // rectangle, its own program current, texture unit 7 bound to the frame, no vertex array
+    // bound, and depth test, blending, face culling, scissor test, clip distances 0 and 1 and
+    // GL_FRAMEBUFFER_SRGB off. Fails, drawing nothing, before the first frame, for an empty
+    // rectangle, or a framebuffer that is not one or is not complete (0 in a context without
+    // a window). renderFrame sets the state it draws with itself, whatever the host left.
+    Status drawFrameInto(unsigned framebuffer, int x, int y, int width, int height);
+
 private:
     struct Impl;
     explicit Renderer(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };
-
-// A camera for scenes that have none: looking at the scene's bounds along -Z from far enough
-// that they fit a 45° vertical field of view.
-Camera framingCamera(const Scene& scene);
 
 } // namespace vitrum

@@ -208,4 +208,8 @@ struct Scene {
     const Camera* findCamera(const std::string& name) const;
 };
 
+// A camera for scenes that have none: looking at the scene's bounds along -Z from far enough
+// that they fit a 45° vertical field of view.
+Camera framingCamera(const Scene& scene);
+
 } // namespace vitrum

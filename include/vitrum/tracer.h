@@ -8,6 +8,7 @@
 #include "vitrum/error.h"
 #include "vitrum/image.h"
 #include "vitrum/scene.h"
+#include "vitrum/settings.h"
 
 #include <cstdint>
 #include <functional>
@@ -28,6 +29,9 @@ struct TraceSettings {
     int threads = 0;                    // 0: all cores
 };
 
+// A trace setting out of range (as for RenderSettings: vitrum/settings.h), or none.
+std::optional<SettingProblem> findProblem(const TraceSettings& settings);
+
 struct TraceResult {
     LinearImage colour; // linear RGB, alpha 1, row 0 at the top
     // 255 (RGB, alpha 255) where the pixel centre's ray first sees a mirror or glass surface,
@@ -44,7 +48,8 @@ struct TraceResult {
 // Traces one frame seen by `camera` (which need not belong to `scene`; the scene must be
 // finalized, with its portals). `progress` is called from the worker threads, one call at a
 // time, each time a row is finished. Fails with a message, never aborts, on settings out of
-// range ("samplesPerPixel 0: must be at least 1") and on Embree errors.
+// range (findProblem: "samples per pixel 0: must be 1 to 65536"), on Embree errors, and in a
+// build without the tracer (VITRUM_WITH_TRACER=OFF).
 Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
                                const TraceSettings& settings,
                                const std::function<void(int rowsDone, int rows)>& progress = {});

@@ -37,8 +37,7 @@ Result<Shader> compile(std::string_view name, GLenum type, std::string_view sour
     GLint ok = GL_FALSE;
     glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &ok);
     if (!ok)
-        return Error{std::string(name) + ": " + stageName(type) +
-                     " shader does not compile: " +
+        return Error{std::string(name) + ": " + stageName(type) + " shader does not compile: " +
                      nameSourceLines(shaderLog(shader.id()), sourceNames)};
     return shader;
 }
@@ -91,8 +90,11 @@ std::string nameSourceLines(std::string_view log, std::span<const std::string_vi
     const auto number = [](std::string_view text, size_t at, size_t most) {
         size_t digits = 0;
         long value = 0;
-        while (at + digits < text.size() && text[at + digits] >= '0' && text[at + digits] <= '9')
-            value = value * 10 + (text[at + digits++] - '0');
+        while (at + digits < text.size() && text[at + digits] >= '0' && text[at + digits] <= '9') {
+            if (digits < most) // beyond `most` digits the number is refused: no overflow
+                value = value * 10 + (text[at + digits] - '0');
+            ++digits;
+        }
         return digits > most ? std::pair<size_t, long>{0, 0} : std::pair{digits, value};
     };
     std::string out;

@@ -11,8 +11,8 @@ namespace vitrum::detail {
 [[noreturn]] void checkFailed(const char* file, int line, const std::string& what);
 
 template <class A, class B>
-[[noreturn]] void comparisonFailed(const char* file, int line, const char* expression,
-                                   const A& a, const B& b) {
+[[noreturn]] void comparisonFailed(const char* file, int line, const char* expression, const A& a,
+                                   const B& b) {
     std::ostringstream out;
     out << expression << " (" << a << " against " << b << ")";
     checkFailed(file, line, out.str());
@@ -20,17 +20,26 @@ template <class A, class B>
 
 } // namespace vitrum::detail
 
-#define VITRUM_CHECK(condition)                                                                   \
-    ((condition) ? static_cast<void>(0)                                                           \
+#define VITRUM_CHECK(condition)                                                                    \
+    ((condition) ? static_cast<void>(0)                                                            \
                  : ::vitrum::detail::checkFailed(__FILE__, __LINE__, #condition))
 
-#define VITRUM_CHECK_COMPARE(a, op, b)                                                            \
-    do {                                                                                          \
-        const auto& vitrumCheckA = (a);                                                           \
-        const auto& vitrumCheckB = (b);                                                           \
-        if (!(vitrumCheckA op vitrumCheckB))                                                      \
-            ::vitrum::detail::comparisonFailed(__FILE__, __LINE__, #a " " #op " " #b,             \
-                                               vitrumCheckA, vitrumCheckB);                       \
+#define VITRUM_CHECK_COMPARE(a, op, b)                                                             \
+    do {                                                                                           \
+        const auto& vitrumCheckA = (a);                                                            \
+        const auto& vitrumCheckB = (b);                                                            \
+        if (!(vitrumCheckA op vitrumCheckB))                                                       \
+            ::vitrum::detail::comparisonFailed(__FILE__, __LINE__, #a " " #op " " #b,              \
+                                               vitrumCheckA, vitrumCheckB);                        \
+    } while (false)
+
+// A Status that must be ok (a scene made in code must meet the contract), its error printed.
+#define VITRUM_CHECK_OK(status)                                                                    \
+    do {                                                                                           \
+        if (const auto& vitrumCheckStatus = (status); !vitrumCheckStatus)                          \
+            ::vitrum::detail::checkFailed(__FILE__, __LINE__,                                      \
+                                          std::string(#status ": ") +                              \
+                                              vitrumCheckStatus.error().message);                  \
     } while (false)
 
 #define VITRUM_CHECK_EQ(a, b) VITRUM_CHECK_COMPARE(a, ==, b)

@@ -17,8 +17,8 @@ PortalGrids portalGrids(const ViewTree& tree, int n, std::size_t alignment) {
                 const glm::vec3 origin = v ? v->gridOrigin : glm::vec3(0.0f);
                 const glm::vec3 u = v ? v->gridU : glm::vec3(1.0f, 0.0f, 0.0f);
                 const glm::vec3 w = v ? v->gridV : glm::vec3(0.0f, 1.0f, 0.0f);
-                frames.insert(frames.end(), {glm::vec4(origin, 1.0f), glm::vec4(u, 0.0f),
-                                             glm::vec4(w, 0.0f)});
+                frames.insert(frames.end(),
+                              {glm::vec4(origin, 1.0f), glm::vec4(u, 0.0f), glm::vec4(w, 0.0f)});
                 const glm::mat4 toClip = v ? v->projection * v->view : glm::mat4(1.0f);
                 const bool warped = v && v->warp.count > 0 && self.warp.count > 0;
                 for (int j = 0; j <= n; ++j)

@@ -21,7 +21,8 @@ struct PortalGrids {
 
 // Each draw's data starts at a multiple of `alignment` (the GL's storage buffer offset
 // alignment), so that each can be bound as a range of its own. A layer with no view gets a
-// unit rectangle and coordinates of 0.5 (unused: the shader samples no image there). A
+// unit rectangle and the corners' coordinates under the identity (unused: the shader samples
+// no image there). A
 // vertex-mode child of a vertex-mode view sees each corner where that view draws it.
 PortalGrids portalGrids(const ViewTree& tree, int n, std::size_t alignment);
 

@@ -7,46 +7,65 @@
 
 namespace vitrum {
 
-Status validate(const RenderSettings& s) {
+std::optional<SettingProblem> findProblem(const RenderSettings& s) {
     // GL limits are checked again when rendering; these are the bounds every GL has.
     constexpr int kMaxImage = kMaxImageSide;
     constexpr std::int64_t kMaxPortalPixels = std::int64_t{1} << 34; // 64 GiB of half floats
+    const auto problem = [](const char* setting, const char* name, std::string value,
+                            std::string reason) {
+        return SettingProblem{setting, name, std::move(value), std::move(reason)};
+    };
     if (s.width < 1 || s.height < 1 || s.width > kMaxImage || s.height > kMaxImage)
-        return Error{"size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-                     ": width and height must be 1 to " + std::to_string(kMaxImage)};
+        return problem("size", "size", std::to_string(s.width) + "x" + std::to_string(s.height),
+                       "width and height must be 1 to " + std::to_string(kMaxImage));
     if (s.msaaSamples < 0)
-        return Error{"MSAA " + std::to_string(s.msaaSamples) + ": must be 0 or more"};
+        return problem("msaaSamples", "MSAA", std::to_string(s.msaaSamples), "must be 0 or more");
     if (s.writePoints && s.msaaSamples > 0)
-        return Error{"MSAA " + std::to_string(s.msaaSamples) +
-                     ": world points and the portal mask are drawn one sample a pixel; use 0"};
+        return problem("msaaSamples", "MSAA", std::to_string(s.msaaSamples),
+                       "world points and the portal mask are drawn one sample a pixel; use 0");
     if (s.portalResolution && (*s.portalResolution < 1 || *s.portalResolution > kMaxImage))
-        return Error{"portal resolution " + std::to_string(*s.portalResolution) +
-                     ": must be 1 to " + std::to_string(kMaxImage)};
+        return problem("portalResolution", "portal resolution", std::to_string(*s.portalResolution),
+                       "must be 1 to " + std::to_string(kMaxImage));
     if (!(s.portalTexelsPerPixel >= 0.0625f && s.portalTexelsPerPixel <= 16.0f))
-        return Error{"portal texels per pixel " + formatNumber(s.portalTexelsPerPixel) +
-                     ": must be 0.0625 to 16"};
+        return problem("portalTexelsPerPixel", "portal texels per pixel",
+                       formatNumber(s.portalTexelsPerPixel), "must be 0.0625 to 16");
     if (s.maxPortalPixels < 1 || s.maxPortalPixels > kMaxPortalPixels)
-        return Error{"max portal pixels " + std::to_string(s.maxPortalPixels) + ": must be 1 to " +
-                     std::to_string(kMaxPortalPixels) + " (no portal views: max views 0)"};
+        return problem("maxPortalPixels", "max portal pixels", std::to_string(s.maxPortalPixels),
+                       "must be 1 to " + std::to_string(kMaxPortalPixels) +
+                           " (for no portal views: max views 0)");
     if (!(s.vertexMinWorth >= 0.0f && s.vertexMinWorth <= 1.0f))
-        return Error{"vertex min worth " + formatNumber(s.vertexMinWorth) +
-                     ": must be 0 to 1 (a share of the frame)"};
+        return problem("vertexMinWorth", "vertex min worth", formatNumber(s.vertexMinWorth),
+                       "must be 0 to 1 (a share of the frame's pixels)");
     if (!(s.cacheMaxErrorPixels >= 0.0f && s.cacheMaxErrorPixels <= 1000.0f))
-        return Error{"cache max error " + formatNumber(s.cacheMaxErrorPixels) +
-                     ": must be 0 to 1000 pixels"};
+        return problem("cacheMaxErrorPixels", "cache max error",
+                       formatNumber(s.cacheMaxErrorPixels), "must be 0 to 1000 pixels");
     if (!(s.cacheMemoryMiB >= 1.0 && s.cacheMemoryMiB <= 65536.0))
-        return Error{"cache memory " + formatNumber(s.cacheMemoryMiB) + ": must be 1 to 65536 MiB"};
+        return problem("cacheMemoryMiB", "cache memory", formatNumber(s.cacheMemoryMiB),
+                       "must be 1 to 65536 MiB");
     if (!(s.fadeSeconds >= 0.0f && s.fadeSeconds <= 60.0f))
-        return Error{"fade " + formatNumber(s.fadeSeconds) + ": must be 0 to 60 seconds"};
+        return problem("fadeSeconds", "fade", formatNumber(s.fadeSeconds),
+                       "must be 0 to 60 seconds");
     if (!(s.portalRange > 0.0f))
-        return Error{"portal range " + formatNumber(s.portalRange) + ": must be above 0 metres"};
+        return problem("portalRange", "portal range", formatNumber(s.portalRange),
+                       "must be above 0 metres");
     if (s.maxDepth < 0 || s.maxDepth > 64)
-        return Error{"max depth " + std::to_string(s.maxDepth) + ": must be 0 to 64"};
-    if (s.maxViews < 0)
-        return Error{"max views " + std::to_string(s.maxViews) + ": must be 0 or more"};
+        return problem("maxDepth", "max depth", std::to_string(s.maxDepth), "must be 0 to 64");
+    if (s.maxViews < 0 || s.maxViews > 100000)
+        return problem("maxViews", "max views", std::to_string(s.maxViews), "must be 0 to 100000");
     if (s.mapping.kind == Mapping::Kind::Grid &&
         (s.mapping.gridSize < 1 || s.mapping.gridSize > 64))
-        return Error{"mapping grid:" + std::to_string(s.mapping.gridSize) + ": N must be 1 to 64"};
+        return problem("mapping", "mapping", "grid:" + std::to_string(s.mapping.gridSize),
+                       "N must be 1 to 64");
+    return std::nullopt;
+}
+
+std::string describe(const SettingProblem& problem) {
+    return problem.name + " " + problem.value + ": " + problem.reason;
+}
+
+Status validate(const RenderSettings& s) {
+    if (const std::optional<SettingProblem> problem = findProblem(s))
+        return Error{describe(*problem)};
     return {};
 }
 

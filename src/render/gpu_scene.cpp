@@ -100,9 +100,7 @@ Result<GpuScene> uploadScene(const Scene& scene) {
 
     std::vector<GpuLight> lights;
     for (const Light& light : scene.lights) {
-        const float type = light.type == LightType::Directional ? 0.0f
-                           : light.type == LightType::Point     ? 1.0f
-                                                                : 2.0f;
+        const auto type = static_cast<float>(shader::lightTypeCode(light.type));
         lights.push_back({glm::vec4(light.position, type),
                           glm::vec4(light.direction, light.range.value_or(0.0f)),
                           glm::vec4(light.color, light.intensity),

@@ -12,8 +12,7 @@ void FrameProfiler::beginFrame(bool enabled) {
 }
 
 double FrameProfiler::millisecondsSinceFrameStart() const {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                     frameStart_)
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frameStart_)
         .count();
 }
 

@@ -35,8 +35,8 @@ std::string stageSource(const std::string& defines, std::initializer_list<std::s
         VITRUM_CHECK(file != all.end());
         VITRUM_CHECK_LT(std::count(file->text.begin(), file->text.end(), '\n'),
                         gl::kLinesPerSource);
-        source += "#line " +
-                  std::to_string((file - all.begin() + 1) * gl::kLinesPerSource + 1) + "\n";
+        source +=
+            "#line " + std::to_string((file - all.begin() + 1) * gl::kLinesPerSource + 1) + "\n";
         source += file->text;
     }
     return source;
@@ -72,7 +72,7 @@ std::string lightSum(const Scene& scene) {
         "#define LIGHT_COUNT " + std::to_string(scene.lights.size()) + "\n#define LIGHT_SUM";
     for (size_t i = 0; i < scene.lights.size(); ++i) {
         const LightType type = scene.lights[i].type;
-        const int code = type == LightType::Directional ? 0 : type == LightType::Point ? 1 : 2;
+        const int code = shader::lightTypeCode(type);
         sum += " sum += lightIrradiance(lights[" + std::to_string(i) + "], " +
                std::to_string(code) + ", n);";
     }
@@ -90,7 +90,7 @@ Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& light
     const std::string name = "shader (shading " + std::to_string(key.shading) + ")";
     if (key.geometry == ProgramKey::kForward)
         return gl::linkProgram("forward " + name, stageSource(defines, {"forward.vert"}), {}, {},
-                               stageSource(defines, {"surface.frag"}), names);
+                               stageSource(defines, {"fresnel.glsl", "surface.frag"}), names);
     const std::string warped =
         defines + (key.geometry == ProgramKey::kChain ? "#define CHAIN_WARP\n" : "");
     return gl::linkProgram(
@@ -98,7 +98,13 @@ Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& light
         stageSource(warped, {"warp.vert"}),
         stageSource(warped, {"refracted_path.glsl", "warp.tesc"}),
         stageSource(warped, {"refracted_path.glsl", "warp.tese"}),
-        stageSource(defines + "#define WARPED_VIEW\n", {"surface.frag"}), names);
+        stageSource(defines + "#define WARPED_VIEW\n", {"fresnel.glsl", "surface.frag"}), names);
+}
+
+Result<gl::Program> buildPresentProgram() {
+    const std::vector<std::string_view> names = sourceNames();
+    return gl::linkProgram("present", stageSource({}, {"present.vert"}), {}, {},
+                           stageSource({}, {"present.frag"}), names);
 }
 
 ProgramVariants::ProgramVariants(const Scene& scene, int lightCount)
@@ -113,8 +119,8 @@ ProgramVariants::ProgramVariants(const Scene& scene, int lightCount)
         }
 }
 
-Status ProgramVariants::prepare(const std::vector<ProgramKey::Geometry>& geometries,
-                                bool points, bool grid, bool fades) {
+Status ProgramVariants::prepare(const std::vector<ProgramKey::Geometry>& geometries, bool points,
+                                bool grid, bool fades) {
     for (const ProgramKey::Geometry geometry : geometries)
         for (const auto& [shading, textured] : materialVariants_)
             for (const bool fading : {false, true}) {

@@ -5,6 +5,7 @@
 
 #include "gl/handles.h"
 #include "plan/view_tree.h"
+#include "render/shader_interface.h"
 #include "vitrum/error.h"
 #include "vitrum/scene.h"
 
@@ -17,7 +18,12 @@
 namespace vitrum {
 
 // surface.frag's SHADING: SCENES.md's L = B, lit, mirror and glass.
-enum Shading { kBaseColour = 0, kLit = 1, kMirror = 2, kGlass = 3 };
+enum Shading {
+    kBaseColour = shader::kShadingBaseColour,
+    kLit = shader::kShadingLit,
+    kMirror = shader::kShadingMirror,
+    kGlass = shader::kShadingGlass
+};
 
 Shading shadingOf(const Material& material);
 
@@ -49,6 +55,10 @@ std::string lightSum(const Scene& scene);
 
 // Compiles and links one variant. A driver's error names the shader file and line.
 Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& lights);
+
+// The program that draws a finished frame into a host's framebuffer, encoded to sRGB
+// (Renderer::drawFrameInto).
+Result<gl::Program> buildPresentProgram();
 
 // The variants a scene's frames use, made on demand and kept for the renderer's life.
 class ProgramVariants {

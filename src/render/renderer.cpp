@@ -15,7 +15,6 @@
 #include "render/shader_interface.h"
 #include "render/targets.h"
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
@@ -23,10 +22,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <map>
-#include <tuple>
 
 namespace vitrum {
 namespace {
@@ -131,8 +128,7 @@ struct Renderer::Impl {
     Status preparePrograms(const ViewTree& tree) {
         std::vector<ProgramKey::Geometry> geometries;
         for (const View& v : tree.views)
-            if (std::find(geometries.begin(), geometries.end(), geometryOf(v)) ==
-                geometries.end())
+            if (std::find(geometries.begin(), geometries.end(), geometryOf(v)) == geometries.end())
                 geometries.push_back(geometryOf(v));
         return programs.prepare(geometries, framePoints, frameGrid, frameFades);
     }
@@ -225,9 +221,9 @@ struct Renderer::Impl {
                      const ChildImages& images, FrameStats& stats) {
         const View& view = tree.views[index];
         const FresnelMode fresnel = settings.fresnel.value_or(scene.settings.fresnel);
-        const int fresnelMode = fresnel == FresnelMode::Schlick ? 0
-                                : fresnel == FresnelMode::Exact ? 1
-                                                                : 2;
+        const int fresnelMode = fresnel == FresnelMode::Schlick ? shader::kFresnelSchlick
+                                : fresnel == FresnelMode::Exact ? shader::kFresnelExact
+                                                                : shader::kFresnelNone;
         const bool grid = settings.mapping.kind == Mapping::Kind::Grid;
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];
@@ -253,8 +249,9 @@ struct Renderer::Impl {
                     if (previous[layer] <= 0.0f)
                         continue;
                     glUniformMatrix4fv(
-                        layer == 0 ? shader::kPreviousReflectionMatrix : shader::kPreviousRefractionMatrix, 1,
-                        GL_FALSE, glm::value_ptr(layers[layer]->second.previousViewProjection));
+                        layer == 0 ? shader::kPreviousReflectionMatrix
+                                   : shader::kPreviousRefractionMatrix,
+                        1, GL_FALSE, glm::value_ptr(layers[layer]->second.previousViewProjection));
                     glBindTextureUnit(shader::kPreviousReflectionUnit + layer,
                                       layers[layer]->second.previous->colour.id());
                 }
@@ -276,7 +273,8 @@ struct Renderer::Impl {
             for (int layer = 0; layer < 2; ++layer) {
                 const auto image = layers[layer];
                 const bool present = image != images.end();
-                glUniform1i(layer == 0 ? shader::kHasReflection : shader::kHasRefraction, present ? 1 : 0);
+                glUniform1i(layer == 0 ? shader::kHasReflection : shader::kHasRefraction,
+                            present ? 1 : 0);
                 if (!present)
                     continue;
                 matrices[layer] = image->second.viewProjection;
@@ -313,7 +311,8 @@ struct Renderer::Impl {
         glUniform3fv(shader::kEyePosition, 1, glm::value_ptr(v.eye));
         if (!warped)
             return;
-        glUniform2f(shader::kViewportSize, static_cast<float>(v.width), static_cast<float>(v.height));
+        glUniform2f(shader::kViewportSize, static_cast<float>(v.width),
+                    static_cast<float>(v.height));
         glUniform1i(shader::kWarpCount, v.warp.count);
         glUniform3fv(shader::kWarpNormal, 1, glm::value_ptr(v.warp.normal));
         glUniform1fv(shader::kWarpOffsets, kMaxWarpInterfaces, v.warp.offsets);
@@ -329,7 +328,8 @@ struct Renderer::Impl {
 
     void setInstance(int index, const View& view) {
         const InstanceFrame& frame = instanceFrames[index];
-        glUniformMatrix4fv(shader::kModel, 1, GL_FALSE, glm::value_ptr(scene.instances[index].world));
+        glUniformMatrix4fv(shader::kModel, 1, GL_FALSE,
+                           glm::value_ptr(scene.instances[index].world));
         glUniformMatrix3fv(shader::kNormalMatrix, 1, GL_FALSE, glm::value_ptr(frame.normalMatrix));
         // A mirroring transform, of the instance or of the view, turns counter-clockwise faces
         // clockwise on screen.
@@ -629,6 +629,11 @@ struct Renderer::Impl {
             glEnable(GL_MULTISAMPLE);
         else
             glDisable(GL_MULTISAMPLE);
+        // The state every view draws with, whatever a host left set.
+        for (const GLenum capability : {GL_BLEND, GL_SCISSOR_TEST, GL_STENCIL_TEST})
+            glDisable(capability);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        glDepthMask(GL_TRUE);
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         glEnable(GL_CLIP_DISTANCE0);
@@ -646,6 +651,10 @@ struct Renderer::Impl {
     }
 
     FrameProfiler profiler;
+    // Renderer::drawFrameInto's program and the empty vertex array it draws with; made when
+    // first used.
+    gl::Program presentProgram{gl::NoCreate};
+    gl::VertexArray presentVertices{gl::NoCreate};
     double planMilliseconds = 0.0;
     double submitEnd = 0.0; // when the last renderFrame returned, ms since its start
 };
@@ -749,8 +758,9 @@ Result<FramePoints> Renderer::readPoints() {
     for (size_t i = 0; i < pixels; ++i) {
         const int flags = static_cast<int>(drawn.rgba[i * 4 + 3] + 0.5f);
         for (int c = 0; c < 3; ++c)
-            out.points.xyz[i * 3 + c] =
-                flags & shader::kHasPointFlag ? drawn.rgba[i * 4 + c] : std::numeric_limits<float>::quiet_NaN();
+            out.points.xyz[i * 3 + c] = flags & shader::kHasPointFlag
+                                            ? drawn.rgba[i * 4 + c]
+                                            : std::numeric_limits<float>::quiet_NaN();
         const std::uint8_t mask = flags & shader::kThroughPortalFlag ? 255 : 0;
         std::fill_n(&out.mask.rgba[i * 4], 3, mask);
     }
@@ -773,18 +783,41 @@ LinearImage Renderer::readFrame() {
     return image;
 }
 
-Camera framingCamera(const Scene& scene) {
-    Camera camera;
-    camera.name = "<framing>";
-    camera.yfov = glm::radians(45.0f);
-    const Bounds b = scene.bounds();
-    const glm::vec3 centre = b.empty() ? glm::vec3(0.0f) : b.center();
-    const float radius = b.empty() ? 1.0f : std::max(0.5f * b.extent(), 1e-3f);
-    const float distance = radius / std::sin(0.5f * camera.yfov);
-    camera.world = glm::translate(glm::mat4(1.0f), centre + glm::vec3(0.0f, 0.0f, distance));
-    camera.znear = std::max(distance - radius, distance * 1e-3f) * 0.5f;
-    camera.zfar = distance + 2.0f * radius;
-    return camera;
+unsigned Renderer::frameTexture() const { return impl_->target.image.id(); }
+
+Status Renderer::drawFrameInto(unsigned framebuffer, int x, int y, int width, int height) {
+    Impl& r = *impl_;
+    if (r.target.image.id() == 0)
+        return Error{"drawFrameInto: no frame has been rendered yet"};
+    if (width < 1 || height < 1)
+        return Error{"drawFrameInto: the rectangle " + std::to_string(width) + "x" +
+                     std::to_string(height) + " is empty"};
+    // (glIsFramebuffer first: asking the status of a name that is none is a GL error.)
+    if ((framebuffer != 0 && !glIsFramebuffer(framebuffer)) ||
+        glCheckNamedFramebufferStatus(framebuffer, GL_DRAW_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        return Error{"drawFrameInto: framebuffer " + std::to_string(framebuffer) +
+                     " is not a complete framebuffer"};
+    if (r.presentProgram.id() == 0) {
+        Result<gl::Program> program = buildPresentProgram();
+        if (!program)
+            return program.error();
+        r.presentProgram = std::move(program).value();
+        r.presentVertices = gl::VertexArray();
+    }
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+    glViewport(x, y, width, height);
+    for (const GLenum capability : {GL_DEPTH_TEST, GL_BLEND, GL_CULL_FACE, GL_SCISSOR_TEST,
+                                    GL_FRAMEBUFFER_SRGB, GL_CLIP_DISTANCE0, GL_CLIP_DISTANCE1})
+        glDisable(capability);
+    glUseProgram(r.presentProgram.id());
+    r.currentProgram = r.presentProgram.id();
+    glBindTextureUnit(shader::kFrameImageUnit, r.target.image.id());
+    glBindVertexArray(r.presentVertices.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    if (std::string error = gl::takeGlErrors(); !error.empty())
+        return Error{"drawFrameInto failed (" + error + ")"};
+    return {};
 }
 
 } // namespace vitrum

@@ -39,7 +39,7 @@ std::string glslInterface() {
     std::string out;
     // Each list's entries with the suffix of their kind.
     const char* suffix = "";
-#define VITRUM_SHADER_SLOT(constant, glsl, value)                                                 \
+#define VITRUM_SHADER_SLOT(constant, glsl, value)                                                  \
     define(out, macroName(#glsl) + suffix, std::to_string(value));
     suffix = "_ATTRIBUTE";
     VITRUM_SHADER_ATTRIBUTES(VITRUM_SHADER_SLOT)
@@ -54,6 +54,16 @@ std::string glslInterface() {
 #undef VITRUM_SHADER_SLOT
     define(out, "MAX_WARP_INTERFACES", std::to_string(kMaxWarpInterfaces));
     define(out, "MAX_VOLUME_PLANES", std::to_string(kMaxVolumePlanes));
+    define(out, "SHADING_BASE_COLOUR", std::to_string(kShadingBaseColour));
+    define(out, "SHADING_LIT", std::to_string(kShadingLit));
+    define(out, "SHADING_MIRROR", std::to_string(kShadingMirror));
+    define(out, "SHADING_GLASS", std::to_string(kShadingGlass));
+    define(out, "LIGHT_DIRECTIONAL", std::to_string(kDirectionalLight));
+    define(out, "LIGHT_POINT", std::to_string(kPointLight));
+    define(out, "LIGHT_SPOT", std::to_string(kSpotLight));
+    define(out, "FRESNEL_SCHLICK", std::to_string(kFresnelSchlick));
+    define(out, "FRESNEL_EXACT", std::to_string(kFresnelExact));
+    define(out, "FRESNEL_NONE", std::to_string(kFresnelNone));
     define(out, "HAS_POINT_FLAG", std::to_string(kHasPointFlag));
     define(out, "THROUGH_PORTAL_FLAG", std::to_string(kThroughPortalFlag));
     define(out, "MAX_WARP_SLOPE", floatLiteral(kMaxWarpSlope));
@@ -62,6 +72,15 @@ std::string glslInterface() {
     define(out, "TESSELLATION_DEVIATION_PIXELS", floatLiteral(kTessellationDeviationPixels));
     define(out, "MAX_TESSELLATION_LEVEL", floatLiteral(kMaxTessellationLevel));
     return out;
+}
+
+int lightTypeCode(LightType type) {
+    switch (type) {
+    case LightType::Directional: return kDirectionalLight;
+    case LightType::Point: return kPointLight;
+    case LightType::Spot: return kSpotLight;
+    }
+    return kPointLight;
 }
 
 } // namespace vitrum::shader

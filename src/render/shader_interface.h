@@ -6,6 +6,7 @@
 #pragma once
 
 #include "math/portal_math.h"
+#include "vitrum/scene.h"
 
 #include <string>
 
@@ -14,66 +15,67 @@ namespace vitrum::shader {
 // X(C++ name, GLSL name, value): one list per kind of slot, so that the C++ constant, the
 // GLSL macro (the GLSL name in upper snake case with the kind's suffix) and the test's table
 // are one entry.
-#define VITRUM_SHADER_ATTRIBUTES(X)                                                               \
-    X(kPositionAttribute, position, 0)                                                            \
-    X(kNormalAttribute, normal, 1)                                                                \
-    X(kUvAttribute, uv, 2)                                                                        \
+#define VITRUM_SHADER_ATTRIBUTES(X)                                                                \
+    X(kPositionAttribute, position, 0)                                                             \
+    X(kNormalAttribute, normal, 1)                                                                 \
+    X(kUvAttribute, uv, 2)                                                                         \
     X(kColorAttribute, color, 3)
 
 // Arrays take consecutive locations from their first: warpOffsets 26 to 29, warpIndices 30 to
 // 34, volumePlanes 36 to 67, warpNormals 69 to 72 (static_asserts below).
-#define VITRUM_SHADER_UNIFORMS(X)                                                                 \
-    X(kModel, model, 0)                                                                           \
-    X(kViewProjection, viewProjection, 1)                                                         \
-    X(kNormalMatrix, normalMatrix, 2)                                                             \
-    X(kBaseColor, baseColorFactor, 4)                                                             \
-    X(kAmbient, ambient, 6)                                                                       \
-    X(kLightCount, lightCount, 7)                                                                 \
-    X(kDoubleSided, doubleSided, 8)                                                               \
-    X(kReflectionMatrix, reflectionMatrix, 9)                                                     \
-    X(kRefractionMatrix, refractionMatrix, 10)                                                    \
-    X(kHasReflection, hasReflection, 11)                                                          \
-    X(kHasRefraction, hasRefraction, 12)                                                          \
-    X(kFacingNormal, facingNormal, 13)                                                            \
-    X(kNNear, nNear, 14)                                                                          \
-    X(kNFar, nFar, 15)                                                                            \
-    X(kTransmission, transmission, 16)                                                            \
-    X(kFresnelMode, fresnelMode, 17)                                                              \
-    X(kEyePosition, eyePosition, 18)                                                              \
-    X(kClipPlane, clipPlane, 19)                                                                  \
-    X(kGridSize, gridSize, 20)                                                                    \
-    X(kWarpedLookup, warpedLookup, 22)                                                            \
-    X(kViewportSize, viewportSize, 23)                                                            \
-    X(kWarpCount, warpCount, 24)                                                                  \
-    X(kWarpNormal, warpNormal, 25)                                                                \
-    X(kWarpOffsets, warpOffsets, 26)                                                              \
-    X(kWarpIndices, warpIndices, 30)                                                              \
-    X(kVolumePlaneCount, volumePlaneCount, 35)                                                    \
-    X(kVolumePlanes, volumePlanes, 36)                                                            \
-    X(kWarpParallel, warpParallel, 68)                                                            \
-    X(kWarpNormals, warpNormals, 69)                                                              \
-    X(kWarpReflections, warpReflections, 73)                                                      \
-    X(kPreviousReflectionMatrix, previousReflectionMatrix, 74)                                    \
-    X(kPreviousRefractionMatrix, previousRefractionMatrix, 75)                                    \
+#define VITRUM_SHADER_UNIFORMS(X)                                                                  \
+    X(kModel, model, 0)                                                                            \
+    X(kViewProjection, viewProjection, 1)                                                          \
+    X(kNormalMatrix, normalMatrix, 2)                                                              \
+    X(kBaseColor, baseColorFactor, 4)                                                              \
+    X(kAmbient, ambient, 6)                                                                        \
+    X(kLightCount, lightCount, 7)                                                                  \
+    X(kDoubleSided, doubleSided, 8)                                                                \
+    X(kReflectionMatrix, reflectionMatrix, 9)                                                      \
+    X(kRefractionMatrix, refractionMatrix, 10)                                                     \
+    X(kHasReflection, hasReflection, 11)                                                           \
+    X(kHasRefraction, hasRefraction, 12)                                                           \
+    X(kFacingNormal, facingNormal, 13)                                                             \
+    X(kNNear, nNear, 14)                                                                           \
+    X(kNFar, nFar, 15)                                                                             \
+    X(kTransmission, transmission, 16)                                                             \
+    X(kFresnelMode, fresnelMode, 17)                                                               \
+    X(kEyePosition, eyePosition, 18)                                                               \
+    X(kClipPlane, clipPlane, 19)                                                                   \
+    X(kGridSize, gridSize, 20)                                                                     \
+    X(kWarpedLookup, warpedLookup, 22)                                                             \
+    X(kViewportSize, viewportSize, 23)                                                             \
+    X(kWarpCount, warpCount, 24)                                                                   \
+    X(kWarpNormal, warpNormal, 25)                                                                 \
+    X(kWarpOffsets, warpOffsets, 26)                                                               \
+    X(kWarpIndices, warpIndices, 30)                                                               \
+    X(kVolumePlaneCount, volumePlaneCount, 35)                                                     \
+    X(kVolumePlanes, volumePlanes, 36)                                                             \
+    X(kWarpParallel, warpParallel, 68)                                                             \
+    X(kWarpNormals, warpNormals, 69)                                                               \
+    X(kWarpReflections, warpReflections, 73)                                                       \
+    X(kPreviousReflectionMatrix, previousReflectionMatrix, 74)                                     \
+    X(kPreviousRefractionMatrix, previousRefractionMatrix, 75)                                     \
     X(kPreviousWeights, previousWeights, 76)
 
-#define VITRUM_SHADER_TEXTURE_UNITS(X)                                                            \
-    X(kBaseColorTextureUnit, baseColorTexture, 0)                                                 \
-    X(kReflectionImageUnit, reflectionImage, 1)                                                   \
-    X(kRefractionImageUnit, refractionImage, 2)                                                   \
-    X(kReflectionPointsUnit, reflectionPoints, 3)                                                 \
-    X(kRefractionPointsUnit, refractionPoints, 4)                                                 \
-    X(kPreviousReflectionUnit, previousReflection, 5)                                             \
-    X(kPreviousRefractionUnit, previousRefraction, 6)
+#define VITRUM_SHADER_TEXTURE_UNITS(X)                                                             \
+    X(kBaseColorTextureUnit, baseColorTexture, 0)                                                  \
+    X(kReflectionImageUnit, reflectionImage, 1)                                                    \
+    X(kRefractionImageUnit, refractionImage, 2)                                                    \
+    X(kReflectionPointsUnit, reflectionPoints, 3)                                                  \
+    X(kRefractionPointsUnit, refractionPoints, 4)                                                  \
+    X(kPreviousReflectionUnit, previousReflection, 5)                                              \
+    X(kPreviousRefractionUnit, previousRefraction, 6)                                              \
+    X(kFrameImageUnit, frameImage, 7)
 
 // Lights: a uniform block where the shader lists them, else a storage buffer (both binding 0,
 // the same buffer); the grid mapping's storage buffer.
-#define VITRUM_SHADER_BUFFERS(X)                                                                  \
-    X(kLightsBinding, lights, 0)                                                                  \
+#define VITRUM_SHADER_BUFFERS(X)                                                                   \
+    X(kLightsBinding, lights, 0)                                                                   \
     X(kGridBinding, grid, 1)
 
-#define VITRUM_SHADER_OUTPUTS(X)                                                                  \
-    X(kColourOutput, fragColor, 0)                                                                \
+#define VITRUM_SHADER_OUTPUTS(X)                                                                   \
+    X(kColourOutput, fragColor, 0)                                                                 \
     X(kPointOutput, fragPoint, 1)
 
 #define VITRUM_SHADER_ENUM_ENTRY(constant, glsl, value) constant = value,
@@ -93,14 +95,35 @@ static_assert(kWarpIndices + kMaxWarpInterfaces + 1 <= kVolumePlaneCount);
 static_assert(kVolumePlanes + kMaxVolumePlanes <= kWarpParallel);
 static_assert(kWarpNormals + kMaxWarpInterfaces <= kWarpReflections);
 
+// surface.frag's SHADING, the program variant: SHADING_BASE_COLOUR, SHADING_LIT,
+// SHADING_MIRROR, SHADING_GLASS (SCENES.md's L = B, lit, mirror and glass).
+inline constexpr int kShadingBaseColour = 0;
+inline constexpr int kShadingLit = 1;
+inline constexpr int kShadingMirror = 2;
+inline constexpr int kShadingGlass = 3;
+
+// A light's type: LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT (the constants of LIGHT_SUM, and
+// Light.positionType.w where the shader loops over the lights).
+inline constexpr int kDirectionalLight = 0;
+inline constexpr int kPointLight = 1;
+inline constexpr int kSpotLight = 2;
+
+// surface.frag's fresnelMode: FRESNEL_SCHLICK, FRESNEL_EXACT, FRESNEL_NONE.
+inline constexpr int kFresnelSchlick = 0;
+inline constexpr int kFresnelExact = 1;
+inline constexpr int kFresnelNone = 2;
+
 // The world-point output's flags in its w (RenderSettings::writePoints).
 inline constexpr int kHasPointFlag = 1;      // xyz is the point the pixel's path ends on
 inline constexpr int kThroughPortalFlag = 2; // the path went through a portal
 
 // The #define lines every shader starts with: each slot above as NAME_LOCATION, NAME_ATTRIBUTE,
 // NAME_UNIT, NAME_BINDING or NAME_OUTPUT ("VIEW_PROJECTION_LOCATION 1"), the array sizes, the
-// point flags, and portal_math.h's constants that the GLSL repeats (the warp's slope limit,
-// the chain's tolerance, the tessellation levels).
+// shadings, light types and Fresnel modes, the point flags, and portal_math.h's constants that the
+// GLSL repeats (the warp's slope limit, the chain's tolerance, the tessellation levels).
 std::string glslInterface();
+
+// A light's type as the shaders know it (kDirectionalLight, kPointLight, kSpotLight).
+int lightTypeCode(LightType type);
 
 } // namespace vitrum::shader

@@ -22,14 +22,30 @@ Status FrameTarget::resize(int w, int h, int s, bool p) {
     samples = s;
     withPoints = p;
     framebuffer = gl::Framebuffer();
-    colour = gl::Renderbuffer();
+    image = gl::Texture(GL_TEXTURE_2D);
+    glTextureStorage2D(image.id(), 1, kFrameColourFormat, w, h);
+    glTextureParameteri(image.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(image.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(image.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(image.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     depth = gl::Renderbuffer();
-    glNamedRenderbufferStorageMultisample(colour.id(), s, kFrameColourFormat, w, h);
     glNamedRenderbufferStorageMultisample(depth.id(), s, GL_DEPTH_COMPONENT32F, w, h);
-    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                                   colour.id());
     glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                    depth.id());
+    multisampledColour = gl::Renderbuffer(gl::NoCreate);
+    resolved = gl::Framebuffer(gl::NoCreate);
+    if (s > 0) {
+        multisampledColour = gl::Renderbuffer();
+        glNamedRenderbufferStorageMultisample(multisampledColour.id(), s, kFrameColourFormat, w, h);
+        glNamedFramebufferRenderbuffer(framebuffer.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                       multisampledColour.id());
+        resolved = gl::Framebuffer();
+        glNamedFramebufferTexture(resolved.id(), GL_COLOR_ATTACHMENT0, image.id(), 0);
+        if (Status complete = gl::checkFramebuffer(resolved, "resolved frame target"); !complete)
+            return complete;
+    } else {
+        glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, image.id(), 0);
+    }
     points = gl::Renderbuffer(gl::NoCreate);
     if (p) {
         points = gl::Renderbuffer();
@@ -38,18 +54,7 @@ Status FrameTarget::resize(int w, int h, int s, bool p) {
                                        points.id());
         glNamedFramebufferDrawBuffers(framebuffer.id(), 2, kColourAndPoints);
     }
-    if (Status complete = gl::checkFramebuffer(framebuffer, "frame target"); !complete)
-        return complete;
-    if (s > 0) {
-        resolved = gl::Framebuffer();
-        resolvedColour = gl::Renderbuffer();
-        glNamedRenderbufferStorage(resolvedColour.id(), kFrameColourFormat, w, h);
-        glNamedFramebufferRenderbuffer(resolved.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                                       resolvedColour.id());
-        return gl::checkFramebuffer(resolved, "resolved frame target");
-    }
-    resolved = gl::Framebuffer(gl::NoCreate);
-    return {};
+    return gl::checkFramebuffer(framebuffer, "frame target");
 }
 
 PortalTarget::PortalTarget(int w, int h, bool p) : width(w), height(h), withPoints(p) {
@@ -80,8 +85,7 @@ Result<PortalTarget*> TargetPool::acquire(int width, int height, bool withPoints
     std::vector<std::unique_ptr<PortalTarget>>& free = free_[{width, height, withPoints}];
     if (free.empty()) {
         auto target = std::make_unique<PortalTarget>(width, height, withPoints);
-        if (Status complete = gl::checkFramebuffer(target->framebuffer, "portal target");
-            !complete)
+        if (Status complete = gl::checkFramebuffer(target->framebuffer, "portal target"); !complete)
             return complete.error();
         free.push_back(std::move(target));
     }

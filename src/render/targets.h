@@ -16,18 +16,20 @@ namespace vitrum {
 // Where a frame is drawn: linear half-float colour, so that sRGB encoding happens once, on
 // read-back (half a float's bandwidth: 14.2 against 17.5 ms for the peer room's frame on
 // llvmpipe; its 11 significant bits move about 1.5% of 8-bit codes by one against 32-bit
-// floats); with MSAA, a multisampled target resolved into a single-sampled one. With points, a
-// second attachment takes each pixel's world point and flags (fragPoint, 32-bit: metres).
+// floats); with MSAA, a multisampled target resolved into a single-sampled one, whose colour
+// is a texture (`image`: what hosts are handed and Renderer::drawFrameInto samples). With
+// points, a second attachment takes each pixel's world point and flags (fragPoint, 32-bit:
+// metres).
 inline constexpr GLenum kFrameColourFormat = GL_RGBA16F;
 struct FrameTarget {
     int width = 0, height = 0, samples = 0;
     bool withPoints = false;
     gl::Framebuffer framebuffer{gl::NoCreate};
-    gl::Renderbuffer colour{gl::NoCreate};
+    gl::Renderbuffer multisampledColour{gl::NoCreate}; // with MSAA
+    gl::Texture image{gl::NoCreate}; // the single-sampled colour: drawn into, or resolved into
     gl::Renderbuffer depth{gl::NoCreate};
     gl::Renderbuffer points{gl::NoCreate};
     gl::Framebuffer resolved{gl::NoCreate};
-    gl::Renderbuffer resolvedColour{gl::NoCreate};
 
     // Remakes the attachments when the size, samples or points change.
     Status resize(int width, int height, int samples, bool withPoints);

@@ -3,6 +3,7 @@
 // a few lit objects, a glass cube (a closed volume, n = 1.5) on a pedestal and a wall mirror.
 #include "vitrum/scene_io.h"
 
+#include "math/check.h"
 #include "vitrum/shapes.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -190,7 +191,7 @@ Scene makeDefaultScene() {
     b.camera("corner", {-3.5f, 2.6f, 3.5f}, {0.5f, 0.8f, -1.0f}, 70.0f);
 
     // Made in code, so it cannot break the contract; finalizing only derives portals and cells.
-    (void)finalizeScene(b.scene);
+    VITRUM_CHECK_OK(finalizeScene(b.scene));
     return std::move(b.scene);
 }
 

@@ -156,8 +156,8 @@ float numberIn(const std::string& object, const json* parent, const char* key, d
         return static_cast<float>(fallback);
     const auto v = number(value);
     if (!v || !isFloat(*v) || *v < lo || *v > hi)
-        refuse(object, what + " must be a number in [" + gltf::formatNumber(lo) + ", " +
-                           gltf::formatNumber(hi) + "]");
+        refuse(object,
+               what + " must be a number in [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
     return static_cast<float>(*v);
 }
 
@@ -330,8 +330,8 @@ private:
             // stb may decode a size other than the one its header gave.
             if (w > maxImageSide || h > maxImageSide) {
                 stbi_image_free(pixels);
-                refuse(object, "decoded to more than " + std::to_string(maxImageSide) +
-                                   " pixels a side");
+                refuse(object,
+                       "decoded to more than " + std::to_string(maxImageSide) + " pixels a side");
             }
             TextureImage decoded;
             decoded.name = !image.name.empty()  ? image.name
@@ -416,7 +416,7 @@ private:
                 const auto v = number(ior);
                 if (!v || !isFloat(*v) || *v <= 0.0)
                     refuse(object, "extensions.KHR_materials_ior.ior " +
-                                       (v ? gltf::formatNumber(*v) : ior->dump()) +
+                                       (v ? formatNumber(*v) : ior->dump()) +
                                        " must be a number greater than 0");
                 material.ior = static_cast<float>(*v);
             }
@@ -923,7 +923,7 @@ private:
         for (const glm::vec3& p : points)
             if (std::abs(result.plane.signedDistance(p)) > tolerance)
                 refuse(object, "extras.vitrum.portal: its mesh is not flat (a vertex lies " +
-                                   gltf::formatNumber(std::abs(result.plane.signedDistance(p))) +
+                                   formatNumber(std::abs(result.plane.signedDistance(p))) +
                                    " m off its plane)");
 
         // Convex hull in the plane (Andrew's monotone chain), counter-clockwise seen from the
@@ -964,10 +964,10 @@ private:
         if (std::abs(area - hullArea) > 1e-3f * hullArea)
             refuse(object, "extras.vitrum.portal: its mesh is not one convex polygon (its "
                            "triangles cover " +
-                               gltf::formatNumber(area) +
+                               formatNumber(area) +
                                " m² of its convex "
                                "hull's " +
-                               gltf::formatNumber(hullArea) + " m²)");
+                               formatNumber(hullArea) + " m²)");
         for (const auto& corner : hull)
             result.polygon.push_back(corner.second);
         return result;

@@ -3,6 +3,8 @@
 // entry points; it never leaves the library.
 #pragma once
 
+#include "vitrum/geometry.h" // formatNumber
+
 #include <cstddef>
 #include <cstdio>
 #include <string>
@@ -41,12 +43,6 @@ inline std::string quoted(const std::string& text) {
 }
 
 // Shortest readable form of a number from the file ("0.5", "1e+39").
-inline std::string formatNumber(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", v);
-    return text;
-}
-
 // `array[index]`, followed by the object's quoted name when it has one.
 inline std::string objectName(const char* array, std::size_t index, const std::string& name = {}) {
     std::string out = std::string(array) + "[" + std::to_string(index) + "]";

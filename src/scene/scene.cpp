@@ -1,5 +1,10 @@
 #include "vitrum/scene.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+
 namespace vitrum {
 
 const char* toString(MaterialKind kind) {
@@ -62,6 +67,20 @@ const Camera* Scene::findCamera(const std::string& name) const {
         if (camera.name == name)
             return &camera;
     return nullptr;
+}
+
+Camera framingCamera(const Scene& scene) {
+    Camera camera;
+    camera.name = "<framing>";
+    camera.yfov = glm::radians(45.0f);
+    const Bounds b = scene.bounds();
+    const glm::vec3 centre = b.empty() ? glm::vec3(0.0f) : b.center();
+    const float radius = b.empty() ? 1.0f : std::max(0.5f * b.extent(), 1e-3f);
+    const float distance = radius / std::sin(0.5f * camera.yfov);
+    camera.world = glm::translate(glm::mat4(1.0f), centre + glm::vec3(0.0f, 0.0f, distance));
+    camera.znear = std::max(distance - radius, distance * 1e-3f) * 0.5f;
+    camera.zfar = distance + 2.0f * radius;
+    return camera;
 }
 
 } // namespace vitrum

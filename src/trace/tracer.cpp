@@ -340,21 +340,6 @@ private:
     float offset_; // m: secondary rays start this far off the portal's plane, on their side
 };
 
-Status validate(const TraceSettings& s) {
-    constexpr int kMaxSize = kMaxImageSide;
-    if (s.width < 1 || s.height < 1 || s.width > kMaxSize || s.height > kMaxSize)
-        return Error{"size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-                     ": width and height must be 1 to " + std::to_string(kMaxSize)};
-    if (s.samplesPerPixel < 1 || s.samplesPerPixel > 65536)
-        return Error{"samplesPerPixel " + std::to_string(s.samplesPerPixel) +
-                     ": must be 1 to 65536"};
-    if (s.maxDepth < 0 || s.maxDepth > 64)
-        return Error{"maxDepth " + std::to_string(s.maxDepth) + ": must be 0 to 64"};
-    if (s.threads < 0 || s.threads > 1024)
-        return Error{"threads " + std::to_string(s.threads) + ": must be 0 (all cores) to 1024"};
-    return {};
-}
-
 // Deterministic per-pixel random numbers in [0, 1) (SplitMix64).
 class PixelRandom {
 public:
@@ -399,8 +384,8 @@ void recordError(void* user, RTCError code, const char* text) {
 Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
                                const TraceSettings& settings,
                                const std::function<void(int rowsDone, int rows)>& progress) {
-    if (Status valid = validate(settings); !valid)
-        return valid.error();
+    if (const std::optional<SettingProblem> problem = findProblem(settings))
+        return Error{describe(*problem)};
     const int threads = settings.threads > 0
                             ? settings.threads
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

@@ -110,13 +110,13 @@ expect_refusal "size not a size" "^vitrum: error: --size 'big': expected WIDTHxH
 expect_refusal "unwritable output" "^vitrum: error: $work/no/such/dir/x.png|^vitrum: error: /proc/x.png: " render --size 8x8 --out /proc/x.png
 expect_refusal "export to a missing folder" "^vitrum: error: $work/missing/x.glb: " export-default "$work/missing/x.glb"
 
-expect_refusal "portal resolution 0" "^vitrum: error: --portal-res '0': expected adaptive or N from 1 to 16384" render --portal-res 0 "${out[@]}"
-expect_refusal "portal resolution not a number" "^vitrum: error: --portal-res 'big': expected adaptive or N from 1 to 16384" render --portal-res big "${out[@]}"
-expect_refusal "pixel budget 0" "^vitrum: error: --max-portal-pixels 0: must be 1 to 17179869184 \(for no portal views: --max-views 0\)" render --max-portal-pixels 0 "${out[@]}"
+expect_refusal "portal resolution 0" "^vitrum: error: --portal-res '0': must be 1 to 16384" render --portal-res 0 "${out[@]}"
+expect_refusal "portal resolution not a number" "^vitrum: error: --portal-res 'big': expected adaptive or a number N" render --portal-res big "${out[@]}"
+expect_refusal "pixel budget 0" "^vitrum: error: --max-portal-pixels 0: must be 1 to 17179869184 \(for no portal views: max views 0\)" render --max-portal-pixels 0 "${out[@]}"
 expect_refusal "pixel budget negative" "^vitrum: error: --max-portal-pixels -5: must be 1 to " render --max-portal-pixels -5 "${out[@]}"
 expect_refusal "texels per pixel NaN" "^vitrum: error: --texels-per-pixel nan: must be 0.0625 to 16" render --texels-per-pixel nan "${out[@]}"
 expect_refusal "texels per pixel 0" "^vitrum: error: --texels-per-pixel 0: must be 0.0625 to 16" render --texels-per-pixel 0 "${out[@]}"
-expect_refusal "range 0 is refused, negative too" "^vitrum: error: --range -2: must be a distance in metres above 0 and at most 1e9 \(0: none\)" render --range -2 "${out[@]}"
+expect_refusal "a negative range is refused" "^vitrum: error: --range -2: must be above 0 metres \(0: no range\)" render --range -2 "${out[@]}"
 expect_refusal "unknown range fallback" "^vitrum: error: --range-fallback 'grey': expected latest or transparent" render --range-fallback grey "${out[@]}"
 expect_refusal "unknown cut fallback" "^vitrum: error: --cut-fallback 'white': expected black or latest" render --cut-fallback white "${out[@]}"
 # The parser's own errors: one line in vitrum's form, exit 1, like every other refusal.
@@ -133,7 +133,10 @@ done
 expect_refusal "cache error NaN" "^vitrum: error: --cache-error nan: must be 0 to 1000 pixels" render --cache-error nan "${out[@]}"
 expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': expected paper, paper-center, axis, apparent-depth, vertex or none" render --refraction bent "${out[@]}"
 expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" render --max-depth -1 "${out[@]}"
-expect_refusal "bad mapping" "^vitrum: error: --mapping 'grid:0': expected projective or grid:N with N from 1 to 64" render --mapping grid:0 "${out[@]}"
+expect_refusal "bad mapping" "^vitrum: error: --mapping 'grid:0': N must be 1 to 64" render --mapping grid:0 "${out[@]}"
+expect_refusal "not a mapping" "^vitrum: error: --mapping 'grid': expected projective or grid:N" render --mapping grid "${out[@]}"
+expect_refusal "too many views" "^vitrum: error: --max-views 100001: must be 0 to 100000" render --max-views 100001 "${out[@]}"
+expect_refusal "bench size" "^vitrum: error: --size '0x9': width and height must be 1 to 16384" bench table1 --size 0x9
 expect_refusal "bad fresnel" "^vitrum: error: --fresnel 'maybe': expected schlick, exact or none" render --fresnel maybe "${out[@]}"
 
 diff=(--diff "$work/out.png")
@@ -181,7 +184,7 @@ if "$vitrum" bogus >/dev/null 2>&1; then failed=$((failed + 1)); echo "FAIL unkn
 # The portal mask and world points of render, read back by compare.
 expect_output "render writes the mask and the points" "world points -> $work/points.pfm" render --camera mirror --size 48x32 --frames 1 --max-depth 1 --mask-out "$work/render-mask.png" --points-out "$work/points.pfm" "${out[@]}"
 expect_output "the rendered points compare with themselves" "^  mean 0\.000 px, p95 0\.000 px, max 0\.000 px" compare "$work/out.png" "$work/out.png" --mask "$work/render-mask.png" --points "$work/points.pfm" "$work/points.pfm"
-expect_refusal "points with MSAA" "^vitrum: error: MSAA 4: world points and the portal mask are drawn one sample a pixel; use 0" render --msaa 4 --size 8x8 --points-out "$work/p.pfm" "${out[@]}"
+expect_refusal "points with MSAA" "^vitrum: error: --msaa 4: world points and the portal mask are drawn one sample a pixel; use 0" render --msaa 4 --size 8x8 --points-out "$work/p.pfm" "${out[@]}"
 expect_output "--eye and --target move the camera" "camera 'eye 0,1.5,3', 16x16" render --eye 0,1.5,3 --target 0,1,0 --fov 70 --size 16x16 --frames 1 "${out[@]}"
 expect_refusal "--eye without --target" "^vitrum: error: --eye and --target: give both, or neither" render --eye 0,1,2 "${out[@]}"
 expect_refusal "--eye not a point" "^vitrum: error: --eye '1,2': expected X,Y,Z in metres" render --eye 1,2 --target 0,0,0 "${out[@]}"

@@ -2,6 +2,7 @@
 // every attribute, uniform location, texture unit, buffer binding, output and array size the
 // renderer uses is what the GLSL declares, in every variant that declares it.
 #include "gl/gl_environment.h"
+#include "math/portal_math.h"
 #include "render/programs.h"
 #include "render/shader_interface.h"
 #include "render/shader_sources.h"
@@ -49,6 +50,10 @@ std::vector<Variant> allVariants() {
             if (geometry == ProgramKey::kForward && (shading == kMirror || shading == kGlass))
                 add({geometry, shading, false, false, true, false}, listed, label + " grid");
         }
+    Result<gl::Program> present = buildPresentProgram();
+    EXPECT_TRUE(present) << present.error().message;
+    if (present)
+        variants.push_back({"present", std::move(present).value()});
     return variants;
 }
 
@@ -150,11 +155,72 @@ TEST_F(ShaderInterface, AttributesUnitsBuffersAndOutputsAreTheShadersOwn) {
             seen.insert(std::string(block) + (interface == GL_UNIFORM_BLOCK ? " uniform" : ""));
         }
     }
-    for (const char* name : {"position", "normal", "uv", "color", "baseColorTexture",
-                             "reflectionImage", "refractionImage", "reflectionPoints",
-                             "refractionPoints", "previousReflection", "previousRefraction",
-                             "fragColor", "fragPoint", "Lights", "Lights uniform", "Grid"})
+    for (const char* name :
+         {"position", "normal", "uv", "color", "baseColorTexture", "reflectionImage",
+          "refractionImage", "reflectionPoints", "refractionPoints", "previousReflection",
+          "previousRefraction", "frameImage", "fragColor", "fragPoint", "Lights", "Lights uniform",
+          "Grid"})
         EXPECT_TRUE(seen.contains(name)) << name << " is in no program";
+    EXPECT_NO_GL_ERROR();
+}
+
+std::string_view shaderText(std::string_view name) {
+    for (const ShaderFile& file : shaderFiles())
+        if (file.name == name)
+            return file.text;
+    ADD_FAILURE() << name << " is not embedded";
+    return {};
+}
+
+// fresnel.glsl's fresnelReflectance against the C++ one (math/portal_math.h) that the planner
+// and the tracer use: every mode, both sides of three interfaces, cos θ1 from 0 to 1.
+TEST(ShaderFiles, GlslFresnelIsTheCppOne) {
+    const std::string header = "#version 450 core\n" + shader::glslInterface();
+    const std::string fragment = header + std::string(shaderText("fresnel.glsl")) + R"(
+layout(location = 0) out vec4 result;
+const vec2 media[6] = vec2[](vec2(1.0, 1.5), vec2(1.5, 1.0), vec2(1.0, 1.333), vec2(1.333, 1.0),
+                             vec2(1.333, 1.5), vec2(1.5, 1.333));
+void main() {
+    ivec2 p = ivec2(gl_FragCoord.xy);
+    vec2 n = media[p.y % 6];
+    result = vec4(fresnelReflectance(p.y / 6, float(p.x) / 64.0, n.x, n.y), 0.0, 0.0, 1.0);
+}
+)";
+    Result<gl::Program> program =
+        gl::linkProgram("fresnel twin", header + std::string(shaderText("present.vert")), fragment);
+    ASSERT_TRUE(program) << program.error().message;
+    const int width = 65, height = 18; // cos 0 to 1 in 64ths; 3 modes × 6 media pairs
+    gl::Texture values(GL_TEXTURE_2D);
+    glTextureStorage2D(values.id(), 1, GL_R32F, width, height);
+    gl::Framebuffer framebuffer;
+    glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, values.id(), 0);
+    gl::VertexArray vertices;
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+    glViewport(0, 0, width, height);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(program->id());
+    glBindVertexArray(vertices.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    std::vector<float> got(static_cast<size_t>(width) * height);
+    glGetTextureImage(values.id(), 0, GL_RED, GL_FLOAT, static_cast<GLsizei>(got.size() * 4),
+                      got.data());
+    glBindVertexArray(0);
+    glUseProgram(0);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    const glm::vec2 media[6] = {{1.0f, 1.5f},   {1.5f, 1.0f},   {1.0f, 1.333f},
+                                {1.333f, 1.0f}, {1.333f, 1.5f}, {1.5f, 1.333f}};
+    const FresnelMode modes[3] = {FresnelMode::Schlick, FresnelMode::Exact, FresnelMode::None};
+    static_assert(shader::kFresnelSchlick == 0 && shader::kFresnelExact == 1 &&
+                  shader::kFresnelNone == 2);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const glm::vec2 n = media[y % 6];
+            const float expected =
+                fresnelReflectance(modes[y / 6], static_cast<float>(x) / 64.0f, n.x, n.y);
+            ASSERT_NEAR(got[static_cast<size_t>(y) * width + x], expected, 2e-5f)
+                << "mode " << y / 6 << ", n " << n.x << " to " << n.y << ", cos " << x << "/64";
+        }
     EXPECT_NO_GL_ERROR();
 }
 
@@ -184,8 +250,8 @@ TEST(ShaderFiles, CompileErrorsNameTheFileAndLine) {
         names);
     ASSERT_FALSE(program);
     const std::string& message = program.error().message;
-    EXPECT_TRUE(message.find("second.frag:3") != std::string::npos ||  // Mesa
-                message.find("second.frag(3)") != std::string::npos)    // NVIDIA
+    EXPECT_TRUE(message.find("second.frag:3") != std::string::npos || // Mesa
+                message.find("second.frag(3)") != std::string::npos)  // NVIDIA
         << message;
     EXPECT_NO_GL_ERROR();
 }
@@ -195,11 +261,12 @@ TEST(ShaderFiles, DriverLogsGetFileNames) {
     // Line 10012 is line 12 of source 1 (gl::kLinesPerSource), whatever the string number.
     EXPECT_EQ(gl::nameSourceLines("0:10012(5): error: x\n0:3(2): warning\n", names),
               "a.frag:12(5): error: x\npreamble:3(2): warning\n");
-    EXPECT_EQ(gl::nameSourceLines("0(10012) : error C0000: y", names), "a.frag(12) : error C0000: y");
+    EXPECT_EQ(gl::nameSourceLines("0(10012) : error C0000: y", names),
+              "a.frag(12) : error C0000: y");
     // Sources without a name, and lines that start otherwise, stay as they are.
-    EXPECT_EQ(gl::nameSourceLines("0:70001(1): z\nerror 1:2\n", names), "0:70001(1): z\nerror 1:2\n");
-    EXPECT_EQ(gl::nameSourceLines("0:99999999999999999999: w", names),
-              "0:99999999999999999999: w");
+    EXPECT_EQ(gl::nameSourceLines("0:70001(1): z\nerror 1:2\n", names),
+              "0:70001(1): z\nerror 1:2\n");
+    EXPECT_EQ(gl::nameSourceLines("0:99999999999999999999: w", names), "0:99999999999999999999: w");
 }
 
 } // namespace

@@ -1,8 +1,8 @@
 #include "plan/draw_list.h"
 
 #include "plan/portal_grid.h"
-#include "vitrum/shapes.h"
 #include "support/test_scenes.h"
+#include "vitrum/shapes.h"
 
 #include <gtest/gtest.h>
 
@@ -108,7 +108,8 @@ TEST(PortalGrid, HoldsEachDrawsRectanglesAndCornerCoordinatesAligned) {
     while (tree.views[0].portals[d].reflection < 0)
         ++d;
     const View& child = tree.views[static_cast<size_t>(tree.views[0].portals[d].reflection)];
-    const auto* frames = reinterpret_cast<const glm::vec4*>(grids.bytes.data() + grids.offsets[0][d]);
+    const auto* frames =
+        reinterpret_cast<const glm::vec4*>(grids.bytes.data() + grids.offsets[0][d]);
     EXPECT_EQ(frames[0], glm::vec4(child.gridOrigin, 1.0f));
     EXPECT_EQ(frames[1], glm::vec4(child.gridU, 0.0f));
     EXPECT_EQ(frames[2], glm::vec4(child.gridV, 0.0f));

@@ -229,15 +229,23 @@ TEST(RenderSettingsValidation, NamesTheValueOutOfRange) {
     s = RenderSettings{};
     s.maxPortalPixels = 0;
     EXPECT_EQ(validate(s).error().message,
-              "max portal pixels 0: must be 1 to 17179869184 (no portal views: max views 0)");
+              "max portal pixels 0: must be 1 to 17179869184 (for no portal views: max views 0)");
     s = RenderSettings{};
     s.portalTexelsPerPixel = std::numeric_limits<float>::quiet_NaN();
     EXPECT_EQ(validate(s).error().message, "portal texels per pixel nan: must be 0.0625 to 16");
     s = RenderSettings{};
     s.vertexMinWorth = -1.0f;
     EXPECT_EQ(validate(s).error().message,
-              "vertex min worth -1: must be 0 to 1 (a share of the frame)");
+              "vertex min worth -1: must be 0 to 1 (a share of the frame's pixels)");
+    s = RenderSettings{};
+    s.maxViews = 100001;
+    const std::optional<SettingProblem> problem = findProblem(s);
+    ASSERT_TRUE(problem);
+    EXPECT_EQ(problem->setting, "maxViews");
+    EXPECT_EQ(problem->value, "100001");
+    EXPECT_EQ(problem->reason, "must be 0 to 100000");
     EXPECT_TRUE(validate(RenderSettings{}));
+    EXPECT_FALSE(findProblem(RenderSettings{}));
 }
 
 } // namespace

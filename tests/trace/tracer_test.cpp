@@ -357,8 +357,8 @@ TEST(Tracer, RefusesSettingsOutOfRange) {
                   negativeThreads = sized(8, 8);
     negativeDepth.maxDepth = -1;
     negativeThreads.threads = -2;
-    for (const Case& c : {Case{noSamples, "samplesPerPixel 0: must be 1 to 65536"},
-                          Case{negativeDepth, "maxDepth -1: must be 0 to 64"},
+    for (const Case& c : {Case{noSamples, "samples per pixel 0: must be 1 to 65536"},
+                          Case{negativeDepth, "max depth -1: must be 0 to 64"},
                           Case{noSize, "size 0x8: width and height must be 1 to 16384"},
                           Case{negativeThreads, "threads -2: must be 0 (all cores) to 1024"}}) {
         Result<TraceResult> r = traceFrame(scene, camera, c.settings);

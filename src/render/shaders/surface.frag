@@ -2,7 +2,7 @@
 // glass with the portal images as their layers), with the variant defines of
 // render/programs.cpp.
 struct Light {
-    vec4 positionType;   // w: 0 directional, 1 point, 2 spot
+    vec4 positionType;   // w: LIGHT_DIRECTIONAL, LIGHT_POINT or LIGHT_SPOT
     vec4 directionRange; // w: range, 0 for none
     vec4 colorIntensity;
     vec4 cone;           // cos(outer), cos(inner)
@@ -26,7 +26,7 @@ layout(std430, binding = GRID_BINDING) readonly buffer Grid {
     vec2 gridCoords[];
 };
 
-// The program is made for one shading (SHADING: 0 L = B, 1 lit, 2 mirror, 3 glass), with or
+// The program is made for one shading (SHADING: one of the SHADING_ constants), with or
 // without a base colour texture (TEXTURED), world points (WRITE_POINTS) and the grid mapping
 // (GRID_MAPPING): llvmpipe runs every branch of a shader for every pixel, masked, so work a
 // material does not need is compiled out, not skipped at run time.
@@ -44,7 +44,7 @@ layout(location = FACING_NORMAL_LOCATION) uniform vec3 facingNormal;
 layout(location = N_NEAR_LOCATION) uniform float nNear;
 layout(location = N_FAR_LOCATION) uniform float nFar;
 layout(location = TRANSMISSION_LOCATION) uniform float transmission;
-layout(location = FRESNEL_MODE_LOCATION) uniform int fresnelMode; // 0 Schlick, 1 exact, 2 none
+layout(location = FRESNEL_MODE_LOCATION) uniform int fresnelMode; // FRESNEL_SCHLICK, ...
 // The view's (virtual) eye, world space.
 layout(location = EYE_POSITION_LOCATION) uniform vec3 eyePosition;
 layout(location = GRID_SIZE_LOCATION) uniform int gridSize; // N of the grid mapping
@@ -78,11 +78,12 @@ layout(location = FRAG_COLOR_OUTPUT) out vec4 fragColor;
 layout(location = FRAG_POINT_OUTPUT) out vec4 fragPoint;
 #endif
 
-// One light's irradiance at this point on the normal n; `type` 0 directional, 1 point, 2 spot.
+// One light's irradiance at this point on the normal n; `type` LIGHT_DIRECTIONAL, LIGHT_POINT
+// or LIGHT_SPOT.
 vec3 lightIrradiance(Light light, int type, vec3 n) {
     vec3 toLight;
     vec3 e = light.colorIntensity.rgb * light.colorIntensity.w;
-    if (type == 0) {
+    if (type == LIGHT_DIRECTIONAL) {
         toLight = -light.directionRange.xyz;
     } else {
         vec3 d = light.positionType.xyz - worldPosition;
@@ -92,7 +93,7 @@ vec3 lightIrradiance(Light light, int type, vec3 n) {
             return vec3(0.0);
         toLight = d / distance;
         e /= distance * distance;
-        if (type == 2) {
+        if (type == LIGHT_SPOT) {
             // KHR_lights_punctual's cone falloff between the outer and inner angles.
             float cd = dot(light.directionRange.xyz, -toLight);
             float t = clamp((cd - light.cone.x) / max(light.cone.y - light.cone.x, 1e-4),
@@ -186,26 +187,6 @@ vec4 childPoint(sampler2D points, bool present, mat4 toClip, int gridSet) {
     return vec4(p.xyz, mod(p.w, float(THROUGH_PORTAL_FLAG)) + float(THROUGH_PORTAL_FLAG));
 }
 
-// fresnelReflectance() of src/math/portal_math.cpp in the view's media, by fresnelMode.
-float fresnel(float cos1) {
-    float eta = nNear / nFar;
-    float k = 1.0 - eta * eta * (1.0 - cos1 * cos1);
-    if (k < 0.0)
-        return 1.0;  // total internal reflection
-    float cos2 = sqrt(k);
-    if (fresnelMode == 2)
-        return 0.0;
-    if (fresnelMode == 1) {
-        float rs = (nNear * cos1 - nFar * cos2) / (nNear * cos1 + nFar * cos2);
-        float rp = (nFar * cos1 - nNear * cos2) / (nFar * cos1 + nNear * cos2);
-        return 0.5 * (rs * rs + rp * rp);
-    }
-    float c = nNear <= nFar ? cos1 : cos2;  // Schlick's cosine on the less dense side
-    float f0 = (nNear - nFar) / (nNear + nFar);
-    f0 *= f0;
-    return f0 + (1.0 - f0) * pow(1.0 - clamp(c, 0.0, 1.0), 5.0);
-}
-
 void main() {
     vec4 base = baseColorFactor * vertexColor;
 #if TEXTURED
@@ -216,30 +197,30 @@ void main() {
         if (dot(volumePlanes[i], vec4(worldPosition, 1.0)) > 0.0)
             discard;
 #endif
-#if SHADING == 0
+#if SHADING == SHADING_BASE_COLOUR
     vec3 color = base.rgb;
-#elif SHADING == 1
+#elif SHADING == SHADING_LIT
     vec3 n = normalize(worldNormal);
     if (doubleSided && !gl_FrontFacing)
         n = -n;
     vec3 color = base.rgb * (ambient + irradiance(n));
-#elif SHADING == 2
+#elif SHADING == SHADING_MIRROR
     vec3 color = baseColorFactor.rgb * reflection();
 #else
     // Clear glass (t = 1) has no lit term: its lights are not worth evaluating.
     vec3 lit = transmission < 1.0 ? base.rgb * (ambient + irradiance(facingNormal))
                                   : vec3(0.0);
     float cos1 = abs(dot(normalize(incidentDirection), facingNormal));
-    float f = fresnel(cos1);
+    float f = fresnelReflectance(fresnelMode, cos1, nNear, nFar);
     vec3 reflected = reflection();
     vec3 refracted = refraction();
     vec3 color = (1.0 - transmission) * lit +
                  transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
 #endif
     fragColor = vec4(color, 1.0);
-#if WRITE_POINTS && SHADING == 2
+#if WRITE_POINTS && SHADING == SHADING_MIRROR
     fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
-#elif WRITE_POINTS && SHADING == 3
+#elif WRITE_POINTS && SHADING == SHADING_GLASS
     // Without a refraction view (total internal reflection): the reflection's point.
     fragPoint = hasRefraction
         ? childPoint(refractionPoints, true, refractionMatrix, 1)
