@@ -321,13 +321,12 @@ private:
             c.n1 = 1.0f;
             c.n2 = material.ior;
         }
-        const float eta = c.n1 / c.n2;
-        const float k = 1.0f - eta * eta * (1.0f - c.cos1 * c.cos1);
-        c.totalInternalReflection = k < 0.0f;
+        const std::optional<glm::vec3> refracted = refractDirection(d, c.facing, c.n1 / c.n2);
+        c.totalInternalReflection = !refracted;
         if (!material.isVolume())
             c.refracted = d;
-        else if (!c.totalInternalReflection)
-            c.refracted = glm::normalize(eta * d + (eta * c.cos1 - std::sqrt(k)) * c.facing);
+        else if (refracted)
+            c.refracted = *refracted;
         return c;
     }
 
