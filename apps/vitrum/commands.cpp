@@ -101,6 +101,7 @@ std::string optionProblem(const SettingProblem& problem, const std::string& type
         {"maxDepth", "--max-depth", ""},
         {"maxViews", "--max-views", ""},
         {"mapping", "--mapping", ""},
+        {"searchRadius", "--search", ""},
     };
     for (const Option& o : options)
         if (problem.setting == o.setting)
@@ -715,9 +716,9 @@ int runExportDefault(const std::string& path) {
 }
 
 int runCompare(const CompareOptions& options) {
-    if (options.search < 1 || options.search > kMaxSearchRadius)
-        return fail(std::string("--search ") + std::to_string(options.search) + ": must be 1 to " +
-                    std::to_string(kMaxSearchRadius));
+    // The search radius is checked before any file is read.
+    if (const std::optional<SettingProblem> problem = findSearchRadiusProblem(options.search))
+        return fail(optionProblem(*problem));
     if (!options.points.empty() && options.points.size() != 2)
         return fail("--points: expected two files, DRAWN.pfm TRUTH.pfm");
 

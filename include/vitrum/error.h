@@ -35,6 +35,22 @@ private:
     std::variant<T, Error> state_;
 };
 
+// A setting out of range: the member, in words, its value as text and the reason. The
+// library's checks (findProblem for render and trace settings, the metrics' search radius)
+// return these; programs that take settings from their users name the value their own way
+// and give the reason as it is (vitrum's CLI: "--max-depth 65: must be 0 to 64").
+struct SettingProblem {
+    std::string setting; // the member: "maxDepth"; "size" for width and height
+    std::string name;    // in words: "max depth"
+    std::string value;   // as read: "65", "nan", "1280x0", "grid:0"
+    std::string reason;  // "must be 0 to 64"
+};
+
+// "max depth 65: must be 0 to 64".
+inline std::string describe(const SettingProblem& problem) {
+    return problem.name + " " + problem.value + ": " + problem.reason;
+}
+
 // For operations that produce nothing but may fail.
 class [[nodiscard]] Status {
 public:

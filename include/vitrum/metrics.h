@@ -8,6 +8,7 @@
 #include "vitrum/image.h"
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
 namespace vitrum {
@@ -75,6 +76,8 @@ struct PointImageNames {
 // The largest searchRadius geometricError accepts, in pixels; the search costs (2r + 1)^2
 // distance tests a pixel.
 constexpr int kMaxSearchRadius = 64;
+// A searchRadius outside 1 to kMaxSearchRadius, or none.
+std::optional<SettingProblem> findSearchRadiusProblem(int searchRadius);
 
 // For each pixel p (in the mask, when given) where `drawn` has a point X: the pixel q of `truth`
 // within searchRadius of p in x and in y whose point is nearest X, refined to q + d by one

@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <string>
 
 namespace vitrum {
 
@@ -89,19 +88,9 @@ struct RenderSettings {
     bool profile = false;
 };
 
-// A setting out of the range vitrum accepts on any GL (renderFrame also checks this GL's
-// limits): the member, in words, its value as text and the reason. Programs that take settings
-// from their users name the value their own way and give the reason as it is (vitrum's CLI:
-// "--max-depth 65: must be 0 to 64").
-struct SettingProblem {
-    std::string setting; // the RenderSettings member: "maxDepth"; "size" for width and height
-    std::string name;    // in words: "max depth"
-    std::string value;   // as read: "65", "nan", "1280x0", "grid:0"
-    std::string reason;  // "must be 0 to 64"
-};
+// The first setting out of the range vitrum accepts on any GL (renderFrame also checks this
+// GL's limits), as a SettingProblem (vitrum/error.h), or none.
 std::optional<SettingProblem> findProblem(const RenderSettings& settings);
-// "max depth 65: must be 0 to 64".
-std::string describe(const SettingProblem& problem);
 
 // findProblem as an error, described.
 Status validate(const RenderSettings& settings);

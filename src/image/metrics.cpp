@@ -305,6 +305,13 @@ Result<Image8> diffHeatMap(const Image8& a, const Image8& b, const Image8* mask,
     return heat;
 }
 
+std::optional<SettingProblem> findSearchRadiusProblem(int searchRadius) {
+    if (searchRadius < 1 || searchRadius > kMaxSearchRadius)
+        return SettingProblem{"searchRadius", "search radius", std::to_string(searchRadius),
+                              "must be 1 to " + std::to_string(kMaxSearchRadius)};
+    return std::nullopt;
+}
+
 Result<GeometricError> geometricError(const PointImage& drawn, const PointImage& truth,
                                       const Image8* mask, int searchRadius,
                                       const PointImageNames& names) {
@@ -315,9 +322,8 @@ Result<GeometricError> geometricError(const PointImage& drawn, const PointImage&
     if (mask && (mask->width != drawn.width || mask->height != drawn.height))
         return Error{names.mask + ": the mask is " + sizeText(mask->width, mask->height) +
                      " but the point images are " + sizeText(drawn.width, drawn.height)};
-    if (searchRadius < 1 || searchRadius > kMaxSearchRadius)
-        return Error{"search radius " + std::to_string(searchRadius) + ": must be 1 to " +
-                     std::to_string(kMaxSearchRadius)};
+    if (const std::optional<SettingProblem> problem = findSearchRadiusProblem(searchRadius))
+        return Error{describe(*problem)};
 
     // Rows handed out one at a time to every hardware thread.
     std::vector<PixelOutcome> outcomes(static_cast<size_t>(drawn.width) * drawn.height);

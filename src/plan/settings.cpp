@@ -59,10 +59,6 @@ std::optional<SettingProblem> findProblem(const RenderSettings& s) {
     return std::nullopt;
 }
 
-std::string describe(const SettingProblem& problem) {
-    return problem.name + " " + problem.value + ": " + problem.reason;
-}
-
 Status validate(const RenderSettings& s) {
     if (const std::optional<SettingProblem> problem = findProblem(s))
         return Error{describe(*problem)};
