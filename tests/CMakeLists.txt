@@ -34,6 +34,10 @@ if(VITRUM_SANITIZE)
         OUTPUT_VARIABLE VITRUM_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
     set(VITRUM_GL_TEST_ENVIRONMENT
         "LD_PRELOAD=${VITRUM_ASAN_RUNTIME} ${CMAKE_CURRENT_BINARY_DIR}/libvitrum_no_dlclose.so")
+    # See tests/support/asan_options.c. The GL tests carry the option in the executable:
+    # gtest_discover_tests cannot pass a second environment variable.
+    target_sources(vitrum_gl_tests PRIVATE support/asan_options.c)
+    set(VITRUM_CLI_ASAN_OPTIONS "ASAN_OPTIONS=intercept_tls_get_addr=0")
 endif()
 gtest_discover_tests(vitrum_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "gl"
     ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT}")
@@ -41,7 +45,7 @@ gtest_discover_tests(vitrum_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "gl"
 # The command line: bad input refused in one line, good input rendered.
 add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:vitrum>)
 set_tests_properties(cli PROPERTIES LABELS "cli;gl" TIMEOUT 300
-    ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT}")
+    ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT};${VITRUM_CLI_ASAN_OPTIONS}")
 
 # The Khronos validator accepts the exported default scene and the example scenes with no
 # errors (needs the npm package that scripts/setup.sh installs).
