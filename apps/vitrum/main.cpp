@@ -57,7 +57,8 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
         ->capture_default_str();
     command
         ->add_option("--fade", options.fadeSeconds,
-                     "Seconds a kept image takes to fade out when a fresh one replaces it")
+                     "Seconds a kept image takes to fade out when a fresh one replaces it, "
+                     "and glass to fade out or in at its range (transparent fallback)")
         ->capture_default_str();
     command
         ->add_option("--range", options.range,

@@ -71,7 +71,9 @@ struct RenderSettings {
     // an image is black).
     float portalRange = std::numeric_limits<float>::infinity();
     // When a kept image (a cache hit, a fallback) gives way to a fresh one, the portal mixes
-    // the kept one in, its weight falling from 1 to 0 over this many seconds of `time`.
+    // the kept one in, its weight falling from 1 to 0 over this many seconds of `time`. Under
+    // the transparent range fallback, glass leaving its range fades out over its latest
+    // image, and glass coming into range fades in, over as long.
     float fadeSeconds = 0.25f;
     // The frame's time in seconds, for fades (a camera path's time, say); NaN: the renderer's
     // steady clock.

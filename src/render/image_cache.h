@@ -108,19 +108,26 @@ public:
         return best;
     }
 
-    // The most recently made image of this portal and kind, whatever its pose (the fallback
-    // for a path cut by a limit); null when there is none.
-    Entry* latest(int portal, bool reflection, std::uint64_t frame) {
-        Entry* newest = nullptr;
-        for (Entry& e : entries_)
-            if (e.view.portal == portal && e.view.reflection == reflection &&
-                (!newest || e.made > newest->made))
+    // The image that stands for a view at `key` through this portal, whatever its pose (the
+    // fallback for a path cut by a limit or a portal out of range): the newest kept at that
+    // place in the tree, else the newest of this portal and kind anywhere; null when there is
+    // none.
+    Entry* latest(const std::string& key, int portal, bool reflection, std::uint64_t frame) {
+        Entry *sameKey = nullptr, *newest = nullptr;
+        for (Entry& e : entries_) {
+            if (e.view.portal != portal || e.view.reflection != reflection)
+                continue;
+            if (!newest || e.id > newest->id)
                 newest = &e;
-        if (newest) {
-            newest->lastUsed = frame;
+            if (e.view.key == key && (!sameKey || e.id > sameKey->id))
+                sameKey = &e;
+        }
+        Entry* chosen = sameKey ? sameKey : newest;
+        if (chosen) {
+            chosen->lastUsed = frame;
             ++statistics_.fallbacks;
         }
-        return newest;
+        return chosen;
     }
 
     // Keeps a fresh image, then evicts the least recently used ones (never one used in

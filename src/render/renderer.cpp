@@ -55,6 +55,12 @@ bool showsLatestImage(StopReason stop, const RenderSettings& settings) {
             settings.rangeFallback == RenderSettings::RangeFallback::LatestImage);
 }
 
+// The image cache's key of a view through `portal` seen from the view at `parent`: its path
+// of portals and kinds from the root ("/3r/7t").
+std::string childViewKey(const std::string& parent, int portal, bool reflection) {
+    return parent + "/" + std::to_string(portal) + (reflection ? "r" : "t");
+}
+
 // A portal's name as part of a file name: node names may hold anything, '/' and ".." too.
 std::string fileNamePart(const std::string& name) {
     std::string out = name;
@@ -216,9 +222,11 @@ struct Renderer::Impl {
     }
 
     // The view's mirrors and glass, sampling the images of the children in `images` (a child
-    // missing there is drawn as a path that sees black).
+    // missing there is drawn as a path that sees black): those that are opaque (`opacity` 1, by
+    // portal draw), or those that fade.
     void drawPortals(const ViewTree& tree, int index, const RenderSettings& settings,
-                     const ChildImages& images, FrameStats& stats) {
+                     const ChildImages& images, const std::vector<float>& opacity, bool fadingGlass,
+                     FrameStats& stats) {
         const View& view = tree.views[index];
         const FresnelMode fresnel = settings.fresnel.value_or(scene.settings.fresnel);
         const int fresnelMode = fresnel == FresnelMode::Schlick ? shader::kFresnelSchlick
@@ -234,6 +242,10 @@ struct Renderer::Impl {
             if (draw.stop == StopReason::OutOfRange && portal.kind == PortalKind::Glass &&
                 !images.contains({d, 0}) && !images.contains({d, 1}))
                 continue;
+            if ((opacity[d] < 1.0f) != fadingGlass || opacity[d] <= 0.0f)
+                continue;
+            if (fadingGlass)
+                glBlendColor(0.0f, 0.0f, 0.0f, opacity[d]);
             const ChildImages::const_iterator layers[2] = {images.find({d, 0}),
                                                            images.find({d, 1})};
             const float previous[2] = {
@@ -302,6 +314,23 @@ struct Renderer::Impl {
         glBindVertexArray(0);
     }
 
+    // Glass fading in or out (opacity between 0 and 1) over the view's geometry: its depth
+    // first, so that only its nearest surface (whose image shows the rest) is blended, once.
+    // The points output takes the glass's points unblended.
+    void drawFadingGlass(const ViewTree& tree, int index, const RenderSettings& settings,
+                         const ChildImages& images, const std::vector<float>& opacity,
+                         FrameStats& stats) {
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        drawPortals(tree, index, settings, images, opacity, true, stats);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        glDepthFunc(GL_LEQUAL);
+        glEnablei(GL_BLEND, 0);
+        glBlendFunci(0, GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
+        drawPortals(tree, index, settings, images, opacity, true, stats);
+        glDisablei(GL_BLEND, 0);
+        glDepthFunc(GL_LESS);
+    }
+
     // The current program's uniforms that every draw of `v` shares: its camera and clip
     // plane, and in a warped view its interfaces and the volume it keeps to.
     void uploadViewUniforms(const View& v) {
@@ -356,10 +385,12 @@ struct Renderer::Impl {
         return true;
     }
 
-    // One view into `framebuffer`: cleared, its geometry, then its portals with the images in
-    // `images`; timed when profiling.
+    // One view into `framebuffer`: cleared, its portals with the images in `images`, its
+    // geometry, then glass that fades (`opacity` below 1, by portal draw) over it; timed when
+    // profiling.
     void drawOneView(const ViewTree& tree, int index, GLuint framebuffer,
-                     const RenderSettings& settings, const ChildImages& images, FrameStats& stats) {
+                     const RenderSettings& settings, const ChildImages& images,
+                     const std::vector<float>& opacity, FrameStats& stats) {
         const View& view = tree.views[index];
         if (settings.profile)
             profiler.beginView({index, view.parent,
@@ -378,9 +409,11 @@ struct Renderer::Impl {
         profiler.mark(FrameProfiler::kCleared);
         // Portals first: a portal's pixels show only its images, so whatever lies behind it
         // is then rejected by the depth test instead of being shaded and covered.
-        drawPortals(tree, index, settings, images, stats);
+        drawPortals(tree, index, settings, images, opacity, false, stats);
         profiler.mark(FrameProfiler::kPortalsDrawn);
         drawGeometry(tree, index, stats);
+        if (std::any_of(opacity.begin(), opacity.end(), [](float o) { return o < 1.0f; }))
+            drawFadingGlass(tree, index, settings, images, opacity, stats);
         profiler.mark(FrameProfiler::kEnd);
     }
 
@@ -438,8 +471,16 @@ struct Renderer::Impl {
         const View& view = tree.views[static_cast<size_t>(index)];
         ChildImages images;
         std::vector<DrawnChild> drawn;
+        std::vector<float> opacity(view.portals.size(), 1.0f);
+        const bool fadeGlass = fadesGlassOutOfRange(settings);
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];
+            const bool hiddenGlass = draw.stop == StopReason::OutOfRange &&
+                                     scene.portals[draw.portal].kind == PortalKind::Glass;
+            if (fadeGlass && scene.portals[draw.portal].kind == PortalKind::Glass)
+                opacity[d] = glassOpacity(viewKeys[static_cast<size_t>(index)] + "|" +
+                                              std::to_string(draw.portal),
+                                          hiddenGlass, settings);
             for (int layer = 0; layer < 2; ++layer) {
                 const int child = layer == 0 ? draw.reflection : draw.refraction;
                 if (child >= 0) {
@@ -447,9 +488,12 @@ struct Renderer::Impl {
                     if (!image)
                         return image.error();
                     images[{d, layer}] = *image;
-                } else if (keepImages && showsLatestImage(draw.stop, settings)) {
+                } else if (keepImages && (showsLatestImage(draw.stop, settings) ||
+                                          (hiddenGlass && opacity[d] > 0.0f))) {
                     if (const auto* latest =
-                            imageCache.latest(draw.portal, layer == 0, frameNumber))
+                            imageCache.latest(childViewKey(viewKeys[static_cast<size_t>(index)],
+                                                           draw.portal, layer == 0),
+                                              draw.portal, layer == 0, frameNumber))
                         images[{d, layer}] = ChildImage{
                             latest->image.get(), latest->view.viewProjection, false, latest->id};
                 }
@@ -473,7 +517,7 @@ struct Renderer::Impl {
             own = *acquired;
             framebuffer = own->framebuffer.id();
         }
-        drawOneView(tree, index, framebuffer, settings, images, stats);
+        drawOneView(tree, index, framebuffer, settings, images, opacity, stats);
         // Children drawn fresh: kept for later frames, or back to the pool.
         const auto budget = static_cast<std::size_t>(settings.cacheMemoryMiB * 1024.0 * 1024.0);
         for (const DrawnChild& child : drawn) {
@@ -548,12 +592,54 @@ struct Renderer::Impl {
     }
 
     // Whether a frame with these settings keeps its portal images: for the cache to reuse, or
-    // to show where a path is cut or a portal is out of range. Projective mapping only.
+    // to show where a path is cut or a portal is out of range (its latest image, or as glass
+    // fading out to transparency). Projective mapping only.
     bool keepsImages(const RenderSettings& s) const {
         const bool ranged = std::isfinite(s.portalRange) || portalRanges;
         return s.mapping.kind == Mapping::Kind::Projective &&
                (s.cache || s.cutFallback == RenderSettings::CutFallback::LatestImage ||
-                (ranged && s.rangeFallback == RenderSettings::RangeFallback::LatestImage));
+                (ranged && s.rangeFallback == RenderSettings::RangeFallback::LatestImage) ||
+                fadesGlassOutOfRange(s));
+    }
+
+    // Whether glass that leaves or enters its range under the transparent fallback
+    // cross-fades between its images and plain transparency.
+    bool fadesGlassOutOfRange(const RenderSettings& s) const {
+        return (std::isfinite(s.portalRange) || portalRanges) &&
+               s.rangeFallback == RenderSettings::RangeFallback::Transparent &&
+               s.fadeSeconds > 0.0f;
+    }
+
+    // Glass under the transparent fallback by its place in the tree (its view's path and the
+    // portal): whether it was hidden (out of range) and how opaque it was when last drawn.
+    struct GlassShown {
+        bool hidden = false;
+        float opacity = 1.0f;
+        double since = 0.0; // seconds: when the fade to the state now began, or would have
+        std::uint64_t frame = 0;
+    };
+    std::map<std::string, GlassShown> glassShown;
+
+    // The opacity of glass this frame: 1 drawn, 0 hidden (what lies behind shows through
+    // unbent), between while one gives way to the other over fadeSeconds. Glass first seen
+    // this frame does not fade; a fade turned back halfway goes back from where it was.
+    float glassOpacity(const std::string& key, bool hidden, const RenderSettings& s) {
+        const auto [entry, added] = glassShown.try_emplace(key);
+        GlassShown& g = entry->second;
+        const bool seen = !added && g.frame + 1 == frameNumber;
+        // How far the fade towards the state now had gone when it began, 0 to 1; none (-1)
+        // for no new fade. Glass first seen is there already.
+        const double done = !seen                ? 1.0
+                            : g.hidden == hidden ? -1.0
+                            : hidden             ? 1.0 - g.opacity
+                                                 : g.opacity;
+        if (done >= 0.0)
+            g.since = frameSeconds - done * s.fadeSeconds;
+        const double shown = std::clamp((frameSeconds - g.since) / s.fadeSeconds, 0.0, 1.0);
+        g.opacity = static_cast<float>(hidden ? 1.0 - shown : shown);
+        g.hidden = hidden;
+        g.frame = frameNumber;
+        return g.opacity;
     }
 
     void prepareCache(const ViewTree& tree, const RenderSettings& s) {
@@ -564,6 +650,8 @@ struct Renderer::Impl {
                 : std::chrono::duration<double>(std::chrono::steady_clock::now() - created).count();
         // Layers not seen for a while are forgotten.
         std::erase_if(shown,
+                      [&](const auto& entry) { return entry.second.frame + 8 < frameNumber; });
+        std::erase_if(glassShown,
                       [&](const auto& entry) { return entry.second.frame + 8 < frameNumber; });
         const bool projective = s.mapping.kind == Mapping::Kind::Projective;
         reuseImages = s.cache && projective;
@@ -581,8 +669,8 @@ struct Renderer::Impl {
         viewKeys.assign(tree.views.size(), std::string());
         for (size_t i = 1; i < tree.views.size(); ++i) {
             const View& v = tree.views[i];
-            viewKeys[i] = viewKeys[static_cast<size_t>(v.parent)] + "/" + std::to_string(v.portal) +
-                          (v.kind == ViewKind::Reflection ? "r" : "t");
+            viewKeys[i] = childViewKey(viewKeys[static_cast<size_t>(v.parent)], v.portal,
+                                       v.kind == ViewKind::Reflection);
         }
     }
 
@@ -722,14 +810,15 @@ Status Renderer::drawViewAlone(const Camera& camera, const RenderSettings& setti
     if (index < 0 || static_cast<size_t>(index) >= tree->views.size())
         return Error{"view " + std::to_string(index) + ": the frame has views 0 to " +
                      std::to_string(tree->views.size() - 1)};
+    const std::vector<float> opaque(tree->views[static_cast<size_t>(index)].portals.size(), 1.0f);
     if (index == 0) {
-        r.drawOneView(*tree, 0, r.target.framebuffer.id(), settings, {}, stats);
+        r.drawOneView(*tree, 0, r.target.framebuffer.id(), settings, {}, opaque, stats);
     } else {
         const View& view = tree->views[index];
         Result<PortalTarget*> own = r.pool.acquire(view.width, view.height, settings.writePoints);
         if (!own)
             return own.error();
-        r.drawOneView(*tree, index, (*own)->framebuffer.id(), settings, {}, stats);
+        r.drawOneView(*tree, index, (*own)->framebuffer.id(), settings, {}, opaque, stats);
         r.pool.release(*own);
     }
     if (std::string error = gl::takeGlErrors(); !error.empty())

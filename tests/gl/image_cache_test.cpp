@@ -143,5 +143,70 @@ TEST(ImageCache, APortalOutOfRangeShowsItsLatestImage) {
     EXPECT_NO_GL_ERROR();
 }
 
+// A glass box 2-3 m in front of the camera; stripes behind it at z = -4 that it bends.
+Scene glassBoxAndStripes() {
+    Scene scene;
+    scene.source = "glass box and stripes";
+    place(scene, "box", makeBox({1.0f, 1.0f, 1.0f}, 0), test::glassVolume(),
+          translation({0, 0, -2.5f}));
+    for (int i = 0; i < 16; ++i)
+        place(scene, "stripe" + std::to_string(i), makeQuad(0.25f, 4.0f, 0),
+              test::unlitMaterial(i % 2 ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1)),
+              translation({-2.0f + 0.25f * i, 0, -4.0f}));
+    (void)finalizeScene(scene);
+    return scene;
+}
+
+// The largest difference, over the whole frame, between `frame` and `weight` of `drawn` plus
+// the rest of `hidden`.
+double offMix(const LinearImage& frame, const LinearImage& drawn, const LinearImage& hidden,
+              float weight) {
+    double largest = 0.0;
+    for (size_t i = 0; i < frame.rgba.size(); ++i)
+        largest = std::max(largest, static_cast<double>(std::abs(
+                                        frame.rgba[i] - (weight * drawn.rgba[i] +
+                                                         (1.0f - weight) * hidden.rgba[i]))));
+    return largest;
+}
+
+TEST(ImageCache, GlassLeavingAndEnteringItsRangeCrossFadesWithTransparency) {
+    const Scene scene = glassBoxAndStripes();
+    const Camera camera = lookingAt({0.3f, 0.2f, 0}, {0, 0, -3}, 90.0f);
+    RenderSettings s = test::sized(kSize, kSize);
+    s.rangeFallback = RenderSettings::RangeFallback::Transparent;
+    s.fadeSeconds = 1.0f;
+    auto frameOf = [&](Renderer& renderer, float range, double time) {
+        s.portalRange = range;
+        s.time = time;
+        EXPECT_TRUE(renderer.renderFrame(camera, s));
+        return renderer.readFrame();
+    };
+    // Each end on its own, from renderers that see the box for the first time: no fade.
+    Result<std::unique_ptr<Renderer>> inRange = Renderer::create(scene);
+    Result<std::unique_ptr<Renderer>> outOfRange = Renderer::create(scene);
+    Result<std::unique_ptr<Renderer>> moving = Renderer::create(scene);
+    ASSERT_TRUE(inRange && outOfRange && moving);
+    const LinearImage drawn = frameOf(**inRange, 10.0f, 0.0);
+    const LinearImage hidden = frameOf(**outOfRange, 1.0f, 0.0);
+    EXPECT_GT(offMix(drawn, drawn, hidden, 0.0f), 0.3); // the glass bends: something to fade
+
+    Renderer& r = **moving;
+    EXPECT_LT(offMix(frameOf(r, 10.0f, 0.0), drawn, hidden, 1.0f), 1e-6);
+    EXPECT_LT(offMix(frameOf(r, 10.0f, 0.1), drawn, hidden, 1.0f), 1e-6);
+    // Out of range at 0.2 s: its latest image, fading out over one second.
+    EXPECT_LT(offMix(frameOf(r, 1.0f, 0.2), drawn, hidden, 1.0f), 2e-3);
+    EXPECT_LT(offMix(frameOf(r, 1.0f, 0.7), drawn, hidden, 0.5f), 2e-3);
+    EXPECT_LT(offMix(frameOf(r, 1.0f, 1.3), drawn, hidden, 0.0f), 1e-6);
+    // Back in range at 1.4 s: fading in.
+    EXPECT_LT(offMix(frameOf(r, 10.0f, 1.4), drawn, hidden, 0.0f), 1e-6);
+    EXPECT_LT(offMix(frameOf(r, 10.0f, 1.9), drawn, hidden, 0.5f), 2e-3);
+    // Out of range again at 2.15 s: the fade turns back from where the last frame left it
+    // (half, at 1.9 s), not from where it would be now.
+    EXPECT_LT(offMix(frameOf(r, 1.0f, 2.15), drawn, hidden, 0.5f), 2e-3);
+    EXPECT_LT(offMix(frameOf(r, 1.0f, 2.4), drawn, hidden, 0.25f), 2e-3);
+    EXPECT_LT(offMix(frameOf(r, 1.0f, 3.0), drawn, hidden, 0.0f), 1e-6);
+    EXPECT_NO_GL_ERROR();
+}
+
 } // namespace
 } // namespace vitrum

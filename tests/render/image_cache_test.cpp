@@ -62,17 +62,23 @@ TEST(ImageCache, EvictsTheLeastRecentlyUsedFirstAndNeverOneInUse) {
     EXPECT_EQ(cache.size(), 2u);
 }
 
-TEST(ImageCache, TheLatestImageOfAPortalIsTheNewestMadeWhateverItsPose) {
+TEST(ImageCache, TheLatestImageOfAPortalIsTheNewestAtItsPlaceElseTheNewestAnywhere) {
     ImageCache<int> cache;
     (void)cache.insert(mirrorView({0, 0, 0}), 10, 1, 1, 1000);
     CacheView deeper = mirrorView({5, 0, 0});
     deeper.key = "/1r/0r";
     (void)cache.insert(deeper, 10, 2, 2, 1000);
-    ASSERT_NE(cache.latest(0, true, 3), nullptr);
-    EXPECT_EQ(cache.latest(0, true, 3)->image, 2);
-    EXPECT_EQ(cache.latest(0, false, 3), nullptr); // no refraction image of it
-    EXPECT_EQ(cache.latest(1, true, 3), nullptr);
-    EXPECT_EQ(cache.statistics().fallbacks, 2u);
+    // A frame draws the deeper view before the one that sees it: made in the same frame.
+    (void)cache.insert(deeper, 10, 3, 3, 1000);
+    (void)cache.insert(mirrorView({0, 0, 0}), 10, 3, 4, 1000);
+    ASSERT_NE(cache.latest("/0r", 0, true, 4), nullptr);
+    EXPECT_EQ(cache.latest("/0r", 0, true, 4)->image, 4);
+    EXPECT_EQ(cache.latest("/1r/0r", 0, true, 4)->image, 3);
+    // A place never drawn (a path cut by the depth limit): the newest of the portal.
+    EXPECT_EQ(cache.latest("/1r/0r/1r/0r", 0, true, 4)->image, 4);
+    EXPECT_EQ(cache.latest("/0t", 0, false, 4), nullptr); // no refraction image of it
+    EXPECT_EQ(cache.latest("/1r", 1, true, 4), nullptr);
+    EXPECT_EQ(cache.statistics().fallbacks, 4u);
 }
 
 } // namespace
