@@ -14,13 +14,14 @@ option(VITRUM_WERROR "Treat warnings as errors" OFF)
 option(VITRUM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VITRUM_WITH_TRACER "Build the reference ray tracer (needs Embree); without it, tracing \
 reports that it is not built" ON)
-option(VITRUM_WITH_WINDOW "Build the GLFW window context (vitrum::window)" ON)
+option(VITRUM_WITH_WINDOW "Build the GLFW window context (vitrum::window) and the viewer" ON)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 if(VITRUM_WITH_WINDOW)
     find_package(glfw3 REQUIRED)
+    pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui) # the viewer's panel
 endif()
 find_package(Threads REQUIRED)
 find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
@@ -65,6 +66,9 @@ endfunction()
 
 add_subdirectory(src)
 add_subdirectory(bench)
+if(VITRUM_WITH_WINDOW)
+    add_subdirectory(apps/viewer)
+endif()
 add_subdirectory(apps/vitrum)
 include(cmake/install.cmake)
 

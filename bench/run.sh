@@ -90,6 +90,15 @@ else
 fi
 cat >>"$out" <<'EOF'
 
+The viewer (`vitrum view`, README "The viewer") on the same scene in a window, with its panel
+and without (the issue's aim: 60 fps at 1280x720):
+
+EOF
+step "viewer"
+bench/viewer.sh "$build" 3 >"$results/viewer.md"
+sed 's/^/> /; s/^> $/>/' "$results/viewer.md" >>"$out"
+cat >>"$out" <<'EOF'
+
 ## Any scene, the same way
 
 `vitrum bench scene [SCENE]` times any glTF file from any of its cameras (or `--eye` and

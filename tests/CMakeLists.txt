@@ -47,6 +47,18 @@ add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_F
 set_tests_properties(cli PROPERTIES LABELS "cli;gl" TIMEOUT 300
     ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT};${VITRUM_CLI_ASAN_OPTIONS}")
 
+# The viewer: its window-free pieces, and the window itself in a virtual X display.
+if(TARGET vitrum_viewer)
+    add_executable(vitrum_viewer_tests viewer/viewer_test.cpp)
+    target_link_libraries(vitrum_viewer_tests PRIVATE vitrum_viewer vitrum::warnings
+        GTest::gtest_main)
+    gtest_discover_tests(vitrum_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+    add_test(NAME viewer COMMAND ${PROJECT_SOURCE_DIR}/tests/viewer/viewer_test.sh
+        $<TARGET_FILE:vitrum>)
+    set_tests_properties(viewer PROPERTIES LABELS "viewer;gl" TIMEOUT 300
+        ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT};${VITRUM_CLI_ASAN_OPTIONS}")
+endif()
+
 # The Khronos validator accepts the exported default scene and the example scenes with no
 # errors (needs the npm package that scripts/setup.sh installs).
 add_test(NAME gltf_validator_default_scene

@@ -151,7 +151,22 @@ struct TraceOptions {
     std::string pointsOut; // empty: none
 };
 
+// `vitrum view`: the viewer's window (apps/viewer), started with what the command line set.
+struct ViewOptions {
+    std::string scene; // empty: the built-in default scene
+    CameraOptions camera;
+    std::string size = "1280x720"; // the window's at first
+    PortalOptions portals;
+    int frames = 0;         // 0: until the window is closed
+    std::string screenshot; // the PNG of the last frame (with --frames), or P's file
+    bool noPanel = false;
+    bool noVsync = false;
+    std::string play;   // a path file or "walkthrough", flown first; empty: none
+    std::string record; // where R writes the recorded path; empty: vitrum-path.txt
+};
+
 int runRender(const RenderOptions& options);
+int runView(const ViewOptions& options);
 int runTrace(const TraceOptions& options);
 int runInfo(const InfoOptions& options);
 int runExportDefault(const std::string& path);

@@ -125,6 +125,33 @@ int main(int argc, char** argv) {
                             "With --path: print the statistics only, write no frames (else --out "
                             "FILE.png becomes FILE-0000.png, FILE-0001.png, ...)");
 
+    ViewOptions view;
+    CLI::App* viewCommand = app.add_subcommand(
+        "view", "Fly through a scene (default: the built-in scene) in a window, tuning it live");
+    viewCommand->add_option("scene", view.scene, "A .gltf or .glb file (omit for the default)");
+    addCameraOptions(viewCommand, view.camera);
+    viewCommand->add_option("--size", view.size, "The window's size WIDTHxHEIGHT at first")
+        ->capture_default_str();
+    addPortalOptions(viewCommand, view.portals);
+    viewCommand
+        ->add_option("--frames", view.frames, "Close after this many frames (0: when closed)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 1000000));
+    viewCommand->add_option("--screenshot", view.screenshot,
+                            "With --frames: write the last frame as seen in the window (PNG); "
+                            "also where P writes");
+    viewCommand->add_flag("--no-panel", view.noPanel, "Start with the panel hidden (H shows it)");
+    viewCommand->add_flag("--no-vsync", view.noVsync, "Draw as fast as possible");
+    viewCommand->add_option("--play", view.play,
+                            "Fly this camera path first (a path file, or walkthrough)");
+    viewCommand->add_option("--record", view.record,
+                            "Where R writes the recorded camera path (default vitrum-path.txt)");
+    viewCommand->footer(
+        "Keys: WASD move, Q/E down/up, right mouse button held: look, wheel: speed, Shift: fast,\n"
+        "1-9: the scene's cameras, P: screenshot, R: record a camera path (for vitrum bench "
+        "path),\n"
+        "H: panel, Esc: quit.\n");
+
     TraceOptions trace;
     CLI::App* traceCommand = app.add_subcommand(
         "trace", "Ray-trace a scene (default: the built-in scene) to PNG: the reference image");
@@ -270,6 +297,8 @@ int main(int argc, char** argv) {
         return runCompare(compare);
     if (renderCommand->parsed())
         return runRender(render);
+    if (viewCommand->parsed())
+        return runView(view);
     if (traceCommand->parsed())
         return runTrace(trace);
     if (infoCommand->parsed())
