@@ -43,8 +43,15 @@ void hint(const char* text) {
 } // namespace
 
 Panel::~Panel() {
-    for (const Thumbnail& t : thumbnails_)
-        glDeleteTextures(1, &t.texture);
+    for (const std::vector<Thumbnail>* list : {&thumbnails_, &retired_})
+        for (const Thumbnail& t : *list)
+            glDeleteTextures(1, &t.texture);
+}
+
+bool Panel::header(const char* label, const std::string& name) {
+    if (opened_.erase(name))
+        ImGui::SetNextItemOpen(true);
+    return ImGui::CollapsingHeader(label);
 }
 
 PanelRequests Panel::build(RenderSettings& settings, const FrameStats& stats,
@@ -88,7 +95,7 @@ PanelRequests Panel::build(RenderSettings& settings, const FrameStats& stats,
     if (!refusal_.empty())
         ImGui::TextColored(ImVec4(1.0f, 0.5f, 0.4f, 1.0f), "%s", refusal_.c_str());
 
-    if (!scene_.cameras.empty() && ImGui::CollapsingHeader("Cameras")) {
+    if (!scene_.cameras.empty() && header("Cameras", "cameras")) {
         for (size_t i = 0; i < scene_.cameras.size(); ++i) {
             const std::string label = (i < 9 ? std::to_string(i + 1) + ": " : std::string()) +
                                       scene_.cameras[i].name + "##camera" + std::to_string(i);
@@ -96,13 +103,13 @@ PanelRequests Panel::build(RenderSettings& settings, const FrameStats& stats,
                 requests.jumpToCamera = static_cast<int>(i);
         }
     }
-    if (ImGui::CollapsingHeader("Settings", ImGuiTreeNodeFlags_DefaultOpen))
+    if (header("Settings", "settings"))
         settingsSection(settings);
-    if (ImGui::CollapsingHeader("Portals"))
+    if (header("Portals", "portals"))
         requests.portalsChanged = portalsSection();
-    if (ImGui::CollapsingHeader("View tree"))
+    if (header("View tree", "tree"))
         viewTreeSection(settings, status.camera);
-    const bool showImages = ImGui::CollapsingHeader("Portal images");
+    const bool showImages = header("Portal images", "images");
     settings.keepViewImages = showImages; // read back only while shown: it is slow
     if (showImages)
         portalImagesSection();
@@ -247,8 +254,11 @@ void Panel::viewTreeSection(const RenderSettings& settings, const Camera& camera
 }
 
 void Panel::setPortalImages(const std::vector<ViewImage>& images) {
-    for (const Thumbnail& t : thumbnails_)
+    // This frame's panel, drawn after this call, still shows the last frame's textures: they
+    // go one frame later.
+    for (const Thumbnail& t : retired_)
         glDeleteTextures(1, &t.texture);
+    retired_ = std::move(thumbnails_);
     thumbnails_.clear();
     for (const ViewImage& view : images) {
         const Image8 encoded = toSrgb8(view.image);
@@ -266,8 +276,11 @@ void Panel::portalImagesSection() {
     if (thumbnails_.empty())
         ImGui::TextUnformatted("no portal views in this frame");
     for (const Thumbnail& t : thumbnails_) {
-        const float width = 160.0f;
-        const float height = width * static_cast<float>(t.height) / static_cast<float>(t.width);
+        // Within 160 x 120 pixels, in the image's own shape.
+        const float scale =
+            std::min(160.0f / static_cast<float>(t.width), 120.0f / static_cast<float>(t.height));
+        const float width = scale * static_cast<float>(t.width);
+        const float height = scale * static_cast<float>(t.height);
         ImGui::TextUnformatted(t.name.c_str());
         ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(t.texture)),
                      ImVec2(width, height));

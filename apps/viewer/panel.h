@@ -6,6 +6,7 @@
 #include "vitrum/scene.h"
 #include "vitrum/settings.h"
 
+#include <set>
 #include <span>
 #include <string>
 #include <vector>
@@ -33,7 +34,12 @@ struct PanelRequests {
 
 class Panel {
 public:
-    explicit Panel(Scene& scene) : scene_(scene) {}
+    // The sections to open at first: any of cameras, settings (open anyway), portals, tree,
+    // images.
+    static constexpr const char* kSections = "cameras, settings, portals, tree, images";
+    Panel(Scene& scene, std::set<std::string> open) : scene_(scene), opened_(std::move(open)) {
+        opened_.insert("settings");
+    }
     ~Panel();
     Panel(const Panel&) = delete;
     Panel& operator=(const Panel&) = delete;
@@ -47,19 +53,22 @@ public:
     const std::string& refusal() const { return refusal_; }
 
 private:
+    // A collapsing header, open on the first frame when its section is among those to open.
+    bool header(const char* label, const std::string& name);
     void settingsSection(RenderSettings& settings);
     bool portalsSection();
     void viewTreeSection(const RenderSettings& settings, const Camera& camera);
     void portalImagesSection();
 
     Scene& scene_;
+    std::set<std::string> opened_; // sections still to open
     std::string refusal_;
     struct Thumbnail {
         unsigned texture = 0;
         std::string name;
         int width = 0, height = 0;
     };
-    std::vector<Thumbnail> thumbnails_;
+    std::vector<Thumbnail> thumbnails_, retired_; // shown; shown last frame
 };
 
 } // namespace vitrum::viewer

@@ -103,6 +103,21 @@ public:
 
 } // namespace
 
+Result<std::set<std::string>> parseSections(const std::string& text) {
+    std::set<std::string> sections;
+    const std::string known = Panel::kSections;
+    size_t start = 0;
+    while (start <= text.size() && !text.empty()) {
+        const size_t comma = std::min(text.find(',', start), text.size());
+        const std::string name = text.substr(start, comma - start);
+        if (name.empty() || (", " + known + ",").find(", " + name + ",") == std::string::npos)
+            return Error{"--open '" + text + "': '" + name + "' is not a section (" + known + ")"};
+        sections.insert(name);
+        start = comma + 1;
+    }
+    return sections;
+}
+
 std::optional<std::string> missingDisplay() {
     const char* x11 = std::getenv("DISPLAY");
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
@@ -127,7 +142,7 @@ Status runViewer(Scene scene, const Camera& camera, RenderSettings settings,
         return renderer.error();
 
     ImGuiLayer imgui(handle);
-    Panel panel(scene);
+    Panel panel(scene, options.open);
     const float extent = std::max(scene.bounds().extent(), 1.0f);
     FlyCamera fly(camera, 0.25f * extent);
     KeyEdges keys(handle);

@@ -9,6 +9,7 @@
 #include "vitrum/settings.h"
 
 #include <optional>
+#include <set>
 #include <string>
 
 namespace vitrum::viewer {
@@ -20,7 +21,11 @@ struct ViewerOptions {
     bool vsync = true;
     std::optional<CameraPath> play; // flown along this path first, then by hand
     std::string record;             // where R's recorded path goes (default vitrum-path.txt)
+    std::set<std::string> open;     // the panel's sections open at first (Panel::kSections)
 };
+
+// Reads "tree,images" into sections to open; fails naming the unknown one.
+Result<std::set<std::string>> parseSections(const std::string& text);
 
 // Why no window can open here (no X11 or Wayland display named in the environment), or none.
 std::optional<std::string> missingDisplay();

@@ -163,6 +163,7 @@ struct ViewOptions {
     bool noVsync = false;
     std::string play;   // a path file or "walkthrough", flown first; empty: none
     std::string record; // where R writes the recorded path; empty: vitrum-path.txt
+    std::string open;   // the panel's sections open at first, "tree,images"; empty: settings
 };
 
 int runRender(const RenderOptions& options);

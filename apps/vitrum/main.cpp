@@ -142,6 +142,9 @@ int main(int argc, char** argv) {
                             "also where P writes");
     viewCommand->add_flag("--no-panel", view.noPanel, "Start with the panel hidden (H shows it)");
     viewCommand->add_flag("--no-vsync", view.noVsync, "Draw as fast as possible");
+    viewCommand->add_option("--open", view.open,
+                            "The panel's sections open at first, of cameras, settings, portals, "
+                            "tree, images (the view tree, each portal's image)");
     viewCommand->add_option("--play", view.play,
                             "Fly this camera path first (a path file, or walkthrough)");
     viewCommand->add_option("--record", view.record,

@@ -36,6 +36,10 @@ int runView(const ViewOptions& options) {
     viewer.panel = !options.noPanel;
     viewer.vsync = !options.noVsync;
     viewer.record = options.record;
+    Result<std::set<std::string>> sections = viewer::parseSections(options.open);
+    if (!sections)
+        return fail(sections.error().message);
+    viewer.open = std::move(sections).value();
     if (!options.play.empty()) {
         Result<CameraPath> path = options.play == "walkthrough"
                                       ? Result<CameraPath>(defaultWalkthrough())

@@ -80,6 +80,13 @@ check "the panel is drawn over the frame (max difference $whole codes)" $?
 [[ $right -le 1 ]]
 check "right of the panel the window shows the frame (max difference $right codes)" $?
 
+# The view tree and each portal's image (read back every frame and shown as textures).
+run_vitrum view --size 800x450 --frames 3 --open tree,images --screenshot "$work/open.png" >/dev/null 2>"$work/stderr"
+check "view with the view tree and portal images open runs ($(cat "$work/stderr"))" $?
+opened=$(compare_field "$work/panel.png" "$work/open.png" whole.maxAbsError)
+[[ $opened -gt 64 ]]
+check "the open sections change the panel (max difference $opened codes)" $?
+
 # A camera path flies, then the window closes after the frames asked for.
 run_vitrum view --size 160x90 --frames 3 --no-panel --play walkthrough --max-depth 1 >"$work/stdout" 2>"$work/stderr"
 check "view --play walkthrough runs ($(cat "$work/stderr"))" $?
@@ -89,6 +96,7 @@ expect_refusal "unknown camera" "^vitrum: error: <default>: --camera 'nowhere': 
 expect_refusal "size 0x0" "^vitrum: error: --size '0x0': width and height must be 1 to 16384" view --size 0x0 --frames 1 --screenshot "$work/shot.png"
 expect_refusal "negative frames" "^vitrum: error: .*--frames" view --frames -1 --screenshot "$work/shot.png"
 expect_refusal "a missing path file" "^vitrum: error: $work/none.path: not a regular file" view --play "$work/none.path" --frames 1 --screenshot "$work/shot.png"
+expect_refusal "an unknown section" "^vitrum: error: --open 'tree,nonsense': 'nonsense' is not a section \(cameras, settings, portals, tree, images\)" view --open tree,nonsense --frames 1 --screenshot "$work/shot.png"
 expect_refusal "an unwritable screenshot" "^vitrum: error: /proc/shot.png: " view --size 32x18 --frames 1 --no-panel --screenshot /proc/shot.png
 DISPLAY= expect_refusal "no display" "^vitrum: error: no display to open a window on .*vitrum render draws the same scene into a PNG without one" view --frames 1 --screenshot "$work/shot.png"
 run_vitrum --help | grep -qE "^  view +Fly through a scene"
