@@ -152,5 +152,62 @@ TEST(FrameOutputs, AViewDrawnAloneShowsItsGeometryAndRefusesViewsTheFrameHasNot)
     EXPECT_EQ(refused.error().message, "view 2: the frame has views 0 to 1");
 }
 
+// Under water (a glass volume of n = 1.333 from y = -1 to 1), looking up at the surface at 45°:
+// rays steeper than the critical angle leave through it for a red ceiling at y = 3; the rest
+// are totally reflected down to a blue floor inside the water at y = -0.5. One face straddles
+// the critical angle, and each pixel takes the path its own ray calls for, colour and point.
+TEST(FrameOutputs, AFaceStraddlingTheCriticalAngleRefractsAndReflectsPixelByPixel) {
+    Scene scene;
+    scene.source = "under water";
+    place(scene, "water", makeBox({40.0f, 2.0f, 40.0f}, 0), test::glassVolume(1.333f),
+          glm::mat4(1.0f));
+    place(scene, "ceiling", makeQuad(400.0f, 400.0f, 0), test::unlitMaterial({1, 0, 0}),
+          glm::rotate(translation({0, 3, 0}), glm::radians(90.0f), glm::vec3(1, 0, 0)));
+    place(scene, "floor", makeQuad(30.0f, 30.0f, 0), test::unlitMaterial({0, 0, 1}),
+          glm::rotate(translation({0, -0.5f, 0}), glm::radians(-90.0f), glm::vec3(1, 0, 0)));
+    ASSERT_TRUE(finalizeScene(scene));
+    std::unique_ptr<Renderer> renderer = makeRenderer(scene);
+    ASSERT_TRUE(renderer);
+    RenderSettings settings = test::sized(kSize, kSize);
+    settings.writePoints = true;
+    const Camera camera = lookingAt({0, 0, 0}, {0, 1, -1}, 60.0f);
+    ASSERT_TRUE(renderer->renderFrame(camera, settings));
+    Result<FramePoints> frame = renderer->readPoints();
+    ASSERT_TRUE(frame) << frame.error().message;
+    const LinearImage colour = renderer->readFrame();
+    EXPECT_NO_GL_ERROR();
+
+    const float cosCritical = std::sqrt(1.0f - 1.0f / (1.333f * 1.333f));
+    const glm::mat3 basis(camera.world);
+    const float tanHalf = std::tan(camera.yfov * 0.5f);
+    int reflected = 0, refracted = 0;
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            const glm::vec3 ray = glm::normalize(
+                basis * glm::vec3((2.0f * (x + 0.5f) / kSize - 1.0f) * tanHalf,
+                                  (1.0f - 2.0f * (y + 0.5f) / kSize) * tanHalf, -1.0f));
+            // Only rays that meet the surface, away from the critical angle by more than the
+            // turn of a pixel or two.
+            if (ray.y <= 0.0f || std::abs(ray.y - cosCritical) < 0.04f)
+                continue;
+            const bool total = ray.y < cosCritical;
+            const float* point = frame->points.pixel(x, y);
+            const float* rgb = &colour.rgba[(static_cast<size_t>(y) * kSize + x) * 4];
+            EXPECT_EQ(frame->mask.pixel(x, y)[0], 255) << x << "," << y;
+            if (total) {
+                ++reflected;
+                EXPECT_NEAR(point[1], -0.5f, 1e-2f) << "reflected at " << x << "," << y;
+                EXPECT_GT(rgb[2], 0.9f) << x << "," << y; // blue, all of it reflected
+                EXPECT_LT(rgb[0], 1e-3f) << x << "," << y;
+            } else {
+                ++refracted;
+                EXPECT_NEAR(point[1], 3.0f, 1e-2f) << "refracted at " << x << "," << y;
+                EXPECT_GT(rgb[0], 0.3f) << x << "," << y; // red, with some reflection
+            }
+        }
+    EXPECT_GT(reflected, 200);
+    EXPECT_GT(refracted, 200);
+}
+
 } // namespace
 } // namespace vitrum

@@ -221,8 +221,9 @@ void main() {
 #if WRITE_POINTS && SHADING == SHADING_MIRROR
     fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
 #elif WRITE_POINTS && SHADING == SHADING_GLASS
-    // Without a refraction view (total internal reflection): the reflection's point.
-    fragPoint = hasRefraction
+    // The path goes on through the surface, unless this pixel's own ray is totally reflected
+    // (f = 1) or the face has no refraction view: then the reflection's point.
+    fragPoint = hasRefraction && f < 1.0
         ? childPoint(refractionPoints, true, refractionMatrix, 1)
         : childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
 #elif WRITE_POINTS
