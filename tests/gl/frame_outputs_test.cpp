@@ -152,20 +152,26 @@ TEST(FrameOutputs, AViewDrawnAloneShowsItsGeometryAndRefusesViewsTheFrameHasNot)
     EXPECT_EQ(refused.error().message, "view 2: the frame has views 0 to 1");
 }
 
-// Under water (a glass volume of n = 1.333 from y = -1 to 1), looking up at the surface at 45°:
-// rays steeper than the critical angle leave through it for a red ceiling at y = 3; the rest
-// are totally reflected down to a blue floor inside the water at y = -0.5. One face straddles
-// the critical angle, and each pixel takes the path its own ray calls for, colour and point.
-TEST(FrameOutputs, AFaceStraddlingTheCriticalAngleRefractsAndReflectsPixelByPixel) {
+// Water (a glass volume of n = 1.333) from y = -1 to 1, a red ceiling above it at y = 3 and a
+// blue floor inside it at y = -0.5: seen from under water, rays steeper than the critical angle
+// leave through the surface for the ceiling, the rest are totally reflected to the floor.
+Scene underWater() {
     Scene scene;
     scene.source = "under water";
     place(scene, "water", makeBox({40.0f, 2.0f, 40.0f}, 0), test::glassVolume(1.333f),
           glm::mat4(1.0f));
     place(scene, "ceiling", makeQuad(400.0f, 400.0f, 0), test::unlitMaterial({1, 0, 0}),
           glm::rotate(translation({0, 3, 0}), glm::radians(90.0f), glm::vec3(1, 0, 0)));
-    place(scene, "floor", makeQuad(30.0f, 30.0f, 0), test::unlitMaterial({0, 0, 1}),
+    place(scene, "floor", makeQuad(38.0f, 38.0f, 0), test::unlitMaterial({0, 0, 1}),
           glm::rotate(translation({0, -0.5f, 0}), glm::radians(-90.0f), glm::vec3(1, 0, 0)));
-    ASSERT_TRUE(finalizeScene(scene));
+    (void)finalizeScene(scene);
+    return scene;
+}
+
+// Looking up at the surface at 45°: it straddles the critical angle, and each pixel takes the
+// path its own ray calls for, colour and point.
+TEST(FrameOutputs, AFaceStraddlingTheCriticalAngleRefractsAndReflectsPixelByPixel) {
+    const Scene scene = underWater();
     std::unique_ptr<Renderer> renderer = makeRenderer(scene);
     ASSERT_TRUE(renderer);
     RenderSettings settings = test::sized(kSize, kSize);
@@ -207,6 +213,40 @@ TEST(FrameOutputs, AFaceStraddlingTheCriticalAngleRefractsAndReflectsPixelByPixe
         }
     EXPECT_GT(reflected, 200);
     EXPECT_GT(refracted, 200);
+}
+
+// Straight up from under water, the surface shows the sky only within Snell's window, a disc
+// of radius focal · tan(asin(1 / n)) pixels, whatever the frame's shape.
+TEST(FrameOutputs, SnellsWindowHasItsRadiusAtEveryAspectRatio) {
+    const Scene scene = underWater();
+    std::unique_ptr<Renderer> renderer = makeRenderer(scene);
+    ASSERT_TRUE(renderer);
+    // Off the middle of the surface, so that no corner of the surface and not its middle sees
+    // the window: the incidence is least at the eye's foot.
+    const glm::vec3 eye(10.0f, 0.0f, 10.0f);
+    Camera camera = lookingAt(eye, eye + glm::vec3(0, 0, -1), 90.0f);
+    camera.world = glm::inverse(glm::lookAt(eye, eye + glm::vec3(0, 1, 0), glm::vec3(0, 0, -1)));
+    const float criticalTangent = std::tan(std::asin(1.0f / 1.333f));
+    for (const auto& [width, height] :
+         {std::pair{120, 90}, std::pair{160, 90}, std::pair{210, 90}}) {
+        RenderSettings settings = test::sized(width, height);
+        settings.fresnel = FresnelMode::None; // all or nothing: a sharp edge to measure
+        ASSERT_TRUE(renderer->renderFrame(camera, settings));
+        const LinearImage frame = renderer->readFrame();
+        EXPECT_NO_GL_ERROR();
+        // Along the middle row (its pixel centres half a pixel off the axis), red pixels.
+        const int row = height / 2;
+        int red = 0;
+        for (int x = 0; x < width; ++x) {
+            const float* rgb = &frame.rgba[(static_cast<size_t>(row) * width + x) * 4];
+            red += rgb[0] > rgb[2] ? 1 : 0;
+        }
+        const float focal = 0.5f * static_cast<float>(height); // 90° vertical field of view
+        const float halfRow = 0.5f;
+        const float expected =
+            2.0f * std::sqrt(focal * criticalTangent * focal * criticalTangent - halfRow * halfRow);
+        EXPECT_NEAR(static_cast<float>(red), expected, 2.0f) << width << "x" << height;
+    }
 }
 
 } // namespace
