@@ -41,11 +41,27 @@ AIM_PSNR_MIRROR = 40.0
 # Not an aim of the issue, but the mean geometric error only covers the points it could match:
 # more than this fraction of the reference's masked points missing or unmatched is a failure too.
 AIM_HOLES = 0.01
+# Issue 10's aim: black holes, masked pixels drawn black (largest channel <= BLACK_CODE) where
+# the reference is not (largest channel > LIT_CODE), at most this share of the mask.
+AIM_BLACK_HOLES = 0.01
+BLACK_CODE = 8
+LIT_CODE = 24
 
 # The eye of the pool views: DISTANCE metres from the middle of the water's surface, tilted
 # from the vertical towards +Z. Straight down is 0.2 degrees off, since the CLI keeps +Y up.
 POOL_SURFACE = (0.0, -0.1, 0.0)
 POOL_DISTANCE = 3.0
+
+
+def looking(eye, target):
+    return ["--eye", "%.4f,%.4f,%.4f" % eye, "--target", "%.4f,%.4f,%.4f" % target]
+
+
+# The middles of the glass figures (scenes/make_examples.py): the cube's, the cylinder's, the
+# slab's.
+CUBE = (0.0, 1.151, 0.0)
+CYLINDER = (0.0, 1.251, 0.0)
+SLAB = (0.0, 0.901, 0.0)
 
 
 def pool_view(degrees):
@@ -79,8 +95,27 @@ VIEWS = [
      "glass_cube.glb, three faces (camera corner)"),
     ("default-cube", None, ["--camera", "cube"], "glass",
      "the built-in scene's glass cube (camera cube)"),
+    ("cube-above", "scenes/glass_cube.glb", looking((0, CUBE[1] + 1.5, 1.5), CUBE), "glass",
+     "glass_cube.glb from above at 45 deg"),
+    ("cube-low", "scenes/glass_cube.glb", looking((0.4, 0.95, 1.9), CUBE), "glass",
+     "glass_cube.glb from low, just above the pedestal's top"),
+    ("cube-grazing", "scenes/glass_cube.glb", looking((0.0, 1.43, 2.2), (0.0, 1.39, 0.0)),
+     "glass", "glass_cube.glb with its top face at grazing incidence"),
+    ("slab-75", "scenes/glass_slab.glb",
+     looking((2.4 * 0.96593, SLAB[1], 2.4 * 0.25882), SLAB), "glass",
+     "the slab at 75 deg incidence"),
     ("cylinder", "scenes/glass_cylinder.glb", ["--camera", "front"], "glass",
      "the 24-sided glass cylinder (camera front)"),
+    ("cylinder-above", "scenes/glass_cylinder.glb",
+     looking((0.0, CYLINDER[1] + 1.5, 1.0), CYLINDER), "glass", "the cylinder from above"),
+    ("cylinder-close", "scenes/glass_cylinder.glb",
+     looking((0.2, CYLINDER[1] + 0.1, 0.9), CYLINDER), "glass", "the cylinder from close"),
+    ("prism-front", "scenes/glass_prism.glb", ["--camera", "front"], "glass",
+     "the hexagonal glass prism (camera front)"),
+    ("prism-above", "scenes/glass_prism.glb", ["--camera", "above"], "glass",
+     "the prism from above (camera above)"),
+    ("prism-in-mirror", "scenes/glass_prism.glb", ["--camera", "in_mirror"], "glass",
+     "the prism seen in a standing mirror (camera in_mirror)"),
     ("mirrors", "scenes/facing_mirrors.glb", ["--camera", "corridor"], "mirror",
      "two facing mirrors (camera corridor)"),
     ("default-mirror", None, ["--camera", "mirror"], "mirror",
@@ -304,7 +339,26 @@ def failures(r, kind):
     p = r["points"]
     if p["missing"] + p["unmatched"] > AIM_HOLES * p["truthPixels"]:
         out.append("holes")
+    if r["blackHoles"] > AIM_BLACK_HOLES:
+        out.append("black")
     return ", ".join(out)
+
+
+def black_holes(reference, mask, drawn):
+    """The share of the mask drawn black where the reference is not (issue 10's black holes)."""
+    width, height, rc, ref = read_png(reference)
+    _, _, mc, masked = read_png(mask)
+    _, _, dc, out = read_png(drawn)
+    inside = holes = 0
+    for y in range(height):
+        for x in range(width):
+            if masked[y][x * mc] < 128:
+                continue
+            inside += 1
+            if (max(out[y][x * dc:x * dc + 3]) <= BLACK_CODE and
+                    max(ref[y][x * rc:x * rc + 3]) > LIT_CODE):
+                holes += 1
+    return holes / inside if inside else 0.0
 
 
 def main():
@@ -407,10 +461,12 @@ def main():
         result["points"]["missing"] = sum(1 for i in truth_points[name] if not flags[i])
         result["points"]["truthPixels"] = len(truth_points[name])
         result["views"] = int(views_line[0]) if views_line else None
+        result["blackHoles"] = black_holes(base(name + "-trace.png"),
+                                           base(name + "-trace-mask.png"), stem + ".png")
         return job, result
 
     # Last, the default mode with larger portal images, to tell the method's error from the
-    # resampling of the 256^2 portal images.
+    # resampling of the adaptive portal images.
     jobs = [(view, mode, mapping, 0) for view in views
             for mode in (modes if has_glass[view[0]] else [default_mode])
             for mapping in MAPPINGS]
@@ -512,7 +568,8 @@ def main():
       "the rasterizer's are sharp); `--max-depth %d` for both the tracer and the rasterizer "
       "(the rasterizer's default; the tracer's own is 16): a path that stops sees black in "
       "both, so with the same bound both stop the same paths and the comparison measures the "
-      "method, not the depth limit; portal images 256^2; `compare --search %d`."
+      "method, not the depth limit; adaptive portal images (the default: 2 texels a "
+      "final-image pixel along each axis); `compare --search %d`."
       % (args.size, args.max_depth, args.search))
     w("- refraction modes: %s (default: **%s**)%s; mappings: %s."
       % (", ".join(modes), default_mode,
@@ -523,8 +580,11 @@ def main():
       "test to every row, and one more: the mean geometric error covers only the points it "
       "matched, so a row whose *missing* (masked pixels where the reference shows a surface "
       "and the rasterizer drew none: a path it stopped, black) plus *unmatched* points exceed "
-      "%.0f%% of the reference's masked points fails on \"holes\"."
-      % (AIM_GEOMETRY, AIM_PSNR, AIM_PSNR_MIRROR, 100 * AIM_HOLES))
+      "%.0f%% of the reference's masked points fails on \"holes\"; a row with more than "
+      "%.0f%% of the mask in *black holes* (drawn black, largest channel <= %d of 255, where "
+      "the reference is not, largest channel > %d) fails on \"black\"."
+      % (AIM_GEOMETRY, AIM_PSNR, AIM_PSNR_MIRROR, 100 * AIM_HOLES, 100 * AIM_BLACK_HOLES,
+         BLACK_CODE, LIT_CODE))
     w("")
 
     # The summary.
@@ -566,25 +626,25 @@ def main():
     s("Per view, projective mapping: the default mode against the aims, and the mode nearest "
       "the truth (least mean geometric error):")
     s("")
-    s("| view | %s PSNR | %s geometry px | %s meets aim | best mode | its PSNR | "
-      "its geometry px |" % (default_mode, default_mode, default_mode))
-    s("|---|---|---|---|---|---|---|")
+    s("| view | %s PSNR | %s geometry px | %s black holes | %s meets aim | best mode | "
+      "its PSNR | its geometry px |" % (default_mode, default_mode, default_mode, default_mode))
+    s("|---|---|---|---|---|---|---|---|")
     for name, _, _, kind, _ in views:
         r = results[(name, default_mode, "projective")]
         best = best_mode(name, modes) if has_glass[name] else "(no glass: all equal)"
         b = results[(name, best if has_glass[name] else default_mode, "projective")]
         miss = failures(r, kind)
-        s("| %s | %s | %s | %s | %s | %s | %s |" % (
-            name, fmt(psnr_of(r)), fmt(r["points"]["mean"]),
+        s("| %s | %s | %s | %s %% | %s | %s | %s | %s |" % (
+            name, fmt(psnr_of(r)), fmt(r["points"]["mean"]), fmt(100 * r["blackHoles"]),
             "yes" if not miss else "**no** (%s)" % miss, best, fmt(psnr_of(b)),
             fmt(b["points"]["mean"])))
     s("")
     if res_results:
-        s("The default mode, projective, with portal images of 256^2 (the default, as everywhere "
-          "else here) and %d^2: what the portal images' resolution costs, apart from the "
-          "method:" % args.check_res)
+        s("The default mode, projective, with adaptive portal images (the default, as "
+          "everywhere else here) and with every portal image %d^2: what the portal images' "
+          "resolution costs, apart from the method:" % args.check_res)
         s("")
-        s("| view | PSNR 256^2 | PSNR %d^2 | geometry px 256^2 | geometry px %d^2 | "
+        s("| view | PSNR adaptive | PSNR %d^2 | geometry px adaptive | geometry px %d^2 | "
           "meets aim at %d^2 |" % (args.check_res, args.check_res, args.check_res))
         s("|---|---|---|---|---|---|")
         for name, _, _, kind, _ in views:
@@ -636,18 +696,18 @@ def main():
           + " |")
         w("")
         w("| mode | mapping | PSNR dB | SSIM | geometry mean px | p95 | max | unmatched "
-          "| missing | meets aim |")
-        w("|---|---|---|---|---|---|---|---|---|---|")
+          "| missing | black holes | meets aim |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|")
         for mode in (modes if has_glass[name] else [default_mode]):
             for mapping in MAPPINGS:
                 r = results[(name, mode, mapping)]
                 p = r["points"]
                 miss = failures(r, kind)
-                w("| %s | %s | %s | %s | %s | %s | %s | %d of %d | %d of %d | %s |" % (
+                w("| %s | %s | %s | %s | %s | %s | %s | %d of %d | %d of %d | %s %% | %s |" % (
                     mode, mapping, fmt(psnr_of(r)), fmt(r["masked"]["ssim"], 3),
                     fmt(p["mean"]), fmt(p["p95"]), fmt(p["max"], 1), p["unmatched"],
                     p["measured"] + p["unmatched"], p["missing"], p["truthPixels"],
-                    "yes" if not miss else "no (%s)" % miss))
+                    fmt(100 * r["blackHoles"]), "yes" if not miss else "no (%s)" % miss))
         w("")
     w("Figures: %d PNGs, %.1f MB, in `%s`." % (len(os.listdir(figures)), figure_bytes / 1e6,
                                                 os.path.relpath(figures, ROOT)))

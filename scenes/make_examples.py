@@ -11,6 +11,9 @@ glass_cube.glb    the paper's Figure 9: a glass cube (n = 1.5, six portals) on a
                   a striped backdrop on a checked floor; cameras "front" and "corner".
 glass_cylinder.glb the paper's Figure 12: a 24-sided glass cylinder with flat faces (26 portals)
                   in the same surroundings; camera "front".
+glass_prism.glb   a hexagonal glass prism (8 portals) in the same surroundings, with a standing
+                  mirror beside it; cameras "front", "above" and "in_mirror" (the prism seen in
+                  the mirror), for the accuracy report.
 water_pool.glb    a tiled basin sunk into a paved floor, filled by a closed water box
                   (n = 1.333) with two boxes on its bottom; cameras "above", "grazing" and
                   "under_water" (the eye inside the water).
@@ -398,6 +401,22 @@ def glass_cylinder():
     g.write("glass_cylinder.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
 
 
+def glass_prism():
+    g = Stage()
+    top = figure_set(g)
+    height = 0.6
+    glass = g.glass("Glass", (0.92, 0.97, 1.0), 1.5, 0.5)
+    centre = [0, top + 0.001 + height / 2, 0]
+    g.thing("GlassPrism", cylinder(0.28, height, 6), glass, translation=centre)
+    # A standing mirror 1.5 m to the left of the prism, facing it.
+    g.thing("Mirror", quad([-1.5, 0.7, 0.8], [0, 0, -1.6], [0, 1.3, 0]), g.mirror("Mirror"))
+    g.camera("front", [0, centre[1] + 0.3, 2.2], [0, centre[1] - 0.05, 0], 40)
+    g.camera("above", [0.2, centre[1] + 1.6, 0.9], [0, centre[1], 0], 40)
+    # From beside the prism towards the mirror, which shows the prism from its far side.
+    g.camera("in_mirror", [0.4, centre[1] + 0.3, 1.7], [-1.5, centre[1], 0.25], 40)
+    g.write("glass_prism.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
+
+
 def water_pool():
     g = Stage()
     paving = g.lit("Paving", (1, 1, 1), g.texture("paving", checker_png(
@@ -599,6 +618,7 @@ if __name__ == "__main__":
     unlit_panels()
     glass_cube()
     glass_cylinder()
+    glass_prism()
     water_pool()
     facing_mirrors()
     glass_slab()

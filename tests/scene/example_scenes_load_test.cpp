@@ -38,6 +38,7 @@ TEST(ExampleScenesLoad, EachHasItsPortalsCamerasAndLights) {
     const ExampleScene examples[] = {
         {"glass_cube.glb", 0, 6, 1.5f, {"front", "corner"}},
         {"glass_cylinder.glb", 0, 26, 1.5f, {"front"}},
+        {"glass_prism.glb", 1, 8, 1.5f, {"front", "above", "in_mirror"}},
         {"water_pool.glb", 0, 6, 1.333f, {"above", "grazing", "under_water"}},
         {"facing_mirrors.glb", 2, 0, 1.0f, {"corridor"}},
         {"glass_slab.glb", 0, 6, 1.5f, {"deg0", "deg30", "deg60"}},
