@@ -130,6 +130,19 @@ This section is fixed text in bench/accuracy.py, written after looking at the pi
 numbers of a run on llvmpipe (480x270, depth 6, portal images 256^2, every mode); the tables
 above and below are regenerated.
 
+**Since then** (the run of 2026-12-16, adaptive portal images, 23 views): the nine views added
+for glass (the cube from above, low and grazing, the slab at 75 deg, the cylinder from above
+and close, the hexagonal prism from the front, from above and in a mirror) and the *black
+holes* column. Black holes stay at or under 1 % of the mask on 22 of the 23 views; the one over
+is **cylinder-above** (1.2 %): black wedges along the top rim and black slivers on the side
+faces where the reference shows the top face and the floor through them, the whole-face
+decisions of issue 10. The default mode's mean geometric error is within 1 px on 14 of the 23
+views, with a median over views of 0.82 px; the worst are cube-corner (4.0 px),
+cylinder-above (3.3 px) and cube-above (2.1 px), all through internal reflections drawn from
+the `axis` camera. The paragraphs below keep the first run's reading of the original views;
+some of their figures have moved since (pool-0 from 1.75 to 1.27 px, default-mirror from 0.39
+to 0.47 px): where they differ, the tables are right.
+
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's
 mask (pixels whose centre ray first meets a mirror or glass face), so that the pixels outside
