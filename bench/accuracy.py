@@ -135,8 +135,10 @@ for glass (the cube from above, low and grazing, the slab at 75 deg, the cylinde
 and close, the hexagonal prism from the front, from above and in a mirror) and the *black
 holes* column. Black holes stay at or under 1 % of the mask on 22 of the 23 views; the one over
 is **cylinder-above** (1.2 %): black wedges along the top rim and black slivers on the side
-faces where the reference shows the top face and the floor through them, the whole-face
-decisions of issue 10. The default mode's mean geometric error is within 1 px on 14 of the 23
+faces where the reference shows the top face and the floor through them. They are paths cut
+by the view budget (`--max-views 128`; 109 candidates cut): with `--max-views 400` the same
+view has no black hole at all, so here the budget, not a whole-face decision, leaves them
+black. The default mode's mean geometric error is within 1 px on 14 of the 23
 views, with a median over views of 0.82 px; the worst are cube-corner (4.0 px),
 cylinder-above (3.3 px) and cube-above (2.1 px), all through internal reflections drawn from
 the `axis` camera. The paragraphs below keep the first run's reading of the original views;
