@@ -723,22 +723,39 @@ int runCompare(const CompareOptions& options) {
         return fail("--points: expected two files, DRAWN.pfm TRUTH.pfm");
 
     // Everything is read and measured before the heat map is written, so that bad input leaves
-    // no output behind.
-    Result<Image8> a = readPng(options.a);
-    if (!a)
-        return fail(a.error().message);
-    Result<Image8> b = readPng(options.b);
-    if (!b)
-        return fail(b.error().message);
-    std::optional<Image8> mask;
-    if (!options.mask.empty()) {
-        Result<Image8> read = readPng(options.mask);
-        if (!read)
-            return fail(read.error().message);
-        mask = std::move(read).value();
+    // no output behind. The files' sizes are compared from their headers, before any of them
+    // is decoded (two small files may each claim a gigabyte of pixels).
+    const std::vector<std::string> paths = options.mask.empty()
+                                               ? std::vector<std::string>{options.a, options.b}
+                                               : std::vector{options.a, options.b, options.mask};
+    std::vector<std::vector<std::uint8_t>> files;
+    std::vector<ImageSize> sizes;
+    for (const std::string& path : paths) {
+        Result<std::vector<std::uint8_t>> bytes = readRegularFile(path, kMaxImageFileBytes);
+        if (!bytes)
+            return fail(bytes.error().message);
+        Result<ImageSize> size = imageSize(*bytes, path);
+        if (!size)
+            return fail(size.error().message);
+        files.push_back(std::move(bytes).value());
+        sizes.push_back(*size);
     }
-    const Image8* maskImage = mask ? &*mask : nullptr;
     const ImageNames names{options.a, options.b, options.mask};
+    if (Status same =
+            checkImageSizes(sizes[0], sizes[1], sizes.size() > 2 ? &sizes[2] : nullptr, names);
+        !same)
+        return fail(same.error().message);
+    std::vector<Image8> images;
+    for (size_t i = 0; i < files.size(); ++i) {
+        Result<Image8> decoded = decodeImage(files[i], paths[i]);
+        if (!decoded)
+            return fail(decoded.error().message);
+        images.push_back(std::move(decoded).value());
+        files[i] = {};
+    }
+    const Image8* a = &images[0];
+    const Image8* b = &images[1];
+    const Image8* maskImage = images.size() > 2 ? &images[2] : nullptr;
 
     Result<ImageMetrics> whole = compareImages(*a, *b, nullptr, names);
     if (!whole)

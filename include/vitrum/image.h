@@ -3,6 +3,7 @@
 #pragma once
 
 #include "vitrum/error.h"
+#include "vitrum/limits.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -59,8 +60,28 @@ float decodeSrgb8(std::uint8_t code);
 // Encodes colour as sRGB and alpha linearly, both clamped to [0, 1] and rounded to nearest.
 Image8 toSrgb8(const LinearImage& image);
 
-// Decodes a PNG or JPEG held in memory into RGBA8. `what` names the source in the error.
+// The largest image file readPng reads, bytes: far above any PNG of kMaxImageSide² pixels
+// that compresses at all.
+inline constexpr std::uintmax_t kMaxImageFileBytes = std::uintmax_t{1} << 30;
+
+// The bytes of a regular file of at most maxBytes, read whole. Fails naming the path for what
+// is not a regular file (a directory; a FIFO or a device, which could block or never end), a
+// larger file, or one that cannot be read.
+Result<std::vector<std::uint8_t>> readRegularFile(const std::filesystem::path& path,
+                                                  std::uintmax_t maxBytes);
+
+struct ImageSize {
+    int width = 0, height = 0;
+};
+
+// The size a PNG or JPEG held in memory declares, from its header alone. Fails as decodeImage
+// does for data that is no such image, or for a side above kMaxImageSide.
+Result<ImageSize> imageSize(std::span<const std::uint8_t> bytes, const std::string& what);
+
+// Decodes a PNG or JPEG held in memory into RGBA8, once imageSize accepts it. `what` names the
+// source in the error.
 Result<Image8> decodeImage(std::span<const std::uint8_t> bytes, const std::string& what);
+// readRegularFile (at most kMaxImageFileBytes), then decodeImage.
 Result<Image8> readPng(const std::filesystem::path& path);
 
 // Encodes as PNG in memory.

@@ -39,6 +39,10 @@ struct ImageNames {
     std::string mask = "mask";
 };
 
+// Fails, naming the images and both sizes, when B or the mask (if any) is not the size of A:
+// compareImages' check, for sizes read before the images are decoded (imageSize).
+Status checkImageSizes(ImageSize a, ImageSize b, const ImageSize* mask, const ImageNames& names);
+
 // Compares B against A over the whole image or, with a mask, over the mask's pixels; SSIM then
 // uses only pixels whose whole 11 x 11 window lies in the mask (the mask eroded by the window).
 // Fails, naming the images and both sizes, when B or the mask is not the size of A.

@@ -49,10 +49,67 @@ Image8 toSrgb8(const LinearImage& image) {
     return out;
 }
 
-Result<Image8> decodeImage(std::span<const std::uint8_t> bytes, const std::string& what) {
+Result<std::vector<std::uint8_t>> readRegularFile(const std::filesystem::path& path,
+                                                  std::uintmax_t maxBytes) {
+    const std::string name = path.string();
+    std::error_code error;
+    const std::filesystem::file_status status = std::filesystem::status(path, error);
+    if (status.type() == std::filesystem::file_type::not_found)
+        return Error{name + ": cannot open (" + std::strerror(ENOENT) + ")"};
+    if (status.type() != std::filesystem::file_type::regular)
+        return Error{name + ": not a regular file" +
+                     (error ? " (" + error.message() + ")" : std::string())};
+    const std::uintmax_t size = std::filesystem::file_size(path, error);
+    if (error)
+        return Error{name + ": cannot read its size (" + error.message() + ")"};
+    if (size > maxBytes)
+        return Error{name + ": " + std::to_string(size) + " bytes, more than the " +
+                     std::to_string(maxBytes) + " it may have"};
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        return Error{name + ": cannot open (" + std::strerror(errno) + ")"};
+    std::vector<std::uint8_t> bytes(static_cast<size_t>(size));
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+        return Error{name + ": cannot read"};
+    return bytes;
+}
+
+Result<ImageSize> imageSize(std::span<const std::uint8_t> bytes, const std::string& what) {
     if (bytes.size() > static_cast<size_t>(INT32_MAX))
         return Error{what + ": image data of " + std::to_string(bytes.size()) +
                      " bytes is too large"};
+    std::uint64_t width = 0, height = 0;
+    // A PNG's size is the first thing in it, read here because stb_image says only "unknown
+    // image type" of sides it will not decode: the signature, then IHDR's big-endian width
+    // and height.
+    constexpr std::uint8_t kPngStart[16] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n',
+                                            0,    0,   0,   13,  'I',  'H',  'D',  'R'};
+    const auto bigEndian = [&](size_t at) {
+        return std::uint64_t{bytes[at]} << 24 | std::uint64_t{bytes[at + 1]} << 16 |
+               std::uint64_t{bytes[at + 2]} << 8 | std::uint64_t{bytes[at + 3]};
+    };
+    if (bytes.size() >= 24 &&
+        std::equal(std::begin(kPngStart), std::end(kPngStart), bytes.begin())) {
+        width = bigEndian(16);
+        height = bigEndian(20);
+    } else {
+        int w = 0, h = 0, channels = 0;
+        if (!stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &channels))
+            return Error{what + ": cannot decode image (" + stbi_failure_reason() + ")"};
+        width = static_cast<std::uint64_t>(w);
+        height = static_cast<std::uint64_t>(h);
+    }
+    const auto side = static_cast<std::uint64_t>(kMaxImageSide);
+    if (width < 1 || height < 1 || width > side || height > side)
+        return Error{what + ": a " + std::to_string(width) + "x" + std::to_string(height) +
+                     " image; images may be 1 to " + std::to_string(kMaxImageSide) +
+                     " pixels a side"};
+    return ImageSize{static_cast<int>(width), static_cast<int>(height)};
+}
+
+Result<Image8> decodeImage(std::span<const std::uint8_t> bytes, const std::string& what) {
+    if (Result<ImageSize> size = imageSize(bytes, what); !size)
+        return size.error();
     int width = 0, height = 0, channels = 0;
     stbi_uc* pixels = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &width,
                                             &height, &channels, 4);
@@ -66,12 +123,10 @@ Result<Image8> decodeImage(std::span<const std::uint8_t> bytes, const std::strin
 }
 
 Result<Image8> readPng(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return Error{path.string() + ": cannot open (" + std::strerror(errno) + ")"};
-    std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                    std::istreambuf_iterator<char>());
-    return decodeImage(bytes, path.string());
+    Result<std::vector<std::uint8_t>> bytes = readRegularFile(path, kMaxImageFileBytes);
+    if (!bytes)
+        return bytes.error();
+    return decodeImage(*bytes, path.string());
 }
 
 std::vector<std::uint8_t> encodePng(const Image8& image) {

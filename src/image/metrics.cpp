@@ -20,13 +20,9 @@ std::string sizeText(int width, int height) {
 }
 
 Status checkSizes(const Image8& a, const Image8& b, const Image8* mask, const ImageNames& names) {
-    if (b.width != a.width || b.height != a.height)
-        return Error{names.b + " is " + sizeText(b.width, b.height) + " but " + names.a + " is " +
-                     sizeText(a.width, a.height) + ": the images must be the same size"};
-    if (mask && (mask->width != a.width || mask->height != a.height))
-        return Error{names.mask + ": the mask is " + sizeText(mask->width, mask->height) +
-                     " but the images are " + sizeText(a.width, a.height)};
-    return {};
+    const ImageSize maskSize = mask ? ImageSize{mask->width, mask->height} : ImageSize{};
+    return checkImageSizes({a.width, a.height}, {b.width, b.height}, mask ? &maskSize : nullptr,
+                           names);
 }
 
 bool inMask(const Image8* mask, int x, int y) { return !mask || mask->pixel(x, y)[0] >= 128; }
@@ -244,6 +240,16 @@ PixelOutcome measurePixel(const PointImage& drawn, const PointImage& truth, int 
 }
 
 } // namespace
+
+Status checkImageSizes(ImageSize a, ImageSize b, const ImageSize* mask, const ImageNames& names) {
+    if (b.width != a.width || b.height != a.height)
+        return Error{names.b + " is " + sizeText(b.width, b.height) + " but " + names.a + " is " +
+                     sizeText(a.width, a.height) + ": the images must be the same size"};
+    if (mask && (mask->width != a.width || mask->height != a.height))
+        return Error{names.mask + ": the mask is " + sizeText(mask->width, mask->height) +
+                     " but the images are " + sizeText(a.width, a.height)};
+    return {};
+}
 
 Result<ImageMetrics> compareImages(const Image8& a, const Image8& b, const Image8* mask,
                                    const ImageNames& names) {

@@ -2,13 +2,10 @@
 
 #include <bit>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -84,10 +81,14 @@ Status writePfm(const std::filesystem::path& path, const PointImage& points) {
 
 Result<PointImage> readPfm(const std::filesystem::path& path) {
     const std::string name = path.string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return Error{name + ": cannot open (" + std::strerror(errno) + ")"};
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // The largest a PFM may be: its header and kMaxPfmSide² pixels of three floats.
+    constexpr std::uintmax_t kMaxHeaderBytes = 256;
+    constexpr std::uintmax_t kMaxBytes =
+        kMaxHeaderBytes + std::uintmax_t{kMaxPfmSide} * kMaxPfmSide * 12;
+    Result<std::vector<std::uint8_t>> read = readRegularFile(path, kMaxBytes);
+    if (!read)
+        return read.error();
+    const std::string_view bytes(reinterpret_cast<const char*>(read->data()), read->size());
 
     HeaderReader header(bytes);
     const std::string_view kind = header.token();

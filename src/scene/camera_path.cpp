@@ -1,12 +1,12 @@
 #include "vitrum/camera_path.h"
 
+#include "vitrum/image.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
-#include <system_error>
 
 namespace vitrum {
 namespace {
@@ -85,21 +85,12 @@ Result<CameraPath> parseCameraPath(std::string_view text, const std::string& sou
 }
 
 Result<CameraPath> loadCameraPath(const std::filesystem::path& file) {
-    const std::string name = file.string();
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(file, error))
-        return Error{name + ": not a regular file" +
-                     (error ? " (" + error.message() + ")" : std::string())};
-    const std::uintmax_t size = std::filesystem::file_size(file, error);
-    if (error || size > kMaxPathBytes)
-        return Error{name + ": a camera path file must be at most 1 MiB"};
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
-        return Error{name + ": cannot open"};
-    std::string text(static_cast<size_t>(size), '\0');
-    if (!in.read(text.data(), static_cast<std::streamsize>(size)))
-        return Error{name + ": cannot read"};
-    return parseCameraPath(text, name);
+    Result<std::vector<std::uint8_t>> bytes = readRegularFile(file, kMaxPathBytes);
+    if (!bytes)
+        return bytes.error();
+    return parseCameraPath(
+        std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()),
+        file.string());
 }
 
 Result<Camera> pathLens(const CameraPath& path, const Scene& scene, const Camera& fallback) {

@@ -144,6 +144,24 @@ expect_refusal "compare different sizes" "^vitrum: error: $work/small.png is 16x
 expect_refusal "compare a missing file" "^vitrum: error: $work/nope.png: cannot open \(No such file or directory\)" compare "$work/a.png" "$work/nope.png" "${diff[@]}"
 expect_refusal "compare a wrong-size mask" "^vitrum: error: $work/small.png: the mask is 16x16 but the images are 32x24" compare "$work/a.png" "$work/b.png" --mask "$work/small.png" "${diff[@]}"
 expect_refusal "compare a truncated PFM" "^vitrum: error: $work/short.pfm: truncated: 32x24 pixels need 9216 bytes" compare "$work/a.png" "$work/b.png" --points "$work/drawn.pfm" "$work/short.pfm" "${diff[@]}"
+expect_refusal "compare a folder" "^vitrum: error: $work: not a regular file$" compare "$work" "$work/a.png" "${diff[@]}"
+expect_refusal "compare a device" "^vitrum: error: /dev/zero: not a regular file$" compare "$work/a.png" /dev/zero "${diff[@]}"
+mkfifo "$work/fifo"
+expect_refusal "compare a FIFO (without waiting for a writer)" "^vitrum: error: $work/fifo: not a regular file$" compare "$work/fifo" "$work/a.png" "${diff[@]}"
+"${py[@]}" - "$work" <<'PY'
+import struct, sys, zlib
+# Two PNG headers that claim many pixels and hold none: refused by size before any decoding.
+def claim(name, w, h):
+    chunk = lambda kind, data: (struct.pack('>I', len(data)) + kind + data +
+                                struct.pack('>I', zlib.crc32(kind + data)))
+    open(sys.argv[1] + '/' + name, 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(
+        b'IHDR', struct.pack('>IIBBBBB', w, h, 8, 6, 0, 0, 0)) + chunk(b'IEND', b''))
+claim('claims-16384.png', 16384, 16384)
+claim('claims-16000.png', 16000, 16384)
+claim('claims-100000.png', 100000, 100000)
+PY
+expect_refusal "compare sizes from the headers" "^vitrum: error: $work/claims-16000.png is 16000x16384 but $work/claims-16384.png is 16384x16384: the images must be the same size" compare "$work/claims-16384.png" "$work/claims-16000.png" "${diff[@]}"
+expect_refusal "compare an image over the largest side" "^vitrum: error: $work/claims-100000.png: a 100000x100000 image; images may be 1 to 16384 pixels a side" compare "$work/claims-100000.png" "$work/a.png" "${diff[@]}"
 expect_refusal "compare search 0" "^vitrum: error: --search 0: must be 1 to 64" compare "$work/a.png" "$work/b.png" --search 0 "${diff[@]}"
 
 expect_output "compare prints the PSNR" "^  whole +768 +34\.15 +0\.9[0-9]+ +308 +5\.000 +5$" compare "$work/a.png" "$work/b.png"
@@ -221,7 +239,7 @@ printf '0 0 1 4 0 1 0\n1 0 1 4 oops 1 0\n' >"$work/bad.path"
 expect_refusal "a malformed path file" "^vitrum: error: $work/bad.path:2: 'oops' is not a finite number" render --path "$work/bad.path" --out "$work/p.png"
 printf 'camera nowhere\n0 0 1 4 0 1 0\n1 0 1 3 0 1 0\n' >"$work/lens.path"
 expect_refusal "a path naming an unknown camera" "^vitrum: error: $work/lens.path: camera 'nowhere': no such camera in <default> \(cameras: overview, cube, mirror, corner\)" bench path --path "$work/lens.path"
-expect_refusal "a missing path file" "^vitrum: error: $work/none.path: not a regular file" render --path "$work/none.path" --out "$work/p.png"
+expect_refusal "a missing path file" "^vitrum: error: $work/none.path: cannot open \(No such file or directory\)" render --path "$work/none.path" --out "$work/p.png"
 expect_refusal "--fps 0" "^vitrum: error: --fps 0: must be 0.01 to 1000" render --path walkthrough --fps 0 --out "$work/p.png"
 [[ ! -e "$work/p-0000.png" ]] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL a refused path wrote frames"; }
 if "$vitrum" bench nonsense >/dev/null 2>&1; then failed=$((failed + 1)); echo "FAIL unknown benchmark exits 0"; else passed=$((passed + 1)); fi

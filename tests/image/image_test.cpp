@@ -6,6 +6,8 @@
 
 #include <filesystem>
 
+#include <sys/stat.h>
+
 namespace vitrum {
 namespace {
 
@@ -68,6 +70,51 @@ TEST(Png, UnreadableFileIsAnErrorNamingIt) {
     Result<Image8> image = readPng("/nonexistent/vitrum/x.png");
     ASSERT_FALSE(image);
     EXPECT_NE(image.error().message.find("/nonexistent/vitrum/x.png"), std::string::npos);
+}
+
+// A PNG signature and an IHDR chunk claiming width x height, RGBA8, with no pixel data.
+std::vector<std::uint8_t> pngHeaderClaiming(std::uint32_t width, std::uint32_t height) {
+    std::vector<std::uint8_t> bytes = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n',
+                                       0,    0,   0,   13,  'I',  'H',  'D',  'R'};
+    for (const std::uint32_t side : {width, height})
+        for (int shift = 24; shift >= 0; shift -= 8)
+            bytes.push_back(static_cast<std::uint8_t>(side >> shift));
+    bytes.insert(bytes.end(), {8, 6, 0, 0, 0, 0, 0, 0, 0}); // depth, RGBA, 3 zeros; a CRC
+    return bytes;
+}
+
+TEST(Png, AHeaderClaimingMoreThanTheLargestSideIsRefusedBeforeDecoding) {
+    const std::vector<std::uint8_t> huge = pngHeaderClaiming(100000, 100000);
+    Result<ImageSize> size = imageSize(huge, "huge.png");
+    ASSERT_FALSE(size);
+    EXPECT_EQ(size.error().message,
+              "huge.png: a 100000x100000 image; images may be 1 to 16384 pixels a side");
+    Result<Image8> decoded = decodeImage(huge, "huge.png");
+    ASSERT_FALSE(decoded);
+    EXPECT_EQ(decoded.error().message, size.error().message);
+    Result<ImageSize> claimed = imageSize(pngHeaderClaiming(16384, 16384), "big.png");
+    ASSERT_TRUE(claimed) << claimed.error().message;
+    EXPECT_EQ(claimed->width, 16384); // read from the header: nothing decoded
+}
+
+TEST(ReadRegularFile, RefusesDirectoriesFifosDevicesAndLargeFilesNamingThem) {
+    const auto dir = test::makeTempDir("read-file");
+    Result<std::vector<std::uint8_t>> folder = readRegularFile(dir, 1024);
+    ASSERT_FALSE(folder);
+    EXPECT_EQ(folder.error().message, dir.string() + ": not a regular file");
+    // Opening a FIFO with no writer would block; /dev/zero would never end.
+    const auto fifo = dir / "fifo";
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_EQ(readRegularFile(fifo, 1024).error().message, fifo.string() + ": not a regular file");
+    EXPECT_EQ(readRegularFile("/dev/zero", 1024).error().message, "/dev/zero: not a regular file");
+    const auto file = dir / "five.bin";
+    ASSERT_TRUE(writeFileAtomically(file, std::vector<std::uint8_t>{1, 2, 3, 4, 5}));
+    EXPECT_EQ(readRegularFile(file, 4).error().message,
+              file.string() + ": 5 bytes, more than the 4 it may have");
+    Result<std::vector<std::uint8_t>> read = readRegularFile(file, 5);
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(*read, (std::vector<std::uint8_t>{1, 2, 3, 4, 5}));
+    EXPECT_EQ(readPng(dir).error().message, dir.string() + ": not a regular file");
 }
 
 } // namespace

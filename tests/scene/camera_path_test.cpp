@@ -80,8 +80,15 @@ TEST(CameraPath, FilesMustBeRegularAndSmall) {
     const std::filesystem::path folder = test::makeTempDir("camera_path");
     Result<CameraPath> missing = loadCameraPath(folder / "none.path");
     ASSERT_FALSE(missing);
-    EXPECT_NE(missing.error().message.find("none.path: not a regular file"), std::string::npos);
-    EXPECT_FALSE(loadCameraPath(folder)); // a directory
+    EXPECT_NE(missing.error().message.find("none.path: cannot open (No such file or directory)"),
+              std::string::npos);
+    Result<CameraPath> directory = loadCameraPath(folder);
+    ASSERT_FALSE(directory);
+    EXPECT_EQ(directory.error().message, folder.string() + ": not a regular file");
+    const std::filesystem::path large = folder / "large.path";
+    test::writeFile(large, std::string((1 << 20) + 1, '#'));
+    EXPECT_EQ(loadCameraPath(large).error().message,
+              large.string() + ": 1048577 bytes, more than the 1048576 it may have");
     const std::filesystem::path good = folder / "good.path";
     test::writeFile(good, kTwoKeys);
     EXPECT_TRUE(loadCameraPath(good));

@@ -95,7 +95,7 @@ check "view --play walkthrough runs ($(cat "$work/stderr"))" $?
 expect_refusal "unknown camera" "^vitrum: error: <default>: --camera 'nowhere': no such camera" view --camera nowhere --frames 1 --screenshot "$work/shot.png"
 expect_refusal "size 0x0" "^vitrum: error: --size '0x0': width and height must be 1 to 16384" view --size 0x0 --frames 1 --screenshot "$work/shot.png"
 expect_refusal "negative frames" "^vitrum: error: .*--frames" view --frames -1 --screenshot "$work/shot.png"
-expect_refusal "a missing path file" "^vitrum: error: $work/none.path: not a regular file" view --play "$work/none.path" --frames 1 --screenshot "$work/shot.png"
+expect_refusal "a missing path file" "^vitrum: error: $work/none.path: cannot open \(No such file or directory\)" view --play "$work/none.path" --frames 1 --screenshot "$work/shot.png"
 expect_refusal "an unknown section" "^vitrum: error: --open 'tree,nonsense': 'nonsense' is not a section \(cameras, settings, portals, tree, images\)" view --open tree,nonsense --frames 1 --screenshot "$work/shot.png"
 expect_refusal "an unwritable screenshot" "^vitrum: error: /proc/shot.png: " view --size 32x18 --frames 1 --no-panel --screenshot /proc/shot.png
 DISPLAY= expect_refusal "no display" "^vitrum: error: no display to open a window on .*vitrum render draws the same scene into a PNG without one" view --frames 1 --screenshot "$work/shot.png"
