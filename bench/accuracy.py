@@ -359,20 +359,26 @@ def failures(r, kind):
     return ", ".join(out)
 
 
-def black_holes(reference, mask, drawn):
-    """The share of the mask drawn black where the reference is not (issue 10's black holes)."""
+def lit_in_mask(reference, mask):
+    """(the masked pixels where the reference is lit, top row first, as (x, y); the mask's
+    size): what black_holes measures against, read once a view."""
     width, height, rc, ref = read_png(reference)
     _, _, mc, masked = read_png(mask)
-    _, _, dc, out = read_png(drawn)
-    inside = holes = 0
+    inside, lit = 0, []
     for y in range(height):
         for x in range(width):
-            if masked[y][x * mc] < 128:
-                continue
-            inside += 1
-            if (max(out[y][x * dc:x * dc + 3]) <= BLACK_CODE and
-                    max(ref[y][x * rc:x * rc + 3]) > LIT_CODE):
-                holes += 1
+            if masked[y][x * mc] >= 128:
+                inside += 1
+                if max(ref[y][x * rc:x * rc + 3]) > LIT_CODE:
+                    lit.append((x, y))
+    return lit, inside
+
+
+def black_holes(lit, inside, drawn):
+    """The share of the mask drawn black where the reference is lit (issue 10's black holes),
+    from lit_in_mask's pixels and count."""
+    _, _, dc, out = read_png(drawn)
+    holes = sum(1 for x, y in lit if max(out[y][x * dc:x * dc + 3]) <= BLACK_CODE)
     return holes / inside if inside else 0.0
 
 
@@ -441,6 +447,7 @@ def main():
 
     # 1. The references.
     truth_points = {}  # view name -> the masked pixels where the reference has a point
+    truth_lit = {}  # view name -> lit_in_mask of its reference
 
     def trace(view):
         name, scene, camera, _, _ = view
@@ -450,6 +457,7 @@ def main():
              "--points-out", base(name + "-trace.pfm")])
         flags = point_flags(base(name + "-trace.pfm"))
         truth_points[name] = [i for i in mask_pixels(base(name + "-trace-mask.png")) if flags[i]]
+        truth_lit[name] = lit_in_mask(base(name + "-trace.png"), base(name + "-trace-mask.png"))
         return name
 
     # 2. Every mode x mapping, each compared as soon as it is drawn. Views without glass are
@@ -476,8 +484,7 @@ def main():
         result["points"]["missing"] = sum(1 for i in truth_points[name] if not flags[i])
         result["points"]["truthPixels"] = len(truth_points[name])
         result["views"] = int(views_line[0]) if views_line else None
-        result["blackHoles"] = black_holes(base(name + "-trace.png"),
-                                           base(name + "-trace-mask.png"), stem + ".png")
+        result["blackHoles"] = black_holes(*truth_lit[name], stem + ".png")
         return job, result
 
     # Last, the default mode with larger portal images, to tell the method's error from the

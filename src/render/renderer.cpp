@@ -475,9 +475,9 @@ struct Renderer::Impl {
         const bool fadeGlass = fadesGlassOutOfRange(settings);
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];
-            const bool hiddenGlass = draw.stop == StopReason::OutOfRange &&
-                                     scene.portals[draw.portal].kind == PortalKind::Glass;
-            if (fadeGlass && scene.portals[draw.portal].kind == PortalKind::Glass)
+            const bool glass = scene.portals[draw.portal].kind == PortalKind::Glass;
+            const bool hiddenGlass = glass && draw.stop == StopReason::OutOfRange;
+            if (fadeGlass && glass)
                 opacity[d] = glassOpacity(viewKeys[static_cast<size_t>(index)] + "|" +
                                               std::to_string(draw.portal),
                                           hiddenGlass, settings);
@@ -595,18 +595,21 @@ struct Renderer::Impl {
     // to show where a path is cut or a portal is out of range (its latest image, or as glass
     // fading out to transparency). Projective mapping only.
     bool keepsImages(const RenderSettings& s) const {
-        const bool ranged = std::isfinite(s.portalRange) || portalRanges;
         return s.mapping.kind == Mapping::Kind::Projective &&
                (s.cache || s.cutFallback == RenderSettings::CutFallback::LatestImage ||
-                (ranged && s.rangeFallback == RenderSettings::RangeFallback::LatestImage) ||
+                (ranged(s) && s.rangeFallback == RenderSettings::RangeFallback::LatestImage) ||
                 fadesGlassOutOfRange(s));
+    }
+
+    // Whether any portal has a maximum range: the settings' own, or a portal's.
+    bool ranged(const RenderSettings& s) const {
+        return std::isfinite(s.portalRange) || portalRanges;
     }
 
     // Whether glass that leaves or enters its range under the transparent fallback
     // cross-fades between its images and plain transparency.
     bool fadesGlassOutOfRange(const RenderSettings& s) const {
-        return (std::isfinite(s.portalRange) || portalRanges) &&
-               s.rangeFallback == RenderSettings::RangeFallback::Transparent &&
+        return ranged(s) && s.rangeFallback == RenderSettings::RangeFallback::Transparent &&
                s.fadeSeconds > 0.0f;
     }
 
