@@ -8,7 +8,7 @@ vitrum_room(scene
     SOURCES scene/scene.cpp scene/tinygltf_impl.cpp scene/gltf_loader.cpp scene/portals.cpp
             scene/gltf_container.cpp scene/gltf_validate.cpp
             scene/default_scene.cpp scene/gltf_writer.cpp scene/shapes.cpp
-            scene/media.cpp scene/camera_path.cpp
+            scene/media.cpp scene/camera_path.cpp scene/layers.cpp
     DEPS vitrum::math vitrum::image
     PRIVATE_DEPS ${STB_LIBRARY})
 target_include_directories(vitrum_scene PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}
@@ -43,6 +43,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp
 vitrum_room(render
     SOURCES render/renderer.cpp render/gpu_scene.cpp render/programs.cpp
             render/profiler.cpp render/shader_interface.cpp render/targets.cpp
+            render/layer_glsl.cpp
             ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp
     DEPS vitrum::plan vitrum::scene vitrum::gl vitrum::image)
 

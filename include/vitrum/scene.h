@@ -52,6 +52,9 @@ struct Material {
     float thickness = 0.0f;    // KHR_materials_volume; > 0 makes the mesh a closed volume
     float ior = 1.5f;          // KHR_materials_ior
     bool doubleSided = false;
+    // extras.vitrum.layers: the layer expression (vitrum/layers.h) that shades it instead of
+    // its kind's built-in one; empty for none.
+    std::string layers;
 
     bool isVolume() const { return kind == MaterialKind::Glass && thickness > 0.0f; }
 };

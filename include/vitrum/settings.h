@@ -82,6 +82,11 @@ struct RenderSettings {
         LatestImage,
         Transparent
     } rangeFallback = RangeFallback::LatestImage;
+    // The texture units one pass of a material's layer expression may bind (the paper's k,
+    // Eq. 1): an expression that needs more is split into passes joined by blending (README
+    // "Layer expressions"). 0: what this GL has beside vitrum's own eight units
+    // (GL_MAX_TEXTURE_IMAGE_UNITS − 8: 24 on Mesa's llvmpipe, 24 on NVIDIA's 32).
+    int textureUnits = 0;
     bool keepViewImages = false; // read back every portal view (slow; for debugging)
     // Also draw, for each pixel, the world point its primary path ends on and whether it came
     // through a portal (Renderer::readPoints; for the geometric error metric). Needs MSAA off.
@@ -89,6 +94,9 @@ struct RenderSettings {
     // Time every view with GPU timestamps and CPU timers (Renderer::lastProfile).
     bool profile = false;
 };
+
+// RenderSettings::textureUnits at most (renderFrame also checks this GL's own limit).
+inline constexpr int kMaxTextureUnitsSetting = 256;
 
 // The first setting out of the range vitrum accepts on any GL (renderFrame also checks this
 // GL's limits), as a SettingProblem (vitrum/error.h), or none.

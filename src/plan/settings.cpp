@@ -50,6 +50,10 @@ std::optional<SettingProblem> findProblem(const RenderSettings& s) {
                        "must be above 0 metres");
     if (s.maxDepth < 0 || s.maxDepth > 64)
         return problem("maxDepth", "max depth", std::to_string(s.maxDepth), "must be 0 to 64");
+    if (s.textureUnits < 0 || s.textureUnits > kMaxTextureUnitsSetting)
+        return problem("textureUnits", "texture units", std::to_string(s.textureUnits),
+                       "must be 1 to " + std::to_string(kMaxTextureUnitsSetting) +
+                           ", or 0 for all this GL has");
     if (s.maxViews < 0 || s.maxViews > 100000)
         return problem("maxViews", "max views", std::to_string(s.maxViews), "must be 0 to 100000");
     if (s.mapping.kind == Mapping::Kind::Grid &&

@@ -2,6 +2,7 @@
 
 #include "gl/shader.h"
 #include "math/check.h"
+#include "render/layer_glsl.h"
 #include "render/shader_interface.h"
 #include "render/shader_sources.h"
 
@@ -20,8 +21,18 @@ std::vector<std::string_view> sourceNames() {
     std::vector<std::string_view> names{"preamble"};
     for (const ShaderFile& file : shaderFiles())
         names.push_back(file.name);
+    names.push_back("layer expression");
     return names;
 }
+
+// A layer pass's GLSL (layerPassGlsl), its lines numbered as the last of sourceNames().
+std::string layerSource(const std::string& glsl) {
+    return "#line " + std::to_string((shaderFiles().size() + 1) * gl::kLinesPerSource + 1) + "\n" +
+           glsl;
+}
+
+// As many units as any expression needs: one pass.
+constexpr int kUnlimitedUnits = 1 << 20;
 
 // One stage: the version, the variant's defines and the interface's, then each file with its
 // lines numbered from its place in shaderFiles() plus one (gl::linkProgram), so that errors
@@ -53,10 +64,6 @@ Shading shadingOf(const Material& material) {
     }
 }
 
-bool sampledTexture(const Material& material, Shading shading) {
-    return shading != kMirror && material.baseColorTexture >= 0;
-}
-
 ProgramKey::Geometry geometryOf(const View& view) {
     if (view.warp.count == 0)
         return ProgramKey::kForward;
@@ -79,26 +86,50 @@ std::string lightSum(const Scene& scene) {
     return sum + "\n";
 }
 
-Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& lights) {
+Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& lights,
+                                 const std::string& material) {
     const std::string defines = "#define SHADING " + std::to_string(key.shading) +
                                 "\n#define TEXTURED " + std::to_string(key.textured ? 1 : 0) +
                                 "\n#define WRITE_POINTS " + std::to_string(key.points ? 1 : 0) +
                                 "\n#define GRID_MAPPING " + std::to_string(key.grid ? 1 : 0) +
                                 "\n#define FADE " + std::to_string(key.fade ? 1 : 0) + "\n" +
                                 lights;
+    // The layer pass only in the fragment stage, so that every pass of a material places its
+    // vertices by the same code and later passes meet the first one's depth exactly.
+    std::string layers = key.layers;
+    if (layers.empty()) {
+        Material builtin;
+        builtin.kind = key.shading == kGlass    ? MaterialKind::Glass
+                       : key.shading == kMirror ? MaterialKind::Mirror
+                       : key.shading == kLit    ? MaterialKind::Lit
+                                                : MaterialKind::Unlit;
+        builtin.transmission = key.shading == kGlass ? 1.0f : 0.0f;
+        const LayerParse parsed = parseLayers(builtinLayers(builtin));
+        VITRUM_CHECK(!parsed.problem);
+        const LayerPasses split = splitLayers(parsed.expression, kUnlimitedUnits, false);
+        VITRUM_CHECK_EQ(split.passes.size(), 1u);
+        layers = layerPassGlsl(split.expression, split.passes[0]);
+    }
+    const std::string fragmentDefines =
+        defines + "#define LAYER_TEXTURE_COUNT " + std::to_string(key.layerTextures) + "\n";
     const std::vector<std::string_view> names = sourceNames();
-    const std::string name = "shader (shading " + std::to_string(key.shading) + ")";
+    const std::string name = "shader (shading " + std::to_string(key.shading) +
+                             (material.empty() ? "" : ", material '" + material + "'") + ")";
+    const std::string fragment =
+        stageSource(fragmentDefines +
+                        (key.geometry == ProgramKey::kForward ? "" : "#define WARPED_VIEW\n"),
+                    {"fresnel.glsl", "surface.frag"}) +
+        layerSource(layers);
     if (key.geometry == ProgramKey::kForward)
         return gl::linkProgram("forward " + name, stageSource(defines, {"forward.vert"}), {}, {},
-                               stageSource(defines, {"fresnel.glsl", "surface.frag"}), names);
+                               fragment, names);
     const std::string warped =
         defines + (key.geometry == ProgramKey::kChain ? "#define CHAIN_WARP\n" : "");
     return gl::linkProgram(
         (key.geometry == ProgramKey::kChain ? "chain vertex-mode " : "vertex-mode ") + name,
         stageSource(warped, {"warp.vert"}),
         stageSource(warped, {"refracted_path.glsl", "warp.tesc"}),
-        stageSource(warped, {"refracted_path.glsl", "warp.tese"}),
-        stageSource(defines + "#define WARPED_VIEW\n", {"fresnel.glsl", "surface.frag"}), names);
+        stageSource(warped, {"refracted_path.glsl", "warp.tese"}), fragment, names);
 }
 
 Result<gl::Program> buildPresentProgram() {
@@ -108,36 +139,92 @@ Result<gl::Program> buildPresentProgram() {
 }
 
 ProgramVariants::ProgramVariants(const Scene& scene, int lightCount)
-    : scene_(scene), lightCount_(lightCount), listedLights_(lightSum(scene)) {
+    : scene_(scene), lightCount_(lightCount), listedLights_(lightSum(scene)),
+      drawn_(scene.materials.size(), false), passes_(scene.materials.size()),
+      wholes_(scene.materials.size()) {
     for (const Mesh& mesh : scene.meshes)
-        for (const Primitive& primitive : mesh.primitives) {
-            const Material& m = scene.materials[primitive.material];
-            const std::pair<Shading, bool> variant{shadingOf(m), sampledTexture(m, shadingOf(m))};
-            if (std::find(materialVariants_.begin(), materialVariants_.end(), variant) ==
-                materialVariants_.end())
-                materialVariants_.push_back(variant);
+        for (const Primitive& primitive : mesh.primitives)
+            drawn_[static_cast<std::size_t>(primitive.material)] = true;
+}
+
+Status ProgramVariants::splitMaterials(int textureUnits) {
+    for (std::size_t i = 0; i < scene_.materials.size(); ++i) {
+        if (!drawn_[i])
+            continue;
+        const Material& m = scene_.materials[i];
+        const LayerParse parsed = parseLayers(layersOf(m));
+        std::optional<LayerProblem> problem =
+            parsed.problem ? parsed.problem
+                           : checkLayers(parsed.expression, m, scene_.textures.size());
+        const bool baseTextured = m.baseColorTexture >= 0;
+        for (const bool whole : {false, true}) {
+            const LayerPasses split = splitLayers(
+                parsed.expression, whole ? kUnlimitedUnits : textureUnits, baseTextured);
+            if (!problem && split.problem) {
+                problem = split.problem;
+                problem->reason += " (" + std::to_string(textureUnits) + " texture units a pass)";
+            }
+            if (problem)
+                return Error{"material '" + m.name + "': " + describeLayerProblem(*problem)};
+            std::vector<MaterialPass>& out = whole ? wholes_[i] : passes_[i];
+            out.clear();
+            for (const LayerPass& pass : split.passes) {
+                MaterialPass drawn{pass.blend, pass.textures, {}};
+                drawn.key.shading = shadingOf(m);
+                drawn.key.textured =
+                    baseTextured && layerPassUses(split.expression, pass, LayerOp::Base);
+                drawn.key.layers = layerPassGlsl(split.expression, pass);
+                drawn.key.layerTextures = static_cast<int>(pass.textures.size());
+                out.push_back(std::move(drawn));
+            }
         }
+    }
+    textureUnits_ = textureUnits;
+    return {};
 }
 
 Status ProgramVariants::prepare(const std::vector<ProgramKey::Geometry>& geometries, bool points,
-                                bool grid, bool fades) {
-    for (const ProgramKey::Geometry geometry : geometries)
-        for (const auto& [shading, textured] : materialVariants_)
-            for (const bool fading : {false, true}) {
-                const ProgramKey key{geometry, shading, textured, points, grid, fading};
-                if (programs_.contains(key) ||
-                    (fading && (!fades || (shading != kMirror && shading != kGlass))))
-                    continue;
-                Result<gl::Program> built = buildProgram(key, listedLights_);
-                if (!built)
-                    return built.error();
-                const GLuint id = built->id();
-                glProgramUniform3fv(id, shader::kAmbient, 1,
-                                    glm::value_ptr(scene_.settings.ambient));
-                glProgramUniform1i(id, shader::kLightCount, lightCount_);
-                programs_.emplace(key, Compiled{std::move(built).value()});
-            }
+                                bool grid, bool fades, int textureUnits) {
+    if (textureUnits != textureUnits_)
+        if (Status split = splitMaterials(textureUnits); !split)
+            return split;
+    for (std::size_t m = 0; m < scene_.materials.size(); ++m) {
+        if (!drawn_[m])
+            continue;
+        const Material& material = scene_.materials[m];
+        const bool portal =
+            material.kind == MaterialKind::Mirror || material.kind == MaterialKind::Glass;
+        for (const ProgramKey::Geometry geometry : geometries)
+            for (const bool whole : {false, true})
+                for (const MaterialPass& pass : whole ? wholes_[m] : passes_[m])
+                    for (const bool fading : {false, true}) {
+                        // The whole expression only for glass that fades under the
+                        // transparent range fallback; fading images only on portals.
+                        if ((whole && (!fades || material.kind != MaterialKind::Glass)) ||
+                            (fading && (!fades || !portal)))
+                            continue;
+                        ProgramKey key = pass.key;
+                        key.geometry = geometry;
+                        key.points = points;
+                        key.grid = grid;
+                        key.fade = fading;
+                        if (programs_.contains(key))
+                            continue;
+                        Result<gl::Program> built = buildProgram(key, listedLights_, material.name);
+                        if (!built)
+                            return built.error();
+                        const GLuint id = built->id();
+                        glProgramUniform3fv(id, shader::kAmbient, 1,
+                                            glm::value_ptr(scene_.settings.ambient));
+                        glProgramUniform1i(id, shader::kLightCount, lightCount_);
+                        programs_.emplace(std::move(key), Compiled{std::move(built).value()});
+                    }
+    }
     return {};
+}
+
+const std::vector<MaterialPass>& ProgramVariants::passes(int material, bool whole) const {
+    return (whole ? wholes_ : passes_)[static_cast<std::size_t>(material)];
 }
 
 ProgramVariants::Compiled* ProgramVariants::find(const ProgramKey& key) {

@@ -7,6 +7,7 @@
 #include "plan/view_tree.h"
 #include "render/shader_interface.h"
 #include "vitrum/error.h"
+#include "vitrum/layers.h"
 #include "vitrum/scene.h"
 
 #include <compare>
@@ -27,10 +28,6 @@ enum Shading {
 
 Shading shadingOf(const Material& material);
 
-// Whether a material's program samples its base colour texture: a mirror shows its reflection
-// tinted by the factor alone; the others modulate by the texture where they have one.
-bool sampledTexture(const Material& material, Shading shading);
-
 // What a program is made for: how its view places geometry (as it is, or tessellated and
 // warped by vertex mode through parallel planes or a chain) and what its fragment stage
 // computes.
@@ -41,6 +38,11 @@ struct ProgramKey {
     bool points = false;   // writes world points (RenderSettings::writePoints)
     bool grid = false;     // the paper's grid mapping (Mapping::Kind::Grid)
     bool fade = false;     // mirrors and glass: mixes in a previous image (FADE)
+    // The pass of a layer expression its fragment stage computes (layerPassGlsl), sampling
+    // `layerTextures` glTF textures; empty: the built-in expression of `shading` (clear glass
+    // for kGlass), in one pass.
+    std::string layers;
+    int layerTextures = 0;
     auto operator<=>(const ProgramKey&) const = default;
 };
 
@@ -53,12 +55,23 @@ inline constexpr size_t kMaxListedLights = 64;
 // loop) for more than kMaxListedLights.
 std::string lightSum(const Scene& scene);
 
-// Compiles and links one variant. A driver's error names the shader file and line.
-Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& lights);
+// Compiles and links one variant. A driver's error names the shader file and line, and
+// `material` (the first material the variant draws) when given.
+Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& lights,
+                                 const std::string& material = {});
 
 // The program that draws a finished frame into a host's framebuffer, encoded to sRGB
 // (Renderer::drawFrameInto).
 Result<gl::Program> buildPresentProgram();
+
+// One pass of a material's layer expression, as the renderer draws it: how it blends, the
+// glTF textures it binds (from shader::kLayerTexturesUnit on), and the key of its program
+// but for the view's geometry, the frame's points and grid, and the fade.
+struct MaterialPass {
+    LayerBlend blend = LayerBlend::Replace;
+    std::vector<int> textures;
+    ProgramKey key;
+};
 
 // The variants a scene's frames use, made on demand and kept for the renderer's life.
 class ProgramVariants {
@@ -71,20 +84,29 @@ public:
         unsigned viewSerial = 0; // the view whose uniforms it holds (the renderer's serial)
     };
 
-    // Builds what a frame with views placing geometry as `geometries` says needs: every
-    // material's variant, with the frame's points and grid, and the fading ones for mirrors
-    // and glass when `fades`.
+    // Splits every drawn material's layer expression into passes of at most `textureUnits`
+    // units (refusing, with the material's name, one that cannot be split), and builds what a
+    // frame with views placing geometry as `geometries` says needs: every pass's variant, with
+    // the frame's points and grid, and the fading ones for mirrors and glass when `fades`.
     Status prepare(const std::vector<ProgramKey::Geometry>& geometries, bool points, bool grid,
-                   bool fades);
+                   bool fades, int textureUnits);
+
+    // The passes of material `material` at the last prepare's units; `whole`: its expression
+    // in one pass whatever the units (glass fading over what lies behind it blends once).
+    const std::vector<MaterialPass>& passes(int material, bool whole = false) const;
 
     // The variant for `key`; null when prepare() did not make it.
     Compiled* find(const ProgramKey& key);
 
 private:
+    Status splitMaterials(int textureUnits);
+
     const Scene& scene_;
     int lightCount_;
     std::string listedLights_;
-    std::vector<std::pair<Shading, bool>> materialVariants_; // (shading, textured)
+    std::vector<bool> drawn_; // by material: some primitive draws with it
+    int textureUnits_ = 0;    // that the passes were split for; 0 before the first prepare
+    std::vector<std::vector<MaterialPass>> passes_, wholes_; // by material
     std::map<ProgramKey, Compiled> programs_;
 };
 

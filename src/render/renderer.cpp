@@ -124,26 +124,40 @@ struct Renderer::Impl {
     int maxSamples = 0;
     int maxSize = 0;
     int maxTextureSize = 0;
+    int maxTextureUnits = 0; // the fragment stage's, GL_MAX_TEXTURE_IMAGE_UNITS
 
     Impl(const Scene& s, GpuScene g)
         : scene(s), gpu(std::move(g)), programs(s, gpu.lightCount),
           portalRanges(std::any_of(s.instances.begin(), s.instances.end(),
                                    [](const Instance& i) { return i.portalSettings.range; })) {}
 
-    // Compiles the programs the frame's views need that are not made yet.
-    Status preparePrograms(const ViewTree& tree) {
+    // A pass binds at most this many texture units (RenderSettings::textureUnits, or all that
+    // this GL leaves a layer expression's textures: those from shader::kLayerTexturesUnit on).
+    int layerUnits(const RenderSettings& settings) const {
+        return settings.textureUnits > 0 ? settings.textureUnits
+                                         : maxTextureUnits - shader::kLayerTexturesUnit;
+    }
+
+    // Splits the materials' expressions for the frame's units and compiles the programs the
+    // frame's views need that are not made yet.
+    Status preparePrograms(const ViewTree& tree, const RenderSettings& settings) {
         std::vector<ProgramKey::Geometry> geometries;
         for (const View& v : tree.views)
             if (std::find(geometries.begin(), geometries.end(), geometryOf(v)) == geometries.end())
                 geometries.push_back(geometryOf(v));
-        return programs.prepare(geometries, framePoints, frameGrid, frameFades);
+        return programs.prepare(geometries, framePoints, frameGrid, frameFades,
+                                layerUnits(settings));
     }
 
-    // Makes the program for `shading` current in the view being drawn, with the view's
+    // Makes the program of a material's pass current in the view being drawn, with the view's
     // uniforms. False (nothing to draw with) only if preparePrograms was not called.
-    bool useProgram(Shading shading, bool withTexture, bool fading = false) {
-        ProgramVariants::Compiled* found =
-            programs.find({geometry, shading, withTexture, framePoints, frameGrid, fading});
+    bool useProgram(const MaterialPass& pass, bool fading) {
+        ProgramKey key = pass.key;
+        key.geometry = geometry;
+        key.points = framePoints;
+        key.grid = frameGrid;
+        key.fade = fading;
+        ProgramVariants::Compiled* found = programs.find(key);
         if (!found)
             return false;
         ProgramVariants::Compiled& compiled = *found;
@@ -205,18 +219,24 @@ struct Renderer::Impl {
             const Instance& instance = scene.instances[i];
             const Mesh& mesh = scene.meshes[instance.mesh];
             for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-                const Material& material = scene.materials[mesh.primitives[p].material];
+                const int materialIndex = mesh.primitives[p].material;
+                const Material& material = scene.materials[materialIndex];
                 // Mirrors and glass are drawn portal by portal below.
                 if (material.kind == MaterialKind::Mirror || material.kind == MaterialKind::Glass)
                     continue;
-                if (!setMaterial(material, shadingOf(material)))
-                    continue;
-                setInstance(static_cast<int>(i), view);
                 const GpuPrimitive& gpuPrimitive = gpu.meshes[instance.mesh][p];
-                glBindVertexArray(gpuPrimitive.vertexArray.id());
-                glDrawElements(primitives, gpuPrimitive.indexCount, GL_UNSIGNED_INT, nullptr);
-                stats.trianglesDrawn += static_cast<size_t>(gpuPrimitive.indexCount / 3);
-                ++stats.drawCalls;
+                const std::vector<MaterialPass>& passes = programs.passes(materialIndex);
+                for (size_t pass = 0; pass < passes.size(); ++pass) {
+                    if (!setMaterial(material, passes[pass], false))
+                        continue;
+                    beginPass(passes, pass);
+                    setInstance(static_cast<int>(i), view);
+                    glBindVertexArray(gpuPrimitive.vertexArray.id());
+                    glDrawElements(primitives, gpuPrimitive.indexCount, GL_UNSIGNED_INT, nullptr);
+                    stats.trianglesDrawn += static_cast<size_t>(gpuPrimitive.indexCount / 3);
+                    ++stats.drawCalls;
+                }
+                endPasses(passes);
             }
         }
     }
@@ -252,64 +272,76 @@ struct Renderer::Impl {
                 layers[0] != images.end() ? layers[0]->second.previousWeight : 0.0f,
                 layers[1] != images.end() ? layers[1]->second.previousWeight : 0.0f};
             const bool fading = previous[0] > 0.0f || previous[1] > 0.0f;
-            if (!setMaterial(material, portal.kind == PortalKind::Mirror ? kMirror : kGlass,
-                             fading))
-                continue;
-            if (fading) {
-                glUniform2f(shader::kPreviousWeights, previous[0], previous[1]);
-                for (int layer = 0; layer < 2; ++layer) {
-                    if (previous[layer] <= 0.0f)
-                        continue;
-                    glUniformMatrix4fv(
-                        layer == 0 ? shader::kPreviousReflectionMatrix
-                                   : shader::kPreviousRefractionMatrix,
-                        1, GL_FALSE, glm::value_ptr(layers[layer]->second.previousViewProjection));
-                    glBindTextureUnit(shader::kPreviousReflectionUnit + layer,
-                                      layers[layer]->second.previous->colour.id());
-                }
-            }
-            setInstance(portal.instance, view);
-            glUniform1i(shader::kFresnelMode, fresnelMode);
-            if (grid)
-                glUniform1i(shader::kGridSize, settings.mapping.gridSize);
-            const float side = portal.plane.signedDistance(view.eye);
-            const glm::vec3 facing = side >= 0.0f ? portal.plane.normal : -portal.plane.normal;
-            glUniform3fv(shader::kFacingNormal, 1, glm::value_ptr(facing));
-            glUniform1f(shader::kNNear, draw.nNear);
-            glUniform1f(shader::kNFar, draw.nFar);
-            glUniform1f(shader::kTransmission, material.transmission);
-            // Glass is two-sided; a mirror's back is drawn too (black: it reflects nothing).
-            glDisable(GL_CULL_FACE);
-            glm::mat4 matrices[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};
-            int warpedLookup = 0;
-            for (int layer = 0; layer < 2; ++layer) {
-                const auto image = layers[layer];
-                const bool present = image != images.end();
-                glUniform1i(layer == 0 ? shader::kHasReflection : shader::kHasRefraction,
-                            present ? 1 : 0);
-                if (!present)
+            // Glass fading over what lies behind it blends once: its whole expression in one
+            // pass.
+            const std::vector<MaterialPass>& passes = programs.passes(portal.material, fadingGlass);
+            for (size_t pass = 0; pass < passes.size(); ++pass) {
+                if (!setMaterial(material, passes[pass], fading))
                     continue;
-                matrices[layer] = image->second.viewProjection;
-                if (image->second.warped)
-                    warpedLookup |= 1 << layer;
-                glBindTextureUnit(shader::kReflectionImageUnit + layer,
-                                  image->second.target->colour.id());
-                if (settings.writePoints)
-                    glBindTextureUnit(shader::kReflectionPointsUnit + layer,
-                                      image->second.target->points.id());
+                if (!fadingGlass)
+                    beginPass(passes, pass);
+                if (fading) {
+                    glUniform2f(shader::kPreviousWeights, previous[0], previous[1]);
+                    for (int layer = 0; layer < 2; ++layer) {
+                        if (previous[layer] <= 0.0f)
+                            continue;
+                        glUniformMatrix4fv(
+                            layer == 0 ? shader::kPreviousReflectionMatrix
+                                       : shader::kPreviousRefractionMatrix,
+                            1, GL_FALSE,
+                            glm::value_ptr(layers[layer]->second.previousViewProjection));
+                        glBindTextureUnit(shader::kPreviousReflectionUnit + layer,
+                                          layers[layer]->second.previous->colour.id());
+                    }
+                }
+                setInstance(portal.instance, view);
+                glUniform1i(shader::kFresnelMode, fresnelMode);
+                if (grid)
+                    glUniform1i(shader::kGridSize, settings.mapping.gridSize);
+                const float side = portal.plane.signedDistance(view.eye);
+                const glm::vec3 facing = side >= 0.0f ? portal.plane.normal : -portal.plane.normal;
+                glUniform3fv(shader::kFacingNormal, 1, glm::value_ptr(facing));
+                glUniform1f(shader::kNNear, draw.nNear);
+                glUniform1f(shader::kNFar, draw.nFar);
+                glUniform1f(shader::kTransmission, material.transmission);
+                // Glass is two-sided; a mirror's back is drawn too (black: it reflects nothing).
+                glDisable(GL_CULL_FACE);
+                glm::mat4 matrices[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};
+                int warpedLookup = 0;
+                for (int layer = 0; layer < 2; ++layer) {
+                    const auto image = layers[layer];
+                    const bool present = image != images.end();
+                    glUniform1i(layer == 0 ? shader::kHasReflection : shader::kHasRefraction,
+                                present ? 1 : 0);
+                    if (!present)
+                        continue;
+                    matrices[layer] = image->second.viewProjection;
+                    if (image->second.warped)
+                        warpedLookup |= 1 << layer;
+                    glBindTextureUnit(shader::kReflectionImageUnit + layer,
+                                      image->second.target->colour.id());
+                    if (settings.writePoints)
+                        glBindTextureUnit(shader::kReflectionPointsUnit + layer,
+                                          image->second.target->points.id());
+                }
+                glUniform1i(shader::kWarpedLookup, warpedLookup);
+                glUniformMatrix4fv(shader::kReflectionMatrix, 1, GL_FALSE,
+                                   glm::value_ptr(matrices[0]));
+                glUniformMatrix4fv(shader::kRefractionMatrix, 1, GL_FALSE,
+                                   glm::value_ptr(matrices[1]));
+                const GpuPortal& gpuPortal = gpu.portals[draw.portal];
+                if (grid)
+                    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, shader::kGridBinding,
+                                      this->grid.id(),
+                                      static_cast<GLintptr>(grids.offsets[index][d]),
+                                      static_cast<GLsizeiptr>(grids.bytesPerDraw));
+                glBindVertexArray(gpuPortal.vertexArray.id());
+                glDrawElements(primitives, gpuPortal.indexCount, GL_UNSIGNED_INT, nullptr);
+                stats.trianglesDrawn += static_cast<size_t>(gpuPortal.indexCount / 3);
+                ++stats.drawCalls;
             }
-            glUniform1i(shader::kWarpedLookup, warpedLookup);
-            glUniformMatrix4fv(shader::kReflectionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[0]));
-            glUniformMatrix4fv(shader::kRefractionMatrix, 1, GL_FALSE, glm::value_ptr(matrices[1]));
-            const GpuPortal& gpuPortal = gpu.portals[draw.portal];
-            if (grid)
-                glBindBufferRange(GL_SHADER_STORAGE_BUFFER, shader::kGridBinding, this->grid.id(),
-                                  static_cast<GLintptr>(grids.offsets[index][d]),
-                                  static_cast<GLsizeiptr>(grids.bytesPerDraw));
-            glBindVertexArray(gpuPortal.vertexArray.id());
-            glDrawElements(primitives, gpuPortal.indexCount, GL_UNSIGNED_INT, nullptr);
-            stats.trianglesDrawn += static_cast<size_t>(gpuPortal.indexCount / 3);
-            ++stats.drawCalls;
+            if (!fadingGlass)
+                endPasses(passes);
         }
         glBindVertexArray(0);
     }
@@ -338,6 +370,7 @@ struct Renderer::Impl {
         glUniformMatrix4fv(shader::kViewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
         glUniform4fv(shader::kClipPlane, 1, glm::value_ptr(v.clipPlane));
         glUniform3fv(shader::kEyePosition, 1, glm::value_ptr(v.eye));
+        glUniform1f(shader::kLayerTime, static_cast<float>(frameSeconds));
         if (!warped)
             return;
         glUniform2f(shader::kViewportSize, static_cast<float>(v.width),
@@ -365,10 +398,10 @@ struct Renderer::Impl {
         glFrontFace(frame.mirrors != view.mirrored ? GL_CW : GL_CCW);
     }
 
-    // Makes the material's program current and sets its uniforms; false when there is none.
-    bool setMaterial(const Material& material, Shading shading, bool fading = false) {
-        const bool withTexture = sampledTexture(material, shading);
-        if (!useProgram(shading, withTexture, fading))
+    // Makes the program of the material's pass current and sets its uniforms and textures;
+    // false when there is none.
+    bool setMaterial(const Material& material, const MaterialPass& pass, bool fading) {
+        if (!useProgram(pass, fading))
             return false;
         const bool doubleSided = material.doubleSided || material.kind == MaterialKind::Glass;
         if (doubleSided)
@@ -377,12 +410,57 @@ struct Renderer::Impl {
             glEnable(GL_CULL_FACE);
         glUniform4fv(shader::kBaseColor, 1, glm::value_ptr(material.baseColorFactor));
         glUniform1i(shader::kDoubleSided, doubleSided ? 1 : 0);
-        if (withTexture) {
+        if (pass.key.textured) {
             const GpuTexture& texture = gpu.textures[material.baseColorTexture];
             glBindTextureUnit(shader::kBaseColorTextureUnit, texture.texture.id());
             glBindSampler(shader::kBaseColorTextureUnit, texture.sampler.id());
         }
+        for (size_t slot = 0; slot < pass.textures.size(); ++slot) {
+            const GpuTexture& texture = gpu.textures[pass.textures[slot]];
+            const GLuint unit = shader::kLayerTexturesUnit + static_cast<GLuint>(slot);
+            glBindTextureUnit(unit, texture.texture.id());
+            glBindSampler(unit, texture.sampler.id());
+        }
         return true;
+    }
+
+    // Pass `i` of a material's `passes`, after the first, joins what the ones before it left
+    // (Eq. 1's +): drawn where the first one drew (its depth, equal), blended by the pass's
+    // operator, the alpha channel kept; the points output is the first pass's.
+    void beginPass(const std::vector<MaterialPass>& passes, size_t i) {
+        if (i == 0)
+            return;
+        if (i == 1) {
+            glDepthFunc(GL_EQUAL);
+            glDepthMask(GL_FALSE);
+            glEnablei(GL_BLEND, 0);
+            if (framePoints)
+                glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        }
+        const LayerBlend blend = passes[i].blend;
+        glBlendEquationSeparatei(
+            0, blend == LayerBlend::Subtract ? GL_FUNC_REVERSE_SUBTRACT : GL_FUNC_ADD, GL_FUNC_ADD);
+        switch (blend) {
+        case LayerBlend::Modulate:
+            glBlendFuncSeparatei(0, GL_DST_COLOR, GL_ZERO, GL_ZERO, GL_ONE);
+            break;
+        case LayerBlend::Alpha:
+            glBlendFuncSeparatei(0, GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+            break;
+        default: glBlendFuncSeparatei(0, GL_ONE, GL_ONE, GL_ZERO, GL_ONE); break;
+        }
+    }
+
+    // The state every draw starts from again, after a material of several passes.
+    void endPasses(const std::vector<MaterialPass>& passes) {
+        if (passes.size() < 2)
+            return;
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_TRUE);
+        glDisablei(GL_BLEND, 0);
+        glBlendEquationi(0, GL_FUNC_ADD);
+        if (framePoints)
+            glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     }
 
     // One view into `framebuffer`: cleared, its portals with the images in `images`, its
@@ -731,7 +809,14 @@ struct Renderer::Impl {
         framePoints = settings.writePoints;
         frameGrid = settings.mapping.kind == Mapping::Kind::Grid;
         frameFades = settings.fadeSeconds > 0.0f && keepsImages(settings);
-        if (Status prepared = preparePrograms(tree); !prepared)
+        if (settings.textureUnits > maxTextureUnits - shader::kLayerTexturesUnit)
+            return Error{"texture units " + std::to_string(settings.textureUnits) +
+                         ": this GL allows 1 to " +
+                         std::to_string(maxTextureUnits - shader::kLayerTexturesUnit) +
+                         " a pass (GL_MAX_TEXTURE_IMAGE_UNITS " + std::to_string(maxTextureUnits) +
+                         ", less the " + std::to_string(shader::kLayerTexturesUnit) +
+                         " vitrum keeps)"};
+        if (Status prepared = preparePrograms(tree, settings); !prepared)
             return prepared.error();
         currentProgram = 0; // the host may have used programs of its own since
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, shader::kLightsBinding, gpu.lights.id());
@@ -763,6 +848,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &impl->maxTextureSize);
+    glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &impl->maxTextureUnits);
     for (const Instance& instance : scene.instances) {
         Impl::InstanceFrame frame;
         frame.normalMatrix = glm::transpose(glm::inverse(glm::mat3(instance.world)));

@@ -56,8 +56,11 @@ namespace vitrum::shader {
     X(kWarpReflections, warpReflections, 73)                                                       \
     X(kPreviousReflectionMatrix, previousReflectionMatrix, 74)                                     \
     X(kPreviousRefractionMatrix, previousRefractionMatrix, 75)                                     \
-    X(kPreviousWeights, previousWeights, 76)
+    X(kPreviousWeights, previousWeights, 76)                                                       \
+    X(kLayerTime, layerTime, 77)
 
+// Units 0 to 7 are vitrum's own; a layer expression's pass samples its glTF textures (its
+// texture(i) layers) from unit 8 on, one each.
 #define VITRUM_SHADER_TEXTURE_UNITS(X)                                                             \
     X(kBaseColorTextureUnit, baseColorTexture, 0)                                                  \
     X(kReflectionImageUnit, reflectionImage, 1)                                                    \
@@ -66,7 +69,8 @@ namespace vitrum::shader {
     X(kRefractionPointsUnit, refractionPoints, 4)                                                  \
     X(kPreviousReflectionUnit, previousReflection, 5)                                              \
     X(kPreviousRefractionUnit, previousRefraction, 6)                                              \
-    X(kFrameImageUnit, frameImage, 7)
+    X(kFrameImageUnit, frameImage, 7)                                                              \
+    X(kLayerTexturesUnit, layerTextures, 8)
 
 // Lights: a uniform block where the shader lists them, else a storage buffer (both binding 0,
 // the same buffer); the grid mapping's storage buffer.

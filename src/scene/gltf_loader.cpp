@@ -20,6 +20,7 @@
 #include "scene/gltf_container.h"
 #include "scene/gltf_refusal.h"
 #include "scene/gltf_validate.h"
+#include "vitrum/layers.h"
 #include "vitrum/limits.h"
 
 #include <stb_image.h>
@@ -442,6 +443,18 @@ private:
                 material.kind = MaterialKind::Mirror;
             else
                 material.kind = MaterialKind::Lit;
+            if (const json* layers = member(vitrumExtras(object, raw), "layers")) {
+                if (!layers->is_string())
+                    refuse(object, "extras.vitrum.layers must be a string: a layer expression "
+                                   "(README \"Layer expressions\")");
+                material.layers = layers->get<std::string>();
+                const LayerParse parse = parseLayers(material.layers);
+                const std::optional<LayerProblem> problem =
+                    parse.problem ? parse.problem
+                                  : checkLayers(parse.expression, material, model_.textures.size());
+                if (problem)
+                    refuse(object, describeLayerProblem(*problem));
+            }
             scene_.materials.push_back(material);
         }
     }

@@ -120,6 +120,8 @@ private:
                 extensions["KHR_materials_ior"] = {{"ior", m.ior}};
             if (!extensions.empty())
                 material["extensions"] = extensions;
+            if (!m.layers.empty())
+                material["extras"] = {{"vitrum", {{"layers", m.layers}}}};
             doc_["materials"].push_back(material);
         }
     }

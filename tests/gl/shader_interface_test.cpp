@@ -3,6 +3,7 @@
 // renderer uses is what the GLSL declares, in every variant that declares it.
 #include "gl/gl_environment.h"
 #include "math/portal_math.h"
+#include "render/layer_glsl.h"
 #include "render/programs.h"
 #include "render/shader_interface.h"
 #include "render/shader_sources.h"
@@ -39,17 +40,44 @@ std::vector<Variant> allVariants() {
         if (program)
             variants.push_back({label, std::move(program).value()});
     };
+    const auto key = [](ProgramKey::Geometry geometry, Shading shading, bool textured = false,
+                        bool points = false, bool grid = false, bool fade = false) {
+        ProgramKey k;
+        k.geometry = geometry;
+        k.shading = shading;
+        k.textured = textured;
+        k.points = points;
+        k.grid = grid;
+        k.fade = fade;
+        return k;
+    };
+    // A layer expression's pass with two scrolling glTF textures.
+    const LayerParse parsed = parseLayers("texture(0, 0.1, 0.0) * texture(1) * base");
+    const LayerPasses layered = splitLayers(parsed.expression, 8, true);
     for (const auto geometry : {ProgramKey::kForward, ProgramKey::kWarp, ProgramKey::kChain})
         for (const Shading shading : {kBaseColour, kLit, kMirror, kGlass}) {
             const std::string label =
                 "geometry " + std::to_string(geometry) + " shading " + std::to_string(shading);
-            add({geometry, shading}, listed, label);
-            add({geometry, shading, true, true, false, true}, listed, label + " all");
+            add(key(geometry, shading), listed, label);
+            add(key(geometry, shading, true, true, false, true), listed, label + " all");
+            ProgramKey textures = key(geometry, shading, true);
+            textures.layers = layerPassGlsl(layered.expression, layered.passes[0]);
+            textures.layerTextures = 2;
+            add(textures, listed, label + " layer textures");
             if (geometry == ProgramKey::kForward)
-                add({geometry, shading}, looped, label + " looped lights");
+                add(key(geometry, shading), looped, label + " looped lights");
             if (geometry == ProgramKey::kForward && (shading == kMirror || shading == kGlass))
-                add({geometry, shading, false, false, true, false}, listed, label + " grid");
+                add(key(geometry, shading, false, false, true, false), listed, label + " grid");
         }
+    // Glass that is not clear (t < 1) has a lit term by its transmission.
+    Material tinted;
+    tinted.kind = MaterialKind::Glass;
+    tinted.transmission = 0.5f;
+    const LayerParse lerp = parseLayers(builtinLayers(tinted));
+    const LayerPasses onePass = splitLayers(lerp.expression, 8, true);
+    ProgramKey translucent = key(ProgramKey::kForward, kGlass, true);
+    translucent.layers = layerPassGlsl(onePass.expression, onePass.passes[0]);
+    add(translucent, listed, "glass with t < 1");
     Result<gl::Program> present = buildPresentProgram();
     EXPECT_TRUE(present) << present.error().message;
     if (present)
@@ -158,8 +186,8 @@ TEST_F(ShaderInterface, AttributesUnitsBuffersAndOutputsAreTheShadersOwn) {
     for (const char* name :
          {"position", "normal", "uv", "color", "baseColorTexture", "reflectionImage",
           "refractionImage", "reflectionPoints", "refractionPoints", "previousReflection",
-          "previousRefraction", "frameImage", "fragColor", "fragPoint", "Lights", "Lights uniform",
-          "Grid"})
+          "previousRefraction", "frameImage", "layerTextures", "fragColor", "fragPoint", "Lights",
+          "Lights uniform", "Grid"})
         EXPECT_TRUE(seen.contains(name)) << name << " is in no program";
     EXPECT_NO_GL_ERROR();
 }

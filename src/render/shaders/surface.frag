@@ -1,6 +1,6 @@
-// The fragment stage of every program: SCENES.md "Surfaces" (base colour, lit, mirror and
-// glass with the portal images as their layers), with the variant defines of
-// render/programs.cpp.
+// The fragment stage of every program: the layers of SCENES.md "Surfaces" (base colour, lit
+// lighting, mirror and glass with the portal images) that a material's layer expression
+// combines, with the variant defines of render/programs.cpp.
 struct Light {
     vec4 positionType;   // w: LIGHT_DIRECTIONAL, LIGHT_POINT or LIGHT_SPOT
     vec4 directionRange; // w: range, 0 for none
@@ -65,6 +65,12 @@ layout(binding = REFLECTION_IMAGE_UNIT) uniform sampler2D reflectionImage;
 layout(binding = REFRACTION_IMAGE_UNIT) uniform sampler2D refractionImage;
 layout(binding = REFLECTION_POINTS_UNIT) uniform sampler2D reflectionPoints;
 layout(binding = REFRACTION_POINTS_UNIT) uniform sampler2D refractionPoints;
+// The glTF textures the pass's texture(i) layers sample (LAYER_TEXTURE_COUNT of them), and
+// the frame's time in seconds, by which they scroll.
+#if LAYER_TEXTURE_COUNT > 0
+layout(binding = LAYER_TEXTURES_UNIT) uniform sampler2D layerTextures[LAYER_TEXTURE_COUNT];
+#endif
+layout(location = LAYER_TIME_LOCATION) uniform float layerTime;
 in vec3 worldPosition;
 in vec3 worldNormal;
 in vec2 texCoord;
@@ -154,7 +160,7 @@ layout(binding = PREVIOUS_REFRACTION_UNIT) uniform sampler2D previousRefraction;
 
 // What a layer's view shows at this point; black where there is none (a path that stopped sees
 // black).
-vec3 layerColour(bool present, sampler2D image, mat4 toClip, int set, sampler2D previous,
+vec3 portalLayer(bool present, sampler2D image, mat4 toClip, int set, sampler2D previous,
                  mat4 previousToClip, float previousWeight) {
     vec3 c = present ? texture(image, portalCoord(toClip, set)).rgb : vec3(0.0);
 #if FADE
@@ -165,13 +171,25 @@ vec3 layerColour(bool present, sampler2D image, mat4 toClip, int set, sampler2D 
 }
 
 vec3 reflection() {
-    return layerColour(hasReflection, reflectionImage, reflectionMatrix, 0, previousReflection,
+    return portalLayer(hasReflection, reflectionImage, reflectionMatrix, 0, previousReflection,
                        previousReflectionMatrix, previousWeights.x);
 }
 
 vec3 refraction() {
-    return layerColour(hasRefraction, refractionImage, refractionMatrix, 1, previousRefraction,
+    return portalLayer(hasRefraction, refractionImage, refractionMatrix, 1, previousRefraction,
                        previousRefractionMatrix, previousWeights.y);
+}
+
+// offset(reflection, ...) and offset(refraction, ...): the image `offset` (texture space) away
+// from where this point lands in it; no fade (the lookup wanders anyway).
+vec3 reflectionAt(vec2 offset) {
+    return hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0) + offset).rgb
+                         : vec3(0.0);
+}
+
+vec3 refractionAt(vec2 offset) {
+    return hasRefraction ? texture(refractionImage, portalCoord(refractionMatrix, 1) + offset).rgb
+                         : vec3(0.0);
 }
 
 // The point a child view shows where this fragment samples it (the texel, unfiltered: a blend
@@ -187,6 +205,13 @@ vec4 childPoint(sampler2D points, bool present, mat4 toClip, int gridSet) {
     return vec4(p.xyz, mod(p.w, float(THROUGH_PORTAL_FLAG)) + float(THROUGH_PORTAL_FLAG));
 }
 
+// The material's layer expression, this pass of it (render/layer_glsl.cpp, appended to this
+// file), over what main sets here: B, the shading normal, and the Fresnel term of glass.
+vec4 layerBase;
+vec3 layerNormal;
+float layerFresnel;
+vec4 layerColour();
+
 void main() {
     vec4 base = baseColorFactor * vertexColor;
 #if TEXTURED
@@ -197,27 +222,21 @@ void main() {
         if (dot(volumePlanes[i], vec4(worldPosition, 1.0)) > 0.0)
             discard;
 #endif
-#if SHADING == SHADING_BASE_COLOUR
-    vec3 color = base.rgb;
-#elif SHADING == SHADING_LIT
+    layerBase = base;
+#if SHADING == SHADING_BASE_COLOUR || SHADING == SHADING_LIT
     vec3 n = normalize(worldNormal);
     if (doubleSided && !gl_FrontFacing)
         n = -n;
-    vec3 color = base.rgb * (ambient + irradiance(n));
-#elif SHADING == SHADING_MIRROR
-    vec3 color = baseColorFactor.rgb * reflection();
+    layerNormal = n;
 #else
-    // Clear glass (t = 1) has no lit term: its lights are not worth evaluating.
-    vec3 lit = transmission < 1.0 ? base.rgb * (ambient + irradiance(facingNormal))
-                                  : vec3(0.0);
+    layerNormal = facingNormal;
+#endif
+#if SHADING == SHADING_GLASS
     float cos1 = abs(dot(normalize(incidentDirection), facingNormal));
     float f = fresnelReflectance(fresnelMode, cos1, nNear, nFar);
-    vec3 reflected = reflection();
-    vec3 refracted = refraction();
-    vec3 color = (1.0 - transmission) * lit +
-                 transmission * (f * reflected + (1.0 - f) * baseColorFactor.rgb * refracted);
+    layerFresnel = f;
 #endif
-    fragColor = vec4(color, 1.0);
+    fragColor = layerColour();
 #if WRITE_POINTS && SHADING == SHADING_MIRROR
     fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
 #elif WRITE_POINTS && SHADING == SHADING_GLASS
