@@ -23,6 +23,13 @@ glass_slab.glb    a glass slab (1.2 m x 0.8 m x 0.1 m, n = 1.5) standing 1 m bef
                   backdrop on a checked floor, for the accuracy report (bench/accuracy.py);
                   cameras "deg0", "deg30" and "deg60" look at its centre at those angles of
                   incidence.
+layer_gallery.glb layer expressions (README "Layer expressions"): a stained-glass window (its
+                  colour map times its refraction), a warm-tinted mirror under a dirt map, and a
+                  panel whose expression needs five texture units; cameras "gallery", "panel"
+                  and "window".
+rippled_pool.glb  water_pool.glb with layers: reflection and refraction looked up through a
+                  scrolling ripple map and mixed by Fresnel, caustics moving over the tiles;
+                  cameras "above" and "grazing".
 
 The glass and water volumes keep 1 mm clear of everything else (SCENES.md: volumes do not nest
 or touch, and coplanar faces would fight in the depth buffer).
@@ -36,8 +43,8 @@ import zlib
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def png_bytes(width, height, pixel):
-    """An RGB PNG from pixel(x, y) -> (r, g, b) bytes, with no library."""
+def png_bytes(width, height, pixel, alpha=False):
+    """An RGB PNG from pixel(x, y) -> (r, g, b) bytes (RGBA with `alpha`), with no library."""
     rows = b"".join(b"\x00" + b"".join(bytes(pixel(x, y)) for x in range(width))
                     for y in range(height))
 
@@ -45,7 +52,7 @@ def png_bytes(width, height, pixel):
         return (struct.pack(">I", len(data)) + kind + data +
                 struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
 
-    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    header = struct.pack(">IIBBBBB", width, height, 8, 6 if alpha else 2, 0, 0, 0)
     return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) +
             chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b""))
 
@@ -314,10 +321,16 @@ class Stage(Gltf):
     def node(self, **fields):
         return self.add("nodes", fields)
 
+    def layered(self, material, layers):
+        """Gives a material a layer expression (README "Layer expressions")."""
+        self.doc["materials"][material]["extras"] = {"vitrum": {"layers": layers}}
+        return material
+
     def thing(self, name, shape, material, **fields):
         """A node of its own mesh, with texture coordinates only where its material has a
-        texture (the validator reports unused ones)."""
-        textured = "baseColorTexture" in self.doc["materials"][material]["pbrMetallicRoughness"]
+        texture or a layer expression (the validator reports unused ones)."""
+        m = self.doc["materials"][material]
+        textured = "baseColorTexture" in m["pbrMetallicRoughness"] or "extras" in m
         return self.node(name=name, mesh=self.mesh(name, shape, material, textured), **fields)
 
     def point_light(self, name, position, intensity, colour=(1, 1, 1)):
@@ -588,6 +601,138 @@ def blender_room():
         f.write(g.glb())
 
 
+def ripples_png(size=64):
+    """A tileable normal map of crossing waves: red and green the normal's x and y (0.5 flat)."""
+    def pixel(x, y):
+        u, v = 2 * math.pi * x / size, 2 * math.pi * y / size
+        dx = 0.5 * math.cos(2 * u + v) + 0.3 * math.cos(3 * u - 2 * v)
+        dy = 0.5 * math.cos(2 * u + v) * 0.5 - 0.6 * math.cos(3 * u - 2 * v)
+        return (int(127.5 + 90 * dx / 1.1), int(127.5 + 90 * dy / 1.1), 255)
+    return png_bytes(size, size, pixel)
+
+
+def caustics_png(size=64):
+    """A tileable net of bright lines, as light focused by a rippled surface draws on a floor."""
+    def pixel(x, y):
+        u, v = 2 * math.pi * x / size, 2 * math.pi * y / size
+        w = abs(math.sin(u + 0.6 * math.sin(v)) * math.sin(v + 0.6 * math.sin(2 * u)))
+        c = int(255 * max(0.0, 1.0 - 4.0 * w) ** 2)
+        return (c, c, c)
+    return png_bytes(size, size, pixel)
+
+
+def stained_glass_png():
+    """Leaded panes of four colours, the lead dark and opaque."""
+    palette = [(200, 40, 40), (40, 90, 200), (230, 190, 40), (50, 160, 80)]
+
+    def pixel(x, y):
+        if x % 32 < 3 or y % 32 < 3 or abs((x % 32) - (y % 32)) < 2:
+            return (20, 20, 22)
+        return palette[(x // 32 + (y // 32) * 3 + ((x % 32) > (y % 32))) % 4]
+    return png_bytes(128, 128, pixel)
+
+
+def dirt_png():
+    """Dirt: a brownish grey whose alpha (its cover) grows from none in the top third to the
+    bottom edge, in blotches."""
+    def pixel(x, y):
+        blotch = 0.5 + 0.25 * math.sin(x * 0.37) * math.cos(y * 0.23) + \
+            0.25 * math.sin((x + 2 * y) * 0.11)
+        cover = max(0.0, min(1.0, (max(0, y - 24) / 39.0) ** 2 * 1.6 * blotch))
+        return (110, 95, 75, int(255 * cover))
+    return png_bytes(64, 64, pixel, alpha=True)
+
+
+def layer_gallery():
+    """Three layered materials: a stained-glass window, a tinted mirror with a dirt map and a
+    panel whose expression needs five texture units (split at --texture-units 2)."""
+    g = Stage()
+    floor = g.lit("Floor", (1, 1, 1), g.texture("checker", checker_png(
+        (210, 205, 190), (70, 75, 90))))
+    backdrop = g.lit("Backdrop", (1, 1, 1), g.texture("stripes", stripes_png()))
+    g.thing("Floor", floor_rect(-4.0, 4.0, -3.0, 4.0), floor)
+    g.thing("Backdrop", quad([-4.0, 0, -3.0], [8.0, 0, 0], [0, 3, 0], 0.5), backdrop)
+    # Behind the cameras, for the mirror to show.
+    g.thing("FrontWall", quad([4.0, 0, 4.0], [-8.0, 0, 0], [0, 3, 0], 0.5),
+            g.lit("Grid", (1, 1, 1), g.texture("grid", grid_png())))
+    g.thing("RedBall", sphere(0.3, 24, 12), g.lit("Red", (0.75, 0.1, 0.08)),
+            translation=[-1.3, 0.3, -1.6])
+    g.thing("GreenBox", box(0.5, 1.3, 0.5), g.lit("Green", (0.15, 0.55, 0.2)),
+            translation=[-0.5, 0.65, -2.2], rotation=quat_axis_angle((0, 1, 0), 30))
+    # The window: thin glass (no volume), its panes' colour multiplying what it lets through.
+    window = g.add("materials", {"name": "StainedGlass", "pbrMetallicRoughness": {
+        "baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0, "roughnessFactor": 0,
+        "baseColorTexture": {"index": g.texture("stained_glass", stained_glass_png())}},
+        "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1}}})
+    g.layered(window, "base * refraction")
+    g.thing("Window", quad([-1.6, 0.2, -0.8], [1.4, 0, 0], [0, 1.4, 0]), window)
+    # The mirror: tinted warm, dirt over it by the dirt map's alpha.
+    mirror = g.add("materials", {"name": "DirtyMirror", "pbrMetallicRoughness": {
+        "baseColorFactor": [1, 1, 1, 1], "metallicFactor": 1, "roughnessFactor": 0,
+        "baseColorTexture": {"index": g.texture("dirt", dirt_png())}}})
+    g.layered(mirror, "lerp(rgb(0.95, 0.85, 0.7) * reflection, base, alpha(base))")
+    g.thing("Mirror", quad([0.4, 0.2, -1.2], [1.3, 0, 0.5], [0, 1.5, 0]), mirror)
+    # The panel: a detail map and a light map over its base, and a glow through a mask; five
+    # units in all: one pass at k = 8, three at k = 2.
+    detail = g.texture("grid_detail", grid_png())
+    light_map = g.texture("caustics", caustics_png())
+    glow = g.texture("tiles", tiles_png())
+    mask = g.texture("mask", checker_png((255, 255, 255), (0, 0, 0), cells=4))
+    panel = g.lit("Panel", (1, 1, 1), g.texture("paving", checker_png(
+        (200, 190, 170), (160, 150, 135), cells=4)))
+    g.layered(panel, "base * texture(%d) * (lighting + 0.6 * texture(%d)) + "
+                     "0.25 * texture(%d) * texture(%d)" % (detail, light_map, glow, mask))
+    g.thing("Panel", quad([2.0, 0.2, -1.0], [1.2, 0, 0.6], [0, 1.2, 0]), panel)
+    g.point_light("Lamp", [1.0, 3.0, 2.5], 14, (1, 0.95, 0.88))
+    g.sun("Sun", [-0.4, -1, -0.6], 0.5)
+    g.camera("gallery", [0.4, 1.3, 3.4], [0.4, 0.8, -1.0], 50)
+    g.camera("panel", [2.6, 0.8, 0.6], [2.6, 0.8, -0.7], 50)
+    g.camera("window", [-0.9, 0.9, 0.9], [-0.9, 0.9, -0.8], 55)
+    g.write("layer_gallery.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
+
+
+def rippled_pool():
+    """water_pool.glb with layers: the water's reflection and refraction looked up through a
+    scrolling ripple map and mixed by Fresnel, moving caustics over the basin's tiles."""
+    g = Stage()
+    paving = g.lit("Paving", (1, 1, 1), g.texture("paving", checker_png(
+        (200, 190, 170), (160, 150, 135), cells=4)))
+    tiles = g.lit("Tiles", (1, 1, 1), g.texture("tiles", tiles_png()))
+    wall = g.lit("Wall", (1, 1, 1), g.texture("stripes", stripes_png()))
+    ripples = g.texture("ripples", ripples_png())
+    caustics = g.texture("caustics", caustics_png())
+    g.layered(tiles, "base * (lighting + 0.5 * texture(%d, 0.05, 0.03))" % caustics)
+    hx, hz, depth, size = 1.5, 1.0, 1.2, 4.5
+    g.thing("Floor", merge(floor_rect(-size, size, hz, size),
+                           floor_rect(-size, size, -size, -hz),
+                           floor_rect(-size, -hx, -hz, hz),
+                           floor_rect(hx, size, -hz, hz)), paving)
+    d = -depth
+    g.thing("Basin", merge(floor_rect(-hx, hx, -hz, hz, d, 2),
+                           quad([-hx, d, -hz], [2 * hx, 0, 0], [0, depth, 0], 2),
+                           quad([hx, d, hz], [-2 * hx, 0, 0], [0, depth, 0], 2),
+                           quad([-hx, d, hz], [0, 0, -2 * hz], [0, depth, 0], 2),
+                           quad([hx, d, -hz], [0, 0, 2 * hz], [0, depth, 0], 2)), tiles)
+    g.thing("BackWall", quad([-size, 0, -size], [2 * size, 0, 0], [0, 2.5, 0], 0.5), wall)
+    gap, surface = 0.001, -0.1
+    water = g.glass("Water", (0.85, 0.95, 1.0), 1.333, depth)
+    g.layered(water, "waves = texture(%d, 0.03, 0.02); "
+                     "fresnel(offset(reflection, waves, 0.01), "
+                     "factor * offset(refraction, waves, 0.02))" % ripples)
+    g.thing("Water", box(2 * (hx - gap), surface - d - gap, 2 * (hz - gap)), water,
+            translation=[0, (surface + d + gap) / 2, 0])
+    bottom = d + 2 * gap
+    g.thing("RedBox", box(0.4, 0.4, 0.4), g.lit("Red", (0.8, 0.12, 0.08)),
+            translation=[-0.6, bottom + 0.2, 0.25], rotation=quat_axis_angle((0, 1, 0), 20))
+    g.thing("YellowBox", box(0.3, 0.6, 0.3), g.lit("Yellow", (0.9, 0.75, 0.1)),
+            translation=[0.7, bottom + 0.3, -0.35], rotation=quat_axis_angle((0, 1, 0), -35))
+    g.point_light("Lamp", [0.5, 3.0, 2.0], 14, (1, 0.95, 0.88))
+    g.sun("Sun", [-0.3, -1, -0.5], 0.6)
+    g.camera("above", [0.3, 3.0, 1.3], [0, d, 0], 50)
+    g.camera("grazing", [0.3, 0.3, 1.8], [0, -0.25, -1.5], 45)
+    g.write("rippled_pool.glb", [0.45, 0.6, 0.8], [0.2, 0.2, 0.2])
+
+
 def unlit_panels():
     g = Gltf("vitrum scenes/make_examples.py")
     g.doc["extensionsUsed"] = ["KHR_materials_unlit"]
@@ -622,3 +767,5 @@ if __name__ == "__main__":
     water_pool()
     facing_mirrors()
     glass_slab()
+    layer_gallery()
+    rippled_pool()

@@ -150,6 +150,9 @@ void Panel::settingsSection(RenderSettings& settings) {
     }
     ImGui::SliderInt("max depth", &settings.maxDepth, 0, 16);
     ImGui::SliderInt("max views", &settings.maxViews, 1, 1000);
+    // The paper's k: texture units a pass of a layer expression binds (0: all this GL has).
+    ImGui::SliderInt("texture units k", &settings.textureUnits, 0, 24,
+                     settings.textureUnits == 0 ? "all" : "%d");
     int fresnel = settings.fresnel ? 1 + static_cast<int>(*settings.fresnel) : 0;
     if (ImGui::Combo("Fresnel", &fresnel, kFresnelNames, 4))
         settings.fresnel =

@@ -51,6 +51,9 @@ public:
     // The last frame's portal images (RenderSettings::keepViewImages), shown in the panel.
     void setPortalImages(const std::vector<ViewImage>& images);
     const std::string& refusal() const { return refusal_; }
+    // Tells why a setting the renderer refused (one findProblem cannot judge: a layer
+    // expression that does not split into the texture units asked for) was undone.
+    void refuse(std::string why) { refusal_ = std::move(why); }
 
 private:
     // A collapsing header, open on the first frame when its section is among those to open.

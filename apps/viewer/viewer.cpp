@@ -143,6 +143,7 @@ Status runViewer(Scene scene, const Camera& camera, RenderSettings settings,
 
     ImGuiLayer imgui(handle);
     Panel panel(scene, options.open);
+    int drawnUnits = settings.textureUnits; // the texture units the last frame drew with
     const float extent = std::max(scene.bounds().extent(), 1.0f);
     FlyCamera fly(camera, 0.25f * extent);
     KeyEdges keys(handle);
@@ -270,8 +271,15 @@ Status runViewer(Scene scene, const Camera& camera, RenderSettings settings,
             settings.width = width;
             settings.height = height;
             Result<FrameStats> drawn = (*renderer)->renderFrame(fly.camera(), settings);
+            if (!drawn && settings.textureUnits != drawnUnits) {
+                // Units an expression cannot be split into: the last that drew, and why.
+                panel.refuse(drawn.error().message);
+                settings.textureUnits = drawnUnits;
+                drawn = (*renderer)->renderFrame(fly.camera(), settings);
+            }
             if (!drawn)
                 return drawn.error();
+            drawnUnits = settings.textureUnits;
             stats = *drawn;
             if (settings.keepViewImages)
                 panel.setPortalImages((*renderer)->viewImages());

@@ -100,6 +100,7 @@ std::string optionProblem(const SettingProblem& problem, const std::string& type
         {"portalRange", "--range", " (0: no range)"},
         {"maxDepth", "--max-depth", ""},
         {"maxViews", "--max-views", ""},
+        {"textureUnits", "--texture-units", ""},
         {"mapping", "--mapping", ""},
         {"searchRadius", "--search", ""},
     };
@@ -191,6 +192,7 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
     settings.warpReflections = options.warpReflections;
     settings.maxDepth = options.maxDepth;
     settings.maxViews = options.maxViews;
+    settings.textureUnits = options.textureUnits;
     return parseFresnel(options.fresnel, settings.fresnel);
 }
 

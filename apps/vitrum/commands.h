@@ -28,6 +28,7 @@ struct PortalOptions {
     double vertexMinWorth = kDefaultVertexMinWorth;
     int maxDepth = 6;
     int maxViews = 128;
+    int textureUnits = 0; // 0: all this GL has
     std::int64_t maxPortalPixels = kDefaultMaxPortalPixels;
     std::string fresnel; // empty: the scene's
     bool warpReflections = false;

@@ -39,6 +39,11 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
         ->add_option("--max-views", options.maxViews,
                      "Portal views in one frame, at most (the least valuable are cut first)")
         ->capture_default_str();
+    command
+        ->add_option("--texture-units", options.textureUnits,
+                     "Texture units one pass of a layer expression may bind (the paper's k); "
+                     "more are split into passes joined by blending. 0: all this GL has")
+        ->capture_default_str();
     command->add_option("--fresnel", options.fresnel,
                         "schlick, exact or none (default: the scene's extras.vitrum.fresnel)");
     command->add_flag("--cache", options.cache,

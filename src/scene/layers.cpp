@@ -298,8 +298,16 @@ private:
         Syntax node = syntaxNode(function->op, name.position);
         std::vector<Token> firsts;
         while (!isSymbol(")")) {
-            if (!node.args.empty() && !expect(","))
-                return -1;
+            if (!node.args.empty()) {
+                if (!isSymbol(","))
+                    return fail(peek().position, "expected ',' or ')' in " +
+                                                     std::string(name.text) +
+                                                     "'s arguments, "
+                                                     "found " +
+                                                     describe(peek())),
+                           -1;
+                ++next_;
+            }
             firsts.push_back(peek());
             const int arg = expression(depth + 1);
             if (arg < 0)

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
@@ -571,6 +573,24 @@ TEST(LoaderScene, PortalSettingsSurviveSavingAsGlb) {
     EXPECT_EQ(loaded->instances[0].portalSettings.refraction, RefractionMode::PaperCenter);
 }
 
+TEST(LoaderScene, LayerExpressionsAreReadAndSurviveSavingAsGlb) {
+    Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/layer_gallery.glb");
+    ASSERT_TRUE(scene) << scene.error().message;
+    std::map<std::string, std::string> layers;
+    for (const Material& m : scene->materials)
+        if (!m.layers.empty())
+            layers[m.name] = m.layers;
+    ASSERT_EQ(layers.size(), 3u);
+    EXPECT_EQ(layers["StainedGlass"], "base * refraction");
+    const fs::path path = test::makeTempDir("save-layers") / "saved.glb";
+    ASSERT_TRUE(saveSceneGlb(*scene, path));
+    Result<Scene> loaded = loadScene(path);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    ASSERT_EQ(loaded->materials.size(), scene->materials.size());
+    for (std::size_t i = 0; i < scene->materials.size(); ++i)
+        EXPECT_EQ(loaded->materials[i].layers, scene->materials[i].layers);
+}
+
 // ---- Bad input: one line "FILE: OBJECT: reason" each ----
 
 struct BadInput {
@@ -929,6 +949,49 @@ const std::vector<BadInput>& badInputs() {
          },
          "materials[0] \"bad\": extensions.KHR_materials_ior.ior 0 must be a number greater than "
          "0"},
+        {"layer expression that does not parse",
+         [](const fs::path& dir) {
+             return writeGltf(
+                 dir, triangleWith([](json& d) {
+                     d["materials"] = json::array(
+                         {{{"name", "tile"},
+                           {"extras", {{"vitrum", {{"layers", "base * lightning"}}}}}}});
+                 }));
+         },
+         "materials[0] \"tile\": extras.vitrum.layers, column 8: unknown layer 'lightning' "
+         "(layers: base, factor, vertex_colour, lighting, reflection, refraction, transmission, "
+         "textures texture(i), and the expression's own definitions)"},
+        {"layer expression with a layer its material lacks",
+         [](const fs::path& dir) {
+             return writeGltf(
+                 dir, triangleWith([](json& d) {
+                     d["materials"] = json::array(
+                         {{{"name", "tile"},
+                           {"extras", {{"vitrum", {{"layers", "lerp(base, reflection, 0.5)"}}}}}}});
+                 }));
+         },
+         "materials[0] \"tile\": extras.vitrum.layers, column 12: reflection: only mirrors and "
+         "glass have portal images, and this material is lit"},
+        {"layer expression naming a texture the file lacks",
+         [](const fs::path& dir) {
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["materials"] = json::array(
+                                      {{{"name", "tile"},
+                                        {"extras", {{"vitrum", {{"layers", "texture(0)"}}}}}}});
+                              }));
+         },
+         "materials[0] \"tile\": extras.vitrum.layers, column 1: texture 0 does not exist (the "
+         "scene has 0 textures)"},
+        {"layer expression that is not text",
+         [](const fs::path& dir) {
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["materials"] =
+                                      json::array({{{"name", "tile"},
+                                                    {"extras", {{"vitrum", {{"layers", 3}}}}}}});
+                              }));
+         },
+         "materials[0] \"tile\": extras.vitrum.layers must be a string: a layer expression "
+         "(README \"Layer expressions\")"},
         {"second texture coordinates",
          [](const fs::path& dir) {
              return writeGltf(
