@@ -7,6 +7,7 @@
 #include "math/portal_math.h"
 #include "scene/media.h"
 #include "trace/texture_filter.h"
+#include "vitrum/layers.h"
 #include "vitrum/limits.h"
 
 #include <embree3/rtcore.h>
@@ -90,9 +91,11 @@ struct Crossing {
 class Tracer {
 public:
     Tracer(const Scene& scene, const TraceSettings& settings, RTCScene rtc,
-           const std::vector<Geometry>& geometries, const std::vector<MipTexture>& textures)
+           const std::vector<Geometry>& geometries, const std::vector<MipTexture>& textures,
+           const std::vector<LayerExpression>& layers)
         : scene_(scene), settings_(settings), rtc_(rtc), geometries_(geometries),
-          textures_(textures), fresnel_(settings.fresnel.value_or(scene.settings.fresnel)),
+          textures_(textures), layers_(layers),
+          fresnel_(settings.fresnel.value_or(scene.settings.fresnel)),
           offset_(std::max(1e-5f * scene.bounds().extent(), 1e-5f)) {}
 
     // What the ray from `origin` along `dir` sees between `tnear` and `tfar` (in units of
@@ -112,6 +115,10 @@ public:
         const glm::vec3 d = glm::normalize(dir);
         // The cone's width here; beyond a flat mirror or flat glass it goes on from this width.
         cone.width += cone.spread * hit.distance;
+        const LayerExpression& layers =
+            layers_[static_cast<std::size_t>(&material - scene_.materials.data())];
+        if (!layers.nodes.empty())
+            return layered(layers, hit, d, depth, weight, medium, cone, rays);
         switch (material.kind) {
         case MaterialKind::Unlit:
             return glm::vec3(baseColour(hit, interpolated(hit), d, cone.width));
@@ -254,17 +261,98 @@ private:
                          float coneWidth) const {
         const Material& material = *hit.geometry->material;
         glm::vec4 base = material.baseColorFactor * v.color;
-        if (material.baseColorTexture >= 0) {
-            const MipTexture& texture = textures_[material.baseColorTexture];
-            const MipLevel& level0 = texture.levels.front();
-            const float density =
-                hit.geometry->uvDensityLog2[hit.triangle] +
-                0.5f * std::log2(static_cast<float>(level0.width) * level0.height);
-            const float lod =
-                coneLod(density, coneWidth, glm::dot(d, hit.geometry->frontNormals[hit.triangle]));
-            base *= sampleTexture(texture, v.uv, lod);
-        }
+        if (material.baseColorTexture >= 0)
+            base *= textureAt(textures_[material.baseColorTexture], hit, v.uv, d, coneWidth);
         return base;
+    }
+
+    // A material's own layer expression (vitrum/layers.h) at a hit, every node evaluated once
+    // in order, as the rasterizer's pass does; the portal images are the rays they stand for,
+    // at full weight (a lerp or Fresnel weight is not known before they are traced). Scrolling
+    // textures are at time 0.
+    glm::vec3 layered(const LayerExpression& e, const Hit& hit, const glm::vec3& d, int depth,
+                      float weight, float medium, const Cone& cone, std::uint64_t& rays) const {
+        const Material& material = *hit.geometry->material;
+        const Vertex v = interpolated(hit);
+        const bool portal =
+            material.kind == MaterialKind::Mirror || material.kind == MaterialKind::Glass;
+        const Crossing c = portal ? crossing(hit, d, medium) : Crossing{};
+        if (material.kind == MaterialKind::Mirror && c.back)
+            return glm::vec3(0.0f); // a mirror's back reflects nothing
+        glm::vec3 n = c.facing;
+        if (!portal) {
+            n = glm::normalize(hit.geometry->normalMatrix * v.normal);
+            if (material.doubleSided &&
+                glm::dot(d, hit.geometry->frontNormals[hit.triangle]) >= 0.0f)
+                n = -n;
+        }
+        const float f = material.kind == MaterialKind::Glass
+                            ? fresnelReflectance(fresnel_, c.cos1, c.n1, c.n2)
+                            : 0.0f;
+        const auto lookup = [&](const LayerNode& texture, glm::vec2 offset) {
+            return textureAt(textures_[static_cast<std::size_t>(texture.texture)], hit,
+                             v.uv + offset, d, cone.width);
+        };
+        std::vector<glm::vec4> values(e.nodes.size());
+        for (std::size_t i = 0; i < e.nodes.size(); ++i) {
+            const LayerNode& node = e.nodes[i];
+            const auto arg = [&](int k) {
+                return values[static_cast<std::size_t>(node.args[static_cast<std::size_t>(k)])];
+            };
+            glm::vec4& out = values[i];
+            switch (node.op) {
+            case LayerOp::Number: out = glm::vec4(node.value.x); break;
+            case LayerOp::Rgb: out = glm::vec4(node.value, 1.0f); break;
+            case LayerOp::Base: out = baseColour(hit, v, d, cone.width); break;
+            case LayerOp::Factor: out = material.baseColorFactor; break;
+            case LayerOp::VertexColour: out = v.color; break;
+            case LayerOp::Lighting:
+                out = glm::vec4(scene_.settings.ambient + irradiance(hit.point, n), 1.0f);
+                break;
+            case LayerOp::Reflection:
+                out = glm::vec4(radiance(hit.point + offset_ * c.facing, c.reflected, 0.0f,
+                                         kInfinity, depth + 1, weight, medium, cone, rays),
+                                1.0f);
+                break;
+            case LayerOp::Refraction: {
+                Cone refracted = cone;
+                if (material.isVolume())
+                    refracted.spread *= c.n1 / c.n2;
+                out = c.totalInternalReflection
+                          ? glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)
+                          : glm::vec4(radiance(hit.point - offset_ * c.facing, c.refracted, 0.0f,
+                                               kInfinity, depth + 1, weight, c.mediumAfter,
+                                               refracted, rays),
+                                      1.0f);
+                break;
+            }
+            case LayerOp::Transmission: out = glm::vec4(material.transmission); break;
+            case LayerOp::Texture: out = lookup(node, glm::vec2(0.0f)); break;
+            case LayerOp::Add: out = arg(0) + arg(1); break;
+            case LayerOp::Subtract: out = arg(0) - arg(1); break;
+            case LayerOp::Multiply: out = arg(0) * arg(1); break;
+            case LayerOp::Lerp: out = (1.0f - arg(2).x) * arg(0) + arg(2).x * arg(1); break;
+            case LayerOp::Fresnel: out = f * arg(0) + (1.0f - f) * arg(1); break;
+            case LayerOp::Offset:
+                // traceFrame refuses offsets of the portal images: only textures get here.
+                out = lookup(e.nodes[static_cast<std::size_t>(node.args[0])],
+                             node.value.x * (glm::vec2(arg(1)) * 2.0f - 1.0f));
+                break;
+            case LayerOp::Alpha: out = glm::vec4(arg(0).a); break;
+            }
+        }
+        return glm::vec3(values.back());
+    }
+
+    // A glTF texture at `uv`, filtered by the ray cone's footprint as the base colour is.
+    glm::vec4 textureAt(const MipTexture& texture, const Hit& hit, glm::vec2 uv, const glm::vec3& d,
+                        float coneWidth) const {
+        const MipLevel& level0 = texture.levels.front();
+        const float density = hit.geometry->uvDensityLog2[hit.triangle] +
+                              0.5f * std::log2(static_cast<float>(level0.width) * level0.height);
+        const float lod =
+            coneLod(density, coneWidth, glm::dot(d, hit.geometry->frontNormals[hit.triangle]));
+        return sampleTexture(texture, uv, lod);
     }
 
     // The forward shader's irradiance(): Σ max(0, n·L) E over the lights, no shadows.
@@ -335,6 +423,7 @@ private:
     RTCScene rtc_;
     const std::vector<Geometry>& geometries_;
     const std::vector<MipTexture>& textures_;
+    const std::vector<LayerExpression>& layers_; // by material; no nodes: its kind's rule
     FresnelMode fresnel_;
     float offset_; // m: secondary rays start this far off the portal's plane, on their side
 };
@@ -454,7 +543,8 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
                 const float length = glm::length(n);
                 g.frontNormals[t] =
                     length > 0.0f ? (mirrors ? -n : n) / length : glm::vec3(0.0f, 0.0f, 1.0f);
-                if (g.material->baseColorTexture >= 0) {
+                // Wherever a texture may be sampled: a base colour or a layer expression's.
+                if (g.material->baseColorTexture >= 0 || !g.material->layers.empty()) {
                     // Twice the areas on both sides: the factor cancels. A triangle without UV
                     // area gets −∞ (sampled as magnified, as GL's zero derivatives are).
                     const glm::vec2 ta = primitive.vertices[a].uv, tb = primitive.vertices[b].uv,
@@ -491,7 +581,29 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
     for (const Texture& texture : scene.textures)
         textures.push_back(buildMipTexture(scene.images[texture.image], texture.sampler));
 
-    const Tracer tracer(scene, settings, rtc.get(), geometries, textures);
+    // Materials with expressions of their own; the built-in ones are the kinds' rules above.
+    std::vector<LayerExpression> layers(scene.materials.size());
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        const Material& m = scene.materials[i];
+        if (m.layers.empty())
+            continue;
+        LayerParse parsed = parseLayers(m.layers);
+        std::optional<LayerProblem> problem =
+            parsed.problem ? parsed.problem
+                           : checkLayers(parsed.expression, m, scene.textures.size());
+        for (const LayerNode& node : parsed.expression.nodes)
+            if (!problem && node.op == LayerOp::Offset &&
+                parsed.expression.nodes[static_cast<std::size_t>(node.args[0])].op !=
+                    LayerOp::Texture)
+                problem = LayerProblem{node.position,
+                                       "offset looks up the rasterizer's portal image, which "
+                                       "the tracer has none of (it traces the rays instead)"};
+        if (problem)
+            return Error{"material '" + m.name + "': " + describeLayerProblem(*problem)};
+        layers[i] = std::move(parsed.expression);
+    }
+
+    const Tracer tracer(scene, settings, rtc.get(), geometries, textures, layers);
     const int width = settings.width, height = settings.height;
     TraceResult result;
     result.colour = {width, height, std::vector<float>(static_cast<size_t>(width) * height * 4)};

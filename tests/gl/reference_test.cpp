@@ -88,7 +88,9 @@ TEST(Reference, TexturedAndLitSurfacesWithoutPortalsAgreeAbove40dB) {
 // A mirror at 30° filling most of the view, reflecting a lit room (its walls, the light's
 // highlight on the ceiling, a box seen only in the mirror): inside the mirror the raster's
 // portal image, resampled, matches the tracer's exact reflected rays.
-TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
+// A lit room with a box seen only in `mirror`, a 2.4 m × 1.8 m quad at 30° before the camera
+// (view), which turns the view towards +X and +Z.
+Scene mirrorRoom(const Material& mirror, Camera& view) {
     Scene scene;
     scene.source = "mirror in a room";
     Material wall;
@@ -96,9 +98,8 @@ TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
     wall.kind = MaterialKind::Lit;
     wall.baseColorFactor = glm::vec4(0.7f, 0.65f, 0.6f, 1.0f);
     place(scene, "room", makeBox({6.0f, 4.0f, 6.0f}, 0, true), wall, glm::mat4(1.0f));
-    place(scene, "mirror", makeQuad(2.4f, 1.8f, 0), test::mirrorMaterial(0.9f),
+    place(scene, "mirror", makeQuad(2.4f, 1.8f, 0), mirror,
           glm::rotate(translation({0.0f, 0.0f, -2.9f}), glm::radians(30.0f), glm::vec3(0, 1, 0)));
-    // Seen only in the mirror, which turns the view towards +X and +Z.
     place(scene, "box", makeBox(glm::vec3(0.8f), 0), test::unlitMaterial({0.2f, 0.5f, 0.9f}),
           translation({2.0f, -0.6f, -1.2f}));
     Light light;
@@ -106,11 +107,21 @@ TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
     light.position = glm::vec3(0.5f, 1.5f, 0.5f);
     light.intensity = 6.0f;
     scene.lights.push_back(light);
-    (void)finalizeScene(scene);
+    view = lookingAt({0.2f, 0.1f, -1.4f}, {0, 0, -2.9f}, 60.0f);
+    return scene;
+}
+
+RenderSettings fineMirror() {
     RenderSettings settings = test::sized(128, 96);
     settings.portalResolution = 1024; // finer than the mirror on screen: resampling barely blurs
-    const Pair pair =
-        renderBoth(scene, lookingAt({0.2f, 0.1f, -1.4f}, {0, 0, -2.9f}, 60.0f), settings);
+    return settings;
+}
+
+TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
+    Camera view;
+    Scene scene = mirrorRoom(test::mirrorMaterial(0.9f), view);
+    (void)finalizeScene(scene);
+    const Pair pair = renderBoth(scene, view, fineMirror());
     Result<ImageMetrics> m = compareImages(pair.reference, pair.raster, &pair.mask);
     ASSERT_TRUE(m) << m.error().message;
     EXPECT_GT(m->pixels, 4000u); // the mirror fills a good part of the view
@@ -121,6 +132,42 @@ TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
         blue +=
             pair.mask.rgba[i] == 255 && pair.raster.rgba[i + 2] > 200 && pair.raster.rgba[i] < 150;
     EXPECT_GT(blue, 100);
+}
+
+// The same mirror shaded by a layer expression: tinted, a texture mixed over it by the
+// texture's alpha (a smooth stain, strongest at one side), and a little lighting; the tracer
+// evaluates the same expression with its traced reflection.
+TEST(Reference, ALayeredMirrorAgreesAbove40dBInTheMask) {
+    Material mirror = test::mirrorMaterial(1.0f);
+    mirror.layers = "lerp(rgb(0.9, 0.8, 0.6) * reflection, texture(0), alpha(texture(0))) + "
+                    "0.05 * lighting";
+    Camera view;
+    Scene scene = mirrorRoom(mirror, view);
+    TextureImage stain{"stain", 16, 16, std::vector<std::uint8_t>(16 * 16 * 4, 0)};
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            std::uint8_t* p = &stain.rgba[(y * 16 + x) * 4];
+            p[0] = 140;
+            p[1] = static_cast<std::uint8_t>(100 + 4 * y);
+            p[2] = 60;
+            p[3] = static_cast<std::uint8_t>(12 * x);
+        }
+    scene.images.push_back(std::move(stain));
+    scene.textures.push_back({0, {}});
+    (void)finalizeScene(scene);
+    const Pair pair = renderBoth(scene, view, fineMirror());
+    Result<ImageMetrics> m = compareImages(pair.reference, pair.raster, &pair.mask);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_GT(m->pixels, 4000u);
+    EXPECT_GE(m->psnr, 40.0);
+    // And the expression shows: the plain mirror's picture is far from it.
+    Camera same;
+    Scene plain = mirrorRoom(test::mirrorMaterial(1.0f), same);
+    (void)finalizeScene(plain);
+    const Pair unlayered = renderBoth(plain, view, fineMirror());
+    Result<ImageMetrics> apart = compareImages(pair.raster, unlayered.raster, &pair.mask);
+    ASSERT_TRUE(apart);
+    EXPECT_LT(apart->psnr, 25.0);
 }
 
 // The pool's floor and boxes seen through its surface from 40° off the vertical, the walls out
