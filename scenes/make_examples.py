@@ -27,6 +27,8 @@ layer_gallery.glb layer expressions (README "Layer expressions"): a stained-glas
                   colour map times its refraction), a warm-tinted mirror under a dirt map, and a
                   panel whose expression needs five texture units; cameras "gallery", "panel"
                   and "window".
+brushed_metal.glb a brushed-metal floor reflecting blurred by a roughness map (the alpha of its
+                  texture), with a ball and two boxes on it; camera "floor".
 rippled_pool.glb  water_pool.glb with layers: reflection and refraction looked up through a
                   scrolling ripple map and mixed by Fresnel, caustics moving over the tiles;
                   cameras "above" and "grazing".
@@ -691,6 +693,40 @@ def layer_gallery():
     g.write("layer_gallery.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
 
 
+def brushed_png(size=128):
+    """Brushed metal: fine grey streaks along u, its alpha the roughness (0.15 to 0.6), rougher
+    in broad bands across the streaks."""
+    def pixel(x, y):
+        streak = 0.5 + 0.5 * math.sin(y * 1.7 + 3 * math.sin(y * 0.31))
+        grey = int(170 + 40 * streak)
+        rough = 0.15 + 0.45 * (0.5 + 0.5 * math.sin(2 * math.pi * x / size * 3))
+        return (grey, grey, int(grey * 1.03), int(255 * rough))
+    return png_bytes(size, size, pixel, alpha=True)
+
+
+def brushed_metal():
+    """A brushed-metal floor that reflects blurred by a roughness map (its texture's alpha),
+    with coloured things standing on it."""
+    g = Stage()
+    metal = g.add("materials", {"name": "BrushedMetal", "pbrMetallicRoughness": {
+        "baseColorFactor": [1, 1, 1, 1], "metallicFactor": 1, "roughnessFactor": 0,
+        "baseColorTexture": {"index": g.texture("brushed", brushed_png())}}})
+    g.layered(metal, "base * blur(reflection, alpha(base))")
+    g.thing("Floor", floor_rect(-3.0, 3.0, -3.0, 3.0, 0.0, 0.5), metal)
+    g.thing("Backdrop", quad([-3.0, 0, -3.0], [6.0, 0, 0], [0, 3, 0], 0.5),
+            g.lit("Backdrop", (1, 1, 1), g.texture("stripes", stripes_png())))
+    g.thing("RedBall", sphere(0.35, 32, 16), g.lit("Red", (0.75, 0.1, 0.08)),
+            translation=[-0.7, 0.35, -0.5])
+    g.thing("GreenBox", box(0.5, 1.2, 0.5), g.lit("Green", (0.15, 0.55, 0.2)),
+            translation=[0.6, 0.6, -1.0], rotation=quat_axis_angle((0, 1, 0), 30))
+    g.thing("YellowBox", box(0.4, 0.4, 0.4), g.lit("Yellow", (0.9, 0.75, 0.1)),
+            translation=[0.2, 0.2, 0.6], rotation=quat_axis_angle((0, 1, 0), -20))
+    g.point_light("Lamp", [1.0, 3.0, 2.0], 14, (1, 0.95, 0.88))
+    g.sun("Sun", [-0.4, -1, -0.6], 0.5)
+    g.camera("floor", [0.0, 1.1, 3.0], [0.0, 0.3, -0.8], 50)
+    g.write("brushed_metal.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
+
+
 def rippled_pool():
     """water_pool.glb with layers: the water's reflection and refraction looked up through a
     scrolling ripple map and mixed by Fresnel, moving caustics over the basin's tiles."""
@@ -769,3 +805,4 @@ if __name__ == "__main__":
     glass_slab()
     layer_gallery()
     rippled_pool()
+    brushed_metal()

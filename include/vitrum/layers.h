@@ -40,7 +40,8 @@ enum class LayerOp {
     Lerp,    // lerp(a, b, t) = a (1 − t) + b t
     Fresnel, // fresnel(a, b) = F a + (1 − F) b, F SCENES.md's Fresnel term (glass)
     Offset,  // offset(image, by, s): image looked up s × (by.rg × 2 − 1) away (texture space)
-    Alpha    // alpha(c): a colour's alpha, as a scalar
+    Alpha,   // alpha(c): a colour's alpha, as a scalar
+    Blur     // blur(image, r): a portal image blurred by roughness r in [0, 1] (its mip chain)
 };
 
 struct LayerNode {
@@ -87,6 +88,10 @@ std::optional<LayerProblem> checkLayers(const LayerExpression& expression, const
 // "lerp(base * lighting, fresnel(reflection, factor * refraction), transmission)" (t < 1).
 std::string builtinLayers(const Material& material);
 
+// Whether the expression looks up the reflection (or refraction) image blurred, so that the
+// view drawing it makes its mip chain.
+bool layersBlur(const LayerExpression& expression, bool refraction);
+
 // The material's expression text: its own layers, or builtinLayers.
 std::string layersOf(const Material& material);
 
@@ -113,7 +118,8 @@ struct LayerPass {
 };
 
 // The texture units a node's subtree binds in one pass: one per distinct glTF texture, one for
-// the base colour texture where `base` is used and the material has one, one per portal image.
+// the base colour texture where `base` is used and the material has one, one per portal image,
+// and one per portal image's blurred lookup.
 int layerTextureUnits(const LayerExpression& expression, int node, bool baseTextured);
 
 // Splits the expression into passes of at most `units` texture units each, following its

@@ -84,8 +84,8 @@ struct RenderSettings {
     } rangeFallback = RangeFallback::LatestImage;
     // The texture units one pass of a material's layer expression may bind (the paper's k,
     // Eq. 1): an expression that needs more is split into passes joined by blending (README
-    // "Layer expressions"). 0: what this GL has beside vitrum's own eight units
-    // (GL_MAX_TEXTURE_IMAGE_UNITS − 8: 24 on Mesa's llvmpipe, 24 on NVIDIA's 32).
+    // "Layer expressions"). 0: what this GL has beside vitrum's own ten units
+    // (GL_MAX_TEXTURE_IMAGE_UNITS − 10: 22 on Mesa's llvmpipe and on NVIDIA, which have 32).
     int textureUnits = 0;
     bool keepViewImages = false; // read back every portal view (slow; for debugging)
     // Also draw, for each pixel, the world point its primary path ends on and whether it came

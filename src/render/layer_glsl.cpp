@@ -109,6 +109,13 @@ std::string layerPassGlsl(const LayerExpression& e, const LayerPass& pass) {
             break;
         }
         case LayerOp::Alpha: value = arg(0) + ".a"; break;
+        case LayerOp::Blur:
+            value = std::string("vec4(") +
+                    (e.nodes[static_cast<std::size_t>(n.args[0])].op == LayerOp::Reflection
+                         ? "reflectionBlurred("
+                         : "refractionBlurred(") +
+                    arg(1) + "), 1.0)";
+            break;
         }
         body += std::string("    ") + (n.type == LayerType::Scalar ? "float " : "vec4 ") +
                 name(static_cast<int>(i)) + " = " + value + ";\n";

@@ -141,7 +141,7 @@ Result<gl::Program> buildPresentProgram() {
 ProgramVariants::ProgramVariants(const Scene& scene, int lightCount)
     : scene_(scene), lightCount_(lightCount), listedLights_(lightSum(scene)),
       drawn_(scene.materials.size(), false), passes_(scene.materials.size()),
-      wholes_(scene.materials.size()) {
+      wholes_(scene.materials.size()), blurs_(scene.materials.size(), {false, false}) {
     for (const Mesh& mesh : scene.meshes)
         for (const Primitive& primitive : mesh.primitives)
             drawn_[static_cast<std::size_t>(primitive.material)] = true;
@@ -157,6 +157,8 @@ Status ProgramVariants::splitMaterials(int textureUnits) {
             parsed.problem ? parsed.problem
                            : checkLayers(parsed.expression, m, scene_.textures.size());
         const bool baseTextured = m.baseColorTexture >= 0;
+        if (!problem)
+            blurs_[i] = {layersBlur(parsed.expression, false), layersBlur(parsed.expression, true)};
         for (const bool whole : {false, true}) {
             const LayerPasses split = splitLayers(
                 parsed.expression, whole ? kUnlimitedUnits : textureUnits, baseTextured);

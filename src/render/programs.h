@@ -10,6 +10,7 @@
 #include "vitrum/layers.h"
 #include "vitrum/scene.h"
 
+#include <array>
 #include <compare>
 #include <map>
 #include <string>
@@ -95,6 +96,12 @@ public:
     // in one pass whatever the units (glass fading over what lies behind it blends once).
     const std::vector<MaterialPass>& passes(int material, bool whole = false) const;
 
+    // Whether material `material`'s expression blurs its reflection (or refraction) image, so
+    // that the view drawing that image makes its mip chain; after prepare.
+    bool blurs(int material, bool refraction) const {
+        return blurs_[static_cast<std::size_t>(material)][refraction ? 1 : 0];
+    }
+
     // The variant for `key`; null when prepare() did not make it.
     Compiled* find(const ProgramKey& key);
 
@@ -107,6 +114,7 @@ private:
     std::vector<bool> drawn_; // by material: some primitive draws with it
     int textureUnits_ = 0;    // that the passes were split for; 0 before the first prepare
     std::vector<std::vector<MaterialPass>> passes_, wholes_; // by material
+    std::vector<std::array<bool, 2>> blurs_;                 // by material
     std::map<ProgramKey, Compiled> programs_;
 };
 

@@ -125,6 +125,7 @@ struct Renderer::Impl {
     int maxSize = 0;
     int maxTextureSize = 0;
     int maxTextureUnits = 0; // the fragment stage's, GL_MAX_TEXTURE_IMAGE_UNITS
+    gl::Sampler blurSampler; // trilinear and clamped: blur()'s lookups of the mip chains
 
     Impl(const Scene& s, GpuScene g)
         : scene(s), gpu(std::move(g)), programs(s, gpu.lightCount),
@@ -320,6 +321,11 @@ struct Renderer::Impl {
                         warpedLookup |= 1 << layer;
                     glBindTextureUnit(shader::kReflectionImageUnit + layer,
                                       image->second.target->colour.id());
+                    if (image->second.target->mipmapped) {
+                        glBindTextureUnit(shader::kReflectionBlurUnit + layer,
+                                          image->second.target->colour.id());
+                        glBindSampler(shader::kReflectionBlurUnit + layer, blurSampler.id());
+                    }
                     if (settings.writePoints)
                         glBindTextureUnit(shader::kReflectionPointsUnit + layer,
                                           image->second.target->points.id());
@@ -587,15 +593,20 @@ struct Renderer::Impl {
         }
         PortalTarget* own = nullptr;
         GLuint framebuffer = target.framebuffer.id();
+        // A portal image that its parent's material blurs gets a mip chain.
+        const bool mipmapped = index != 0 && programs.blurs(scene.portals[view.portal].material,
+                                                            view.kind != ViewKind::Reflection);
         if (index != 0) {
             Result<PortalTarget*> acquired =
-                pool.acquire(view.width, view.height, settings.writePoints);
+                pool.acquire(view.width, view.height, settings.writePoints, mipmapped);
             if (!acquired)
                 return acquired.error();
             own = *acquired;
             framebuffer = own->framebuffer.id();
         }
         drawOneView(tree, index, framebuffer, settings, images, opacity, stats);
+        if (mipmapped)
+            glGenerateTextureMipmap(own->colour.id());
         // Children drawn fresh: kept for later frames, or back to the pool.
         const auto budget = static_cast<std::size_t>(settings.cacheMemoryMiB * 1024.0 * 1024.0);
         for (const DrawnChild& child : drawn) {
@@ -849,6 +860,11 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &impl->maxTextureSize);
     glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &impl->maxTextureUnits);
+    const GLuint blur = impl->blurSampler.id();
+    glSamplerParameteri(blur, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glSamplerParameteri(blur, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glSamplerParameteri(blur, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glSamplerParameteri(blur, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     for (const Instance& instance : scene.instances) {
         Impl::InstanceFrame frame;
         frame.normalMatrix = glm::transpose(glm::inverse(glm::mat3(instance.world)));
@@ -904,7 +920,8 @@ Status Renderer::drawViewAlone(const Camera& camera, const RenderSettings& setti
         r.drawOneView(*tree, 0, r.target.framebuffer.id(), settings, {}, opaque, stats);
     } else {
         const View& view = tree->views[index];
-        Result<PortalTarget*> own = r.pool.acquire(view.width, view.height, settings.writePoints);
+        Result<PortalTarget*> own =
+            r.pool.acquire(view.width, view.height, settings.writePoints, false);
         if (!own)
             return own.error();
         r.drawOneView(*tree, index, (*own)->framebuffer.id(), settings, {}, opaque, stats);

@@ -59,8 +59,9 @@ namespace vitrum::shader {
     X(kPreviousWeights, previousWeights, 76)                                                       \
     X(kLayerTime, layerTime, 77)
 
-// Units 0 to 7 are vitrum's own; a layer expression's pass samples its glTF textures (its
-// texture(i) layers) from unit 8 on, one each.
+// Units 0 to 9 are vitrum's own (8 and 9: the portal images again, through a mipmapping
+// sampler, for blur()); a layer expression's pass samples its glTF textures (its texture(i)
+// layers) from unit 10 on, one each.
 #define VITRUM_SHADER_TEXTURE_UNITS(X)                                                             \
     X(kBaseColorTextureUnit, baseColorTexture, 0)                                                  \
     X(kReflectionImageUnit, reflectionImage, 1)                                                    \
@@ -70,7 +71,9 @@ namespace vitrum::shader {
     X(kPreviousReflectionUnit, previousReflection, 5)                                              \
     X(kPreviousRefractionUnit, previousRefraction, 6)                                              \
     X(kFrameImageUnit, frameImage, 7)                                                              \
-    X(kLayerTexturesUnit, layerTextures, 8)
+    X(kReflectionBlurUnit, reflectionBlur, 8)                                                      \
+    X(kRefractionBlurUnit, refractionBlur, 9)                                                      \
+    X(kLayerTexturesUnit, layerTextures, 10)
 
 // Lights: a uniform block where the shader lists them, else a storage buffer (both binding 0,
 // the same buffer); the grid mapping's storage buffer.

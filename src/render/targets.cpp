@@ -4,6 +4,7 @@
 #include "math/check.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 
 namespace vitrum {
@@ -57,8 +58,10 @@ Status FrameTarget::resize(int w, int h, int s, bool p) {
     return gl::checkFramebuffer(framebuffer, "frame target");
 }
 
-PortalTarget::PortalTarget(int w, int h, bool p) : width(w), height(h), withPoints(p) {
-    glTextureStorage2D(colour.id(), 1, GL_RGBA16F, w, h);
+PortalTarget::PortalTarget(int w, int h, bool p, bool m)
+    : width(w), height(h), withPoints(p), mipmapped(m) {
+    const int levels = m ? static_cast<int>(std::log2(std::max(w, h))) + 1 : 1;
+    glTextureStorage2D(colour.id(), levels, GL_RGBA16F, w, h);
     glTextureParameteri(colour.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTextureParameteri(colour.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(colour.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -76,15 +79,16 @@ PortalTarget::PortalTarget(int w, int h, bool p) : width(w), height(h), withPoin
 }
 
 std::size_t PortalTarget::bytes() const {
-    // RGBA16F colour and 32-bit depth; RGBA32F points.
-    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
-           (withPoints ? 28 : 12);
+    // RGBA16F colour (a third more with its chain) and 32-bit depth; RGBA32F points.
+    const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    return pixels * (withPoints ? 28 : 12) + (mipmapped ? pixels * 8 / 3 : 0);
 }
 
-Result<PortalTarget*> TargetPool::acquire(int width, int height, bool withPoints) {
-    std::vector<std::unique_ptr<PortalTarget>>& free = free_[{width, height, withPoints}];
+Result<PortalTarget*> TargetPool::acquire(int width, int height, bool withPoints, bool mipmapped) {
+    std::vector<std::unique_ptr<PortalTarget>>& free =
+        free_[{width, height, withPoints, mipmapped}];
     if (free.empty()) {
-        auto target = std::make_unique<PortalTarget>(width, height, withPoints);
+        auto target = std::make_unique<PortalTarget>(width, height, withPoints, mipmapped);
         if (Status complete = gl::checkFramebuffer(target->framebuffer, "portal target"); !complete)
             return complete.error();
         free.push_back(std::move(target));
@@ -109,7 +113,8 @@ std::unique_ptr<PortalTarget> TargetPool::take(PortalTarget* target) {
 void TargetPool::adopt(std::unique_ptr<PortalTarget> target) {
     VITRUM_CHECK(target != nullptr);
     target->lastUsed = frame_;
-    free_[{target->width, target->height, target->withPoints}].push_back(std::move(target));
+    free_[{target->width, target->height, target->withPoints, target->mipmapped}].push_back(
+        std::move(target));
 }
 
 void TargetPool::endFrame() {

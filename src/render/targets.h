@@ -38,18 +38,20 @@ struct FrameTarget {
 };
 
 // A portal view's image: half-float colour (sampled, linear filtering, clamped) and depth;
-// with points, a float texture of world points and flags (sampled texel by texel).
+// with points, a float texture of world points and flags (sampled texel by texel); with
+// mipmaps, the colour has its full mip chain (made by the renderer after drawing; for blur()).
 struct PortalTarget {
     int width = 0, height = 0;
     bool withPoints = false;
+    bool mipmapped = false;
     gl::Texture colour{GL_TEXTURE_2D};
     gl::Renderbuffer depth;
     gl::Framebuffer framebuffer;
     gl::Texture points{gl::NoCreate};
     std::uint64_t lastUsed = 0; // the pool's frame count when it was last acquired
 
-    PortalTarget(int width, int height, bool withPoints);
-    // Bytes of GPU memory it holds (colour, depth, points).
+    PortalTarget(int width, int height, bool withPoints, bool mipmapped);
+    // Bytes of GPU memory it holds (colour and its chain, depth, points).
     std::size_t bytes() const;
 };
 
@@ -59,7 +61,7 @@ struct PortalTarget {
 class TargetPool {
 public:
     // A free target of this size, made when there is none; an error if GL cannot complete it.
-    Result<PortalTarget*> acquire(int width, int height, bool withPoints);
+    Result<PortalTarget*> acquire(int width, int height, bool withPoints, bool mipmapped);
     // Gives an acquired target back.
     void release(PortalTarget* target) { adopt(take(target)); }
     // Hands an acquired target over to the caller (the image cache), out of the pool for good.
@@ -71,7 +73,7 @@ public:
 
 private:
     static constexpr std::uint64_t kKeptFrames = 8;
-    std::map<std::tuple<int, int, bool>, std::vector<std::unique_ptr<PortalTarget>>> free_;
+    std::map<std::tuple<int, int, bool, bool>, std::vector<std::unique_ptr<PortalTarget>>> free_;
     std::vector<std::unique_ptr<PortalTarget>> inUse_;
     std::uint64_t frame_ = 0;
 };

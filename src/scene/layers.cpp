@@ -75,6 +75,7 @@ constexpr Function kFunctions[] = {
     {"rgb", LayerOp::Rgb, 3, 3},       {"texture", LayerOp::Texture, 1, 3},
     {"lerp", LayerOp::Lerp, 3, 3},     {"fresnel", LayerOp::Fresnel, 2, 2},
     {"offset", LayerOp::Offset, 3, 3}, {"alpha", LayerOp::Alpha, 1, 1},
+    {"blur", LayerOp::Blur, 2, 2},
 };
 
 std::string layerNames() {
@@ -292,7 +293,7 @@ private:
         if (function == std::end(kFunctions))
             return fail(name.position, "unknown function '" + std::string(name.text) +
                                            "' (functions: rgb, texture, lerp, fresnel, offset, "
-                                           "alpha)"),
+                                           "alpha, blur)"),
                    -1;
         ++next_; // '('
         Syntax node = syntaxNode(function->op, name.position);
@@ -482,6 +483,17 @@ private:
             node.type = LayerType::Colour;
             return true;
         }
+        case LayerOp::Blur: {
+            const LayerNode& image = out.nodes[static_cast<std::size_t>(node.args[0])];
+            if (image.op != LayerOp::Reflection && image.op != LayerOp::Refraction)
+                return fail(image.position, "type mismatch: blur blurs a portal image "
+                                            "(reflection or refraction), and this is not one");
+            if (type(1) != LayerType::Scalar)
+                return fail(where(1), "type mismatch: blur's roughness must be a scalar, not a "
+                                      "colour (alpha(...) takes a colour's alpha)");
+            node.type = LayerType::Colour;
+            return true;
+        }
         default: node.type = LayerType::Colour; return true;
         }
     }
@@ -496,9 +508,16 @@ private:
 };
 
 // The distinct texture resources of a subtree, as in layerTextureUnits: glTF texture i as i,
-// the base colour texture as -1, the portal images as -2 and -3.
+// the base colour texture as -1, the portal images as -2 and -3, their blurred lookups (another
+// unit, with a mipmapping sampler) as -4 and -5.
 void collectUnits(const LayerExpression& e, int node, bool baseTextured, std::set<int>& units) {
     const LayerNode& n = e.nodes[static_cast<std::size_t>(node)];
+    if (n.op == LayerOp::Blur) {
+        const LayerOp image = e.nodes[static_cast<std::size_t>(n.args[0])].op;
+        units.insert(image == LayerOp::Reflection ? -4 : -5);
+        collectUnits(e, n.args[1], baseTextured, units);
+        return;
+    }
     switch (n.op) {
     case LayerOp::Texture: units.insert(n.texture); break;
     case LayerOp::Base:
@@ -749,6 +768,14 @@ std::string builtinLayers(const Material& material) {
                    : "fresnel(reflection, factor * refraction)";
     }
     return "base";
+}
+
+bool layersBlur(const LayerExpression& expression, bool refraction) {
+    const LayerOp image = refraction ? LayerOp::Refraction : LayerOp::Reflection;
+    return std::any_of(expression.nodes.begin(), expression.nodes.end(), [&](const LayerNode& n) {
+        return n.op == LayerOp::Blur &&
+               expression.nodes[static_cast<std::size_t>(n.args[0])].op == image;
+    });
 }
 
 std::string layersOf(const Material& material) {

@@ -339,6 +339,7 @@ private:
                              node.value.x * (glm::vec2(arg(1)) * 2.0f - 1.0f));
                 break;
             case LayerOp::Alpha: out = glm::vec4(arg(0).a); break;
+            case LayerOp::Blur: break; // refused by traceFrame
             }
         }
         return glm::vec3(values.back());
@@ -592,12 +593,14 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
             parsed.problem ? parsed.problem
                            : checkLayers(parsed.expression, m, scene.textures.size());
         for (const LayerNode& node : parsed.expression.nodes)
-            if (!problem && node.op == LayerOp::Offset &&
-                parsed.expression.nodes[static_cast<std::size_t>(node.args[0])].op !=
-                    LayerOp::Texture)
+            if (!problem && (node.op == LayerOp::Blur ||
+                             (node.op == LayerOp::Offset &&
+                              parsed.expression.nodes[static_cast<std::size_t>(node.args[0])].op !=
+                                  LayerOp::Texture)))
                 problem = LayerProblem{node.position,
-                                       "offset looks up the rasterizer's portal image, which "
-                                       "the tracer has none of (it traces the rays instead)"};
+                                       std::string(node.op == LayerOp::Blur ? "blur" : "offset") +
+                                           " looks up the rasterizer's portal image, which the "
+                                           "tracer has none of (it traces the rays instead)"};
         if (problem)
             return Error{"material '" + m.name + "': " + describeLayerProblem(*problem)};
         layers[i] = std::move(parsed.expression);

@@ -144,6 +144,35 @@ TEST(LayerRender, ScrollingTexturesMoveWithTheFramesTime) {
     EXPECT_FALSE(first.image.rgba == later.image.rgba);
 }
 
+TEST(LayerRender, BlurByRoughnessRunsFromTheSharpImageToItsAverage) {
+    Scene scene = loaded("brushed_metal.glb");
+    Material& floor = scene.materials[material(scene, "BrushedMetal")];
+    const auto floorWith = [&](const std::string& layers) {
+        floor.layers = layers;
+        return render(scene, "floor", units(0)).image;
+    };
+    // Roughness 0 is the image's own level: the plain lookup to the bit.
+    EXPECT_TRUE(floorWith("blur(reflection, 0.0)").rgba == floorWith("reflection").rgba);
+    // Roughness 1 is its last level, one texel: the same colour over the whole floor.
+    const LinearImage marked = floorWith("rgb(1.0, 0.0, 1.0)");
+    const LinearImage average = floorWith("blur(reflection, 1.0)");
+    int floorPixels = 0;
+    glm::vec3 first(-1.0f);
+    for (int y = 0; y < marked.height; ++y)
+        for (int x = 0; x < marked.width; ++x) {
+            const float* m = marked.pixel(x, y);
+            if (m[0] != 1.0f || m[1] != 0.0f || m[2] != 1.0f)
+                continue;
+            ++floorPixels;
+            const float* a = average.pixel(x, y);
+            if (first.x < 0.0f)
+                first = glm::vec3(a[0], a[1], a[2]);
+            EXPECT_EQ(glm::vec3(a[0], a[1], a[2]), first) << x << ", " << y;
+        }
+    EXPECT_GT(floorPixels, 3000);
+    EXPECT_GT(first.x, 0.0f); // an average of what the floor reflects, not black
+}
+
 TEST(LayerRender, AnExpressionGivenThroughTheApiIsCheckedBeforeItReachesGl) {
     Scene scene = loaded("glass_cube.glb");
     scene.materials[material(scene, "Glass")].layers = "fresnel(reflection, refraction * 2";

@@ -1,9 +1,9 @@
 // Rendering checked against facts known in advance (SCENES.md "Colour" and "Surfaces").
 #include "gl/gl_environment.h"
-#include "vitrum/shapes.h"
 #include "support/test_scenes.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene_io.h"
+#include "vitrum/shapes.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 

@@ -78,6 +78,12 @@ std::vector<Variant> allVariants() {
     ProgramKey translucent = key(ProgramKey::kForward, kGlass, true);
     translucent.layers = layerPassGlsl(onePass.expression, onePass.passes[0]);
     add(translucent, listed, "glass with t < 1");
+    // Both portal images blurred.
+    const LayerParse blur = parseLayers("blur(reflection, 0.5) + blur(refraction, 0.25)");
+    const LayerPasses blurPass = splitLayers(blur.expression, 8, false);
+    ProgramKey blurred = key(ProgramKey::kForward, kGlass);
+    blurred.layers = layerPassGlsl(blurPass.expression, blurPass.passes[0]);
+    add(blurred, listed, "blurred glass");
     Result<gl::Program> present = buildPresentProgram();
     EXPECT_TRUE(present) << present.error().message;
     if (present)
@@ -183,11 +189,26 @@ TEST_F(ShaderInterface, AttributesUnitsBuffersAndOutputsAreTheShadersOwn) {
             seen.insert(std::string(block) + (interface == GL_UNIFORM_BLOCK ? " uniform" : ""));
         }
     }
-    for (const char* name :
-         {"position", "normal", "uv", "color", "baseColorTexture", "reflectionImage",
-          "refractionImage", "reflectionPoints", "refractionPoints", "previousReflection",
-          "previousRefraction", "frameImage", "layerTextures", "fragColor", "fragPoint", "Lights",
-          "Lights uniform", "Grid"})
+    for (const char* name : {"position",
+                             "normal",
+                             "uv",
+                             "color",
+                             "baseColorTexture",
+                             "reflectionImage",
+                             "refractionImage",
+                             "reflectionPoints",
+                             "refractionPoints",
+                             "previousReflection",
+                             "previousRefraction",
+                             "frameImage",
+                             "reflectionBlur",
+                             "refractionBlur",
+                             "layerTextures",
+                             "fragColor",
+                             "fragPoint",
+                             "Lights",
+                             "Lights uniform",
+                             "Grid"})
         EXPECT_TRUE(seen.contains(name)) << name << " is in no program";
     EXPECT_NO_GL_ERROR();
 }

@@ -89,9 +89,15 @@ TEST(LayerParse, RefusesBadExpressionsNamingTheColumnAndTheReason) {
     EXPECT_EQ(problemOf("texture(1.5)"),
               "9: texture's index must be a whole number from 0, not 1.5");
     EXPECT_EQ(problemOf("rgb(1, base, 0)"), "8: rgb's argument 2 must be a number");
-    EXPECT_EQ(problemOf("blur(reflection, 0.5)"),
-              "1: unknown function 'blur' (functions: rgb, texture, lerp, fresnel, offset, "
-              "alpha)");
+    EXPECT_EQ(problemOf("sharpen(reflection, 0.5)"),
+              "1: unknown function 'sharpen' (functions: rgb, texture, lerp, fresnel, offset, "
+              "alpha, blur)");
+    EXPECT_EQ(problemOf("blur(base, 0.5)"),
+              "6: type mismatch: blur blurs a portal image (reflection or refraction), and this "
+              "is not one");
+    EXPECT_EQ(problemOf("blur(reflection, base)"),
+              "18: type mismatch: blur's roughness must be a scalar, not a colour (alpha(...) "
+              "takes a colour's alpha)");
     EXPECT_EQ(problemOf("lerp * 2"), "1: 'lerp' is a function: it needs its arguments in "
                                      "parentheses");
     EXPECT_EQ(problemOf("x = base; lighting"), "1: 'x' is defined but never used");
@@ -157,6 +163,11 @@ std::string passesOf(std::string_view text, int units, bool baseTextured = false
 TEST(LayerPasses, CountsTextureUnitsOncePerDistinctTexture) {
     const LayerExpression e = parsed("texture(0) * texture(1) + texture(0) * reflection");
     EXPECT_EQ(layerTextureUnits(e, e.root(), false), 3);
+    // A blurred lookup binds the image again, through a mipmapping sampler.
+    const LayerExpression blurred = parsed("reflection + blur(reflection, alpha(texture(0)))");
+    EXPECT_EQ(layerTextureUnits(blurred, blurred.root(), false), 3);
+    EXPECT_TRUE(layersBlur(blurred, false));
+    EXPECT_FALSE(layersBlur(blurred, true));
     const LayerExpression b = parsed("base * lighting");
     EXPECT_EQ(layerTextureUnits(b, b.root(), false), 0);
     EXPECT_EQ(layerTextureUnits(b, b.root(), true), 1);

@@ -65,6 +65,9 @@ layout(binding = REFLECTION_IMAGE_UNIT) uniform sampler2D reflectionImage;
 layout(binding = REFRACTION_IMAGE_UNIT) uniform sampler2D refractionImage;
 layout(binding = REFLECTION_POINTS_UNIT) uniform sampler2D reflectionPoints;
 layout(binding = REFRACTION_POINTS_UNIT) uniform sampler2D refractionPoints;
+// The portal images with their mip chains, sampled trilinearly (blur()).
+layout(binding = REFLECTION_BLUR_UNIT) uniform sampler2D reflectionBlur;
+layout(binding = REFRACTION_BLUR_UNIT) uniform sampler2D refractionBlur;
 // The glTF textures the pass's texture(i) layers sample (LAYER_TEXTURE_COUNT of them), and
 // the frame's time in seconds, by which they scroll.
 #if LAYER_TEXTURE_COUNT > 0
@@ -190,6 +193,23 @@ vec3 reflectionAt(vec2 offset) {
 vec3 refractionAt(vec2 offset) {
     return hasRefraction ? texture(refractionImage, portalCoord(refractionMatrix, 1) + offset).rgb
                          : vec3(0.0);
+}
+
+// blur(reflection, r) and blur(refraction, r): the image's mip level r × (its levels − 1), so
+// that r = 1 is its average; an image without a chain (a kept one made before) is sharp.
+vec3 blurred(bool present, sampler2D image, mat4 toClip, int set, float roughness) {
+    if (!present)
+        return vec3(0.0);
+    float lod = clamp(roughness, 0.0, 1.0) * float(textureQueryLevels(image) - 1);
+    return textureLod(image, portalCoord(toClip, set), lod).rgb;
+}
+
+vec3 reflectionBlurred(float roughness) {
+    return blurred(hasReflection, reflectionBlur, reflectionMatrix, 0, roughness);
+}
+
+vec3 refractionBlurred(float roughness) {
+    return blurred(hasRefraction, refractionBlur, refractionMatrix, 1, roughness);
 }
 
 // The point a child view shows where this fragment samples it (the texel, unfiltered: a blend
