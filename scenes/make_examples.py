@@ -682,8 +682,10 @@ def layer_gallery():
     mask = g.texture("mask", checker_png((255, 255, 255), (0, 0, 0), cells=4))
     panel = g.lit("Panel", (1, 1, 1), g.texture("paving", checker_png(
         (200, 190, 170), (160, 150, 135), cells=4)))
-    g.layered(panel, "base * texture(%d) * (lighting + 0.6 * texture(%d)) + "
-                     "0.25 * texture(%d) * texture(%d)" % (detail, light_map, glow, mask))
+    # The light map in glTF's occlusion slot, read by the expression's `occlusion`.
+    g.doc["materials"][panel]["occlusionTexture"] = {"index": light_map}
+    g.layered(panel, "base * texture(%d) * (lighting + 0.6 * occlusion) + "
+                     "0.25 * texture(%d) * texture(%d)" % (detail, glow, mask))
     g.thing("Panel", quad([2.0, 0.2, -1.0], [1.2, 0, 0.6], [0, 1.2, 0]), panel)
     g.point_light("Lamp", [1.0, 3.0, 2.5], 14, (1, 0.95, 0.88))
     g.sun("Sun", [-0.4, -1, -0.6], 0.5)

@@ -33,6 +33,8 @@ enum class LayerOp {
     Reflection,   // what the portal's reflection view sees here (mirrors and glass)
     Refraction,   // what its refraction view sees here (glass)
     Transmission, // KHR_materials_transmission's factor t
+    Emissive,     // glTF's emissiveFactor × emissiveTexture (black without them)
+    Occlusion,    // glTF's occlusionTexture's red channel, a scalar (1 without one)
     Texture,      // texture(i[, du, dv]): the scene's glTF texture i at TEXCOORD_0, scrolling
     Add,
     Subtract,
@@ -52,6 +54,7 @@ struct LayerNode {
     glm::vec3 value{0.0f};    // Number: x; Rgb: the colour; Offset: x is s
     int texture = -1;         // Texture: index into Scene::textures
     glm::vec2 scroll{0.0f};   // Texture: texture coordinates per second
+    bool red = false;         // Texture: its red channel as a scalar (occlusion)
 };
 
 // A parsed expression: its nodes, every argument before the node that takes it, the value
@@ -87,6 +90,11 @@ std::optional<LayerProblem> checkLayers(const LayerExpression& expression, const
 // (mirror), "fresnel(reflection, factor * refraction)" (glass, t = 1) and
 // "lerp(base * lighting, fresnel(reflection, factor * refraction), transmission)" (t < 1).
 std::string builtinLayers(const Material& material);
+
+// The expression with the layers that stand for the material's own glTF maps (emissive,
+// occlusion) made into texture lookups and constants, as the renderer and the tracer evaluate
+// it.
+LayerExpression bindLayers(const LayerExpression& expression, const Material& material);
 
 // Whether the expression looks up the reflection (or refraction) image blurred, so that the
 // view drawing it makes its mip chain.

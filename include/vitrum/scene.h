@@ -52,6 +52,11 @@ struct Material {
     float thickness = 0.0f;    // KHR_materials_volume; > 0 makes the mesh a closed volume
     float ior = 1.5f;          // KHR_materials_ior
     bool doubleSided = false;
+    // glTF's emissive and occlusion maps, read only by layer expressions (their `emissive` and
+    // `occlusion` layers): SCENES.md's rules for the kinds use neither.
+    glm::vec3 emissiveFactor{0.0f};
+    int emissiveTexture = -1;  // index into Scene::textures, or -1
+    int occlusionTexture = -1; // index into Scene::textures, or -1; its red channel
     // extras.vitrum.layers: the layer expression (vitrum/layers.h) that shades it instead of
     // its kind's built-in one; empty for none.
     std::string layers;

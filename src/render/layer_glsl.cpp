@@ -76,8 +76,11 @@ std::string layerPassGlsl(const LayerExpression& e, const LayerPass& pass) {
         case LayerOp::Refraction: value = "vec4(refraction(), 1.0)"; break;
         case LayerOp::Transmission: value = "transmission"; break;
         case LayerOp::Texture:
-            value = "texture(layerTextures[" + slot(n.texture) + "], " + coordinate(n) + ")";
+            value = "texture(layerTextures[" + slot(n.texture) + "], " + coordinate(n) + ")" +
+                    (n.red ? ".r" : "");
             break;
+        case LayerOp::Emissive:
+        case LayerOp::Occlusion: break; // bound to textures and constants (bindLayers)
         case LayerOp::Add: value = arg(0) + " + " + arg(1); break;
         case LayerOp::Subtract: value = arg(0) + " - " + arg(1); break;
         case LayerOp::Multiply: value = arg(0) + " * " + arg(1); break;

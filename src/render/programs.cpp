@@ -152,20 +152,20 @@ Status ProgramVariants::splitMaterials(int textureUnits) {
         if (!drawn_[i])
             continue;
         const Material& m = scene_.materials[i];
-        const LayerParse parsed = parseLayers(layersOf(m));
+        LayerParse parsed = parseLayers(layersOf(m));
         std::optional<LayerProblem> problem =
             parsed.problem ? parsed.problem
                            : checkLayers(parsed.expression, m, scene_.textures.size());
         const bool baseTextured = m.baseColorTexture >= 0;
-        if (!problem)
+        if (!problem) {
+            parsed.expression = bindLayers(parsed.expression, m);
             blurs_[i] = {layersBlur(parsed.expression, false), layersBlur(parsed.expression, true)};
+        }
         for (const bool whole : {false, true}) {
             const LayerPasses split = splitLayers(
                 parsed.expression, whole ? kUnlimitedUnits : textureUnits, baseTextured);
-            if (!problem && split.problem) {
+            if (!problem)
                 problem = split.problem;
-                problem->reason += " (" + std::to_string(textureUnits) + " texture units a pass)";
-            }
             if (problem)
                 return Error{"material '" + m.name + "': " + describeLayerProblem(*problem)};
             std::vector<MaterialPass>& out = whole ? wholes_[i] : passes_[i];

@@ -385,13 +385,26 @@ private:
                 numberIn(object, pbr, "metallicFactor", 0.0, 1.0, 1.0, "metallicFactor");
             material.roughness =
                 numberIn(object, pbr, "roughnessFactor", 0.0, 1.0, 1.0, "roughnessFactor");
+            // Only TEXCOORD_0 is read: the emissive and occlusion maps are refused on another
+            // set only where a layer expression reads them (below).
+            const auto refuseTexCoord = [&](const char* key, int texCoord) {
+                refuse(object, std::string(key) + " uses TEXCOORD_" + std::to_string(texCoord) +
+                                   "; only TEXCOORD_0 is supported");
+            };
             const tinygltf::TextureInfo& base = m.pbrMetallicRoughness.baseColorTexture;
-            if (base.index != -1) {
-                if (base.texCoord != 0)
-                    refuse(object, "baseColorTexture uses TEXCOORD_" +
-                                       std::to_string(base.texCoord) +
-                                       "; only TEXCOORD_0 is supported");
-                material.baseColorTexture = base.index;
+            if (base.index != -1 && base.texCoord != 0)
+                refuseTexCoord("baseColorTexture", base.texCoord);
+            material.baseColorTexture = base.index;
+            material.emissiveTexture = m.emissiveTexture.index;
+            material.occlusionTexture = m.occlusionTexture.index;
+            if (m.emissiveFactor.size() != 3)
+                refuse(object, "emissiveFactor must have 3 numbers");
+            for (int c = 0; c < 3; ++c) {
+                const double v = m.emissiveFactor[static_cast<std::size_t>(c)];
+                if (!isFloat(v) || v < 0.0 || v > 1.0)
+                    refuse(object, "emissiveFactor[" + std::to_string(c) +
+                                       "] must be a number in [0, 1] (VALUE_NOT_IN_RANGE)");
+                material.emissiveFactor[c] = static_cast<float>(v);
             }
             material.hasMetallicRoughnessTexture =
                 m.pbrMetallicRoughness.metallicRoughnessTexture.index != -1;
@@ -454,6 +467,13 @@ private:
                                   : checkLayers(parse.expression, material, model_.textures.size());
                 if (problem)
                     refuse(object, describeLayerProblem(*problem));
+                for (const LayerNode& node : parse.expression.nodes)
+                    if (node.op == LayerOp::Emissive && m.emissiveTexture.index != -1 &&
+                        m.emissiveTexture.texCoord != 0)
+                        refuseTexCoord("emissiveTexture", m.emissiveTexture.texCoord);
+                    else if (node.op == LayerOp::Occlusion && m.occlusionTexture.index != -1 &&
+                             m.occlusionTexture.texCoord != 0)
+                        refuseTexCoord("occlusionTexture", m.occlusionTexture.texCoord);
             }
             scene_.materials.push_back(material);
         }

@@ -107,6 +107,13 @@ private:
             if (m.baseColorTexture >= 0)
                 pbr["baseColorTexture"] = {{"index", m.baseColorTexture}};
             json material = {{"name", m.name}, {"pbrMetallicRoughness", pbr}};
+            if (m.emissiveFactor != glm::vec3(0.0f))
+                material["emissiveFactor"] = {m.emissiveFactor.r, m.emissiveFactor.g,
+                                              m.emissiveFactor.b};
+            if (m.emissiveTexture >= 0)
+                material["emissiveTexture"] = {{"index", m.emissiveTexture}};
+            if (m.occlusionTexture >= 0)
+                material["occlusionTexture"] = {{"index", m.occlusionTexture}};
             if (m.doubleSided)
                 material["doubleSided"] = true;
             json extensions = json::object();

@@ -64,6 +64,8 @@ constexpr Builtin kLayers[] = {
     {"reflection", LayerOp::Reflection},
     {"refraction", LayerOp::Refraction},
     {"transmission", LayerOp::Transmission},
+    {"emissive", LayerOp::Emissive},
+    {"occlusion", LayerOp::Occlusion},
 };
 
 struct Function {
@@ -443,6 +445,7 @@ private:
         };
         switch (node.op) {
         case LayerOp::Number:
+        case LayerOp::Occlusion:
         case LayerOp::Transmission: node.type = LayerType::Scalar; return true;
         case LayerOp::Alpha:
             if (type(0) != LayerType::Colour)
@@ -768,6 +771,45 @@ std::string builtinLayers(const Material& material) {
                    : "fresnel(reflection, factor * refraction)";
     }
     return "base";
+}
+
+LayerExpression bindLayers(const LayerExpression& expression, const Material& material) {
+    LayerExpression bound;
+    std::vector<int> index(expression.nodes.size());
+    const auto add = [&](LayerNode node) {
+        bound.nodes.push_back(std::move(node));
+        return static_cast<int>(bound.nodes.size()) - 1;
+    };
+    for (std::size_t i = 0; i < expression.nodes.size(); ++i) {
+        LayerNode node = expression.nodes[i];
+        for (int& arg : node.args)
+            arg = index[static_cast<std::size_t>(arg)];
+        if (node.op == LayerOp::Emissive) {
+            LayerNode factor = node;
+            factor.op = LayerOp::Rgb;
+            factor.value = material.emissiveFactor;
+            if (material.emissiveTexture < 0) {
+                node = factor;
+            } else {
+                LayerNode map = node;
+                map.op = LayerOp::Texture;
+                map.texture = material.emissiveTexture;
+                node.op = LayerOp::Multiply;
+                node.args = {add(factor), add(map)};
+            }
+        } else if (node.op == LayerOp::Occlusion) {
+            if (material.occlusionTexture < 0) {
+                node.op = LayerOp::Number;
+                node.value = glm::vec3(1.0f);
+            } else {
+                node.op = LayerOp::Texture;
+                node.texture = material.occlusionTexture;
+                node.red = true;
+            }
+        }
+        index[i] = add(std::move(node));
+    }
+    return bound;
 }
 
 bool layersBlur(const LayerExpression& expression, bool refraction) {

@@ -327,7 +327,13 @@ private:
                 break;
             }
             case LayerOp::Transmission: out = glm::vec4(material.transmission); break;
-            case LayerOp::Texture: out = lookup(node, glm::vec2(0.0f)); break;
+            case LayerOp::Texture:
+                out = lookup(node, glm::vec2(0.0f));
+                if (node.red)
+                    out = glm::vec4(out.r);
+                break;
+            case LayerOp::Emissive:
+            case LayerOp::Occlusion: break; // bound to textures and constants (bindLayers)
             case LayerOp::Add: out = arg(0) + arg(1); break;
             case LayerOp::Subtract: out = arg(0) - arg(1); break;
             case LayerOp::Multiply: out = arg(0) * arg(1); break;
@@ -603,7 +609,7 @@ Result<TraceResult> traceFrame(const Scene& scene, const Camera& camera,
                                            "tracer has none of (it traces the rays instead)"};
         if (problem)
             return Error{"material '" + m.name + "': " + describeLayerProblem(*problem)};
-        layers[i] = std::move(parsed.expression);
+        layers[i] = bindLayers(parsed.expression, m);
     }
 
     const Tracer tracer(scene, settings, rtc.get(), geometries, textures, layers);

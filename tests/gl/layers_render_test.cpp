@@ -84,10 +84,10 @@ TEST(LayerRender, ASplitThatBlendingCannotFormIsRefusedNamingTheMaterialAndOpera
         (*renderer)->renderFrame(*scene.findCamera("gallery"), units(1));
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.error().message,
-              "material 'Panel': extras.vitrum.layers, column 51: '+' joins terms that each "
+              "material 'Panel': extras.vitrum.layers, column 50: '+' joins terms that each "
               "need passes of their own (3 and 2 texture units, 1 a pass), which framebuffer "
               "blending cannot combine (the paper's Eq. 4); group the expression so that one "
-              "side fits a pass, or allow more units (1 texture units a pass)");
+              "side fits a pass, or allow more units");
     // The same renderer draws again at units that suffice.
     EXPECT_TRUE((*renderer)->renderFrame(*scene.findCamera("gallery"), units(2)));
     EXPECT_NO_GL_ERROR();

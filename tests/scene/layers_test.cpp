@@ -66,8 +66,8 @@ TEST(LayerParse, ReadsConstantsTexturesAndDefinitions) {
 TEST(LayerParse, RefusesBadExpressionsNamingTheColumnAndTheReason) {
     EXPECT_EQ(problemOf("base * refelction"),
               "8: unknown layer 'refelction' (layers: base, factor, vertex_colour, lighting, "
-              "reflection, refraction, transmission, textures texture(i), and the "
-              "expression's own definitions)");
+              "reflection, refraction, transmission, emissive, occlusion, textures texture(i), "
+              "and the expression's own definitions)");
     EXPECT_EQ(problemOf("lerp(base, reflection, reflection)"),
               "24: type mismatch: lerp's factor must be a scalar, not a colour (alpha(...) "
               "takes a colour's alpha)");
@@ -113,6 +113,31 @@ TEST(LayerParse, RefusesBadExpressionsNamingTheColumnAndTheReason) {
     for (int i = 0; i < 300; ++i)
         long_sum += " + base";
     EXPECT_EQ(problemOf(long_sum), "895: more than 256 terms");
+}
+
+TEST(LayerBind, EmissiveAndOcclusionBecomeTheMaterialsMapsOrConstants) {
+    const LayerExpression e = parsed("base * lighting * occlusion + emissive");
+    Material plain;
+    const LayerExpression none = bindLayers(e, plain);
+    // Without maps: occlusion 1, emissive its factor (black).
+    EXPECT_EQ(none.nodes.size(), e.nodes.size());
+    int constants = 0;
+    for (const LayerNode& n : none.nodes)
+        constants += n.op == LayerOp::Number || n.op == LayerOp::Rgb;
+    EXPECT_EQ(constants, 2);
+    Material mapped;
+    mapped.emissiveFactor = glm::vec3(1.0f, 0.5f, 0.25f);
+    mapped.emissiveTexture = 3;
+    mapped.occlusionTexture = 1;
+    const LayerExpression bound = bindLayers(e, mapped);
+    ASSERT_EQ(bound.nodes.size(), e.nodes.size() + 2); // emissive: factor × map
+    std::vector<int> textures;
+    for (const LayerNode& n : bound.nodes)
+        if (n.op == LayerOp::Texture)
+            textures.push_back(n.texture * (n.red ? -1 : 1));
+    EXPECT_EQ(textures, (std::vector<int>{-1, 3})); // occlusion's red, then the emissive map
+    EXPECT_EQ(layerTextureUnits(bound, bound.root(), false), 2);
+    EXPECT_EQ(bound.nodes.back().op, LayerOp::Add);
 }
 
 TEST(LayerCheck, RefusesLayersTheMaterialDoesNotHave) {

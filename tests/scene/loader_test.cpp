@@ -960,7 +960,7 @@ const std::vector<BadInput>& badInputs() {
          },
          "materials[0] \"tile\": extras.vitrum.layers, column 8: unknown layer 'lightning' "
          "(layers: base, factor, vertex_colour, lighting, reflection, refraction, transmission, "
-         "textures texture(i), and the expression's own definitions)"},
+         "emissive, occlusion, textures texture(i), and the expression's own definitions)"},
         {"layer expression with a layer its material lacks",
          [](const fs::path& dir) {
              return writeGltf(

@@ -1,7 +1,7 @@
-#include "vitrum/shapes.h"
 #include "support/test_scenes.h"
 #include "vitrum/log.h"
 #include "vitrum/scene_io.h"
+#include "vitrum/shapes.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
