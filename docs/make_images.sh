@@ -70,4 +70,21 @@ exact.
 TEXT
 table --mapping grid:1 grid:4 projective -- \
     ":cube" "scenes/glass_cube.glb:corner" "scenes/facing_mirrors.glb:corridor"
+
+cat >>"$page" <<TEXT
+
+## Layer expressions at k = 8 and k = 2 texture units a pass
+
+Materials shaded by their own expressions (README "Layer expressions"): the gallery's stained
+glass (\`base * refraction\`), a tinted mirror under a dirt map and a panel of five units;
+the rippled pool's Fresnel-mixed water seen through a scrolling ripple map, with caustics on
+its tiles (at time 0); the brushed-metal floor blurred by its roughness map. Each column a
+\`--texture-units\`: at 2 the panel is drawn in three passes and the water in two, and the
+pictures are the same.
+
+TEXT
+table --texture-units 8 2 -- \
+    "scenes/layer_gallery.glb:gallery" "scenes/layer_gallery.glb:panel" \
+    "scenes/rippled_pool.glb:above" "scenes/rippled_pool.glb:grazing" \
+    "scenes/brushed_metal.glb:floor"
 echo "make_images: wrote $page"

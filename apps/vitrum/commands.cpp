@@ -525,6 +525,9 @@ int runRender(const RenderOptions& options) {
         return renderPath(options, *scene, *camera, settings, context->info().renderer, *renderer);
     }
 
+    if (!(options.time >= 0.0 && options.time <= 1e6))
+        return fail("--time " + formatNumber(options.time) + ": must be 0 to 1000000 seconds");
+    settings.time = options.time; // the same picture every frame, and every run
     std::vector<double> milliseconds, planMilliseconds;
     FrameStats stats;
     for (int frame = 0; frame < options.frames; ++frame) {

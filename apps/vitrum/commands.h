@@ -62,6 +62,7 @@ struct RenderOptions {
     std::string out = "out/render.png";
     int msaa = 0;
     int frames = 5;
+    double time = 0.0; // s: the scene's clock for every frame of a still render
     PortalOptions portals;
     std::string debugViews; // a folder for every view's image, or empty
     std::string maskOut;    // the PNG of pixels seen through mirrors and glass, or empty

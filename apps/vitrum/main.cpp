@@ -118,6 +118,11 @@ int main(int argc, char** argv) {
     renderCommand->add_option("--frames", render.frames, "Frames to time; the median is reported")
         ->capture_default_str()
         ->check(CLI::Range(1, 10000));
+    renderCommand
+        ->add_option("--time", render.time,
+                     "The scene's clock in seconds for every frame (layer textures scroll by it); "
+                     "a --path keeps its own")
+        ->capture_default_str();
     addPortalOptions(renderCommand, render.portals);
     renderCommand->add_option("--debug-views", render.debugViews,
                               "Also write every portal view's image into this folder");

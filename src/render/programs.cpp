@@ -167,7 +167,8 @@ Status ProgramVariants::splitMaterials(int textureUnits) {
             if (!problem)
                 problem = split.problem;
             if (problem)
-                return Error{"material '" + m.name + "': " + describeLayerProblem(*problem)};
+                return Error{scene_.source + ": material '" + m.name +
+                             "': " + describeLayerProblem(*problem)};
             std::vector<MaterialPass>& out = whole ? wholes_[i] : passes_[i];
             out.clear();
             for (const LayerPass& pass : split.passes) {

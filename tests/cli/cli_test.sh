@@ -130,6 +130,43 @@ for args in "render --nonsense" "bench table1 --frames many"; do
     rc=$?
     if [[ $rc -eq 1 ]]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL exit code of '$args': $rc, not 1"; fi
 done
+# Layer expressions (README "Layer expressions"): a triangle whose material mixes two textures
+# of one 1x1 image.
+"${py[@]}" - "$work" <<'PY'
+import base64, json, struct, sys, zlib
+work = sys.argv[1]
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 2, 0, 0, 0)) +
+       chunk(b"IDAT", zlib.compress(b"\x00\x80\x40\x20")) + chunk(b"IEND", b""))
+positions = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<6f", 0, 0, 1, 0, 0, 1)
+def scene(layers):
+    return {"asset": {"version": "2.0"},
+            "buffers": [{"byteLength": len(positions), "uri": "data:application/octet-stream;base64," +
+                         base64.b64encode(positions).decode()}],
+            "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                           "min": [0, 0, 0], "max": [1, 1, 0]},
+                          {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}],
+            "images": [{"uri": "data:image/png;base64," + base64.b64encode(png).decode()}],
+            "textures": [{"source": 0}, {"source": 0}],
+            "materials": [{"name": "tile", "extras": {"vitrum": {"layers": layers}}}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "material": 0}]}],
+            "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}],
+            "nodes": [{"name": "tri", "mesh": 0}, {"name": "cam", "camera": 0, "translation": [0.3, 0.3, 2]}],
+            "scenes": [{"nodes": [0, 1]}], "scene": 0}
+for name, layers in [("layered", "(texture(0) + texture(1)) * (lighting + 0.5 * texture(1))"),
+                     ("misspelt", "base * lightning"),
+                     ("eq4", "(texture(0) + texture(1)) * (texture(0) - texture(1))")]:
+    json.dump(scene(layers), open(f"{work}/{name}.gltf", "w"))
+PY
+expect_output "a layered material renders" "^rendered $work/layered.gltf" render "$work/layered.gltf" --size 64x48 --frames 1 "${out[@]}"
+expect_output "split into passes of one unit" "^rendered $work/layered.gltf" render "$work/layered.gltf" --size 64x48 --frames 1 --texture-units 1 "${out[@]}"
+expect_refusal "a misspelt layer" "^vitrum: error: $work/misspelt.gltf: materials\[0\] \"tile\": extras.vitrum.layers, column 8: unknown layer 'lightning' \(layers: base," render "$work/misspelt.gltf" "${out[@]}"
+expect_refusal "a split blending cannot form (Eq. 4)" "^vitrum: error: $work/eq4.gltf: material 'tile': extras.vitrum.layers, column 27: '\*' joins terms that each need passes of their own \(2 and 2 texture units, 1 a pass\)" render "$work/eq4.gltf" --texture-units 1 "${out[@]}"
+expect_refusal "texture units out of range" "^vitrum: error: --texture-units 300: must be 1 to 256, or 0 for all this GL has$" render --texture-units 300 "${out[@]}"
+expect_refusal "more texture units than this GL has" "^vitrum: error: texture units 250: this GL allows 1 to [0-9]+ a pass \(GL_MAX_TEXTURE_IMAGE_UNITS [0-9]+, less the 10 vitrum keeps\)$" render --texture-units 250 "${out[@]}"
+expect_refusal "a negative time" "^vitrum: error: --time -1: must be 0 to 1000000 seconds$" render --time -1 "${out[@]}"
 expect_refusal "cache error NaN" "^vitrum: error: --cache-error nan: must be 0 to 1000 pixels" render --cache-error nan "${out[@]}"
 expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': expected paper, paper-center, axis, apparent-depth, vertex or none" render --refraction bent "${out[@]}"
 expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" render --max-depth -1 "${out[@]}"

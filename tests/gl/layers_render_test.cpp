@@ -84,10 +84,12 @@ TEST(LayerRender, ASplitThatBlendingCannotFormIsRefusedNamingTheMaterialAndOpera
         (*renderer)->renderFrame(*scene.findCamera("gallery"), units(1));
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.error().message,
-              "material 'Panel': extras.vitrum.layers, column 50: '+' joins terms that each "
-              "need passes of their own (3 and 2 texture units, 1 a pass), which framebuffer "
-              "blending cannot combine (the paper's Eq. 4); group the expression so that one "
-              "side fits a pass, or allow more units");
+              kScenes +
+                  "layer_gallery.glb: material 'Panel': extras.vitrum.layers, column 50: '+' joins "
+                  "terms that each "
+                  "need passes of their own (3 and 2 texture units, 1 a pass), which framebuffer "
+                  "blending cannot combine (the paper's Eq. 4); group the expression so that one "
+                  "side fits a pass, or allow more units");
     // The same renderer draws again at units that suffice.
     EXPECT_TRUE((*renderer)->renderFrame(*scene.findCamera("gallery"), units(2)));
     EXPECT_NO_GL_ERROR();
@@ -182,8 +184,9 @@ TEST(LayerRender, AnExpressionGivenThroughTheApiIsCheckedBeforeItReachesGl) {
         (*renderer)->renderFrame(*scene.findCamera("front"), units(0));
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.error().message,
-              "material 'Glass': extras.vitrum.layers, column 35: expected ',' or ')' in fresnel's "
-              "arguments, found the end");
+              kScenes + "glass_cube.glb: material 'Glass': extras.vitrum.layers, column 35: "
+                        "expected ',' or ')' in fresnel's "
+                        "arguments, found the end");
     EXPECT_NO_GL_ERROR();
 }
 
