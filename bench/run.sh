@@ -161,6 +161,17 @@ gnuplot -e "data='$results'; out='$charts'" bench/charts.gp
 
 cat >>"$out" <<'EOF'
 
+## Layer expressions
+
+The cost of extra passes, of blur()'s mip chain and of compiling expressions, and the
+built-in materials as expressions against the build before them. `bench/layers.py` measures
+them; `make bench` does not run it (its A/B needs a build from before layer expressions, and
+it takes about half an hour); this is its last result, `bench/results/layers.md`:
+
+EOF
+sed 's/^/> /; s/^> $/>/' "$results/layers.md" >>"$out"
+cat >>"$out" <<'EOF'
+
 ## CPU side: planning, portal math, loading (micro-benchmarks)
 
 Google Benchmark (Debian's library is built without optimisation, which it warns about; the

@@ -432,12 +432,19 @@ def glass_prism():
     g.write("glass_prism.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
 
 
-def water_pool():
+def water_pool(layered=False):
+    """The pool; `layered`: rippled_pool.glb, whose water's reflection and refraction are
+    looked up through a scrolling ripple map and mixed by Fresnel, with caustics moving over
+    the basin's tiles."""
     g = Stage()
     paving = g.lit("Paving", (1, 1, 1), g.texture("paving", checker_png(
         (200, 190, 170), (160, 150, 135), cells=4)))
     tiles = g.lit("Tiles", (1, 1, 1), g.texture("tiles", tiles_png()))
     wall = g.lit("Wall", (1, 1, 1), g.texture("stripes", stripes_png()))
+    if layered:
+        ripples = g.texture("ripples", ripples_png())
+        caustics = g.texture("caustics", caustics_png())
+        g.layered(tiles, "base * (lighting + 0.5 * texture(%d, 0.05, 0.03))" % caustics)
     # The basin: x in [-1.5, 1.5], z in [-1, 1], 1.2 m deep, sunk into a 7 m × 7 m floor.
     hx, hz, depth, size = 1.5, 1.0, 1.2, 4.5
     g.thing("Floor", merge(floor_rect(-size, size, hz, size),
@@ -455,6 +462,10 @@ def water_pool():
     # The water: 1 mm clear of the basin, its surface 10 cm below the rim.
     gap, surface = 0.001, -0.1
     water = g.glass("Water", (0.85, 0.95, 1.0), 1.333, depth)
+    if layered:
+        g.layered(water, "waves = texture(%d, 0.03, 0.02); "
+                         "fresnel(offset(reflection, waves, 0.01), "
+                         "factor * offset(refraction, waves, 0.02))" % ripples)
     g.thing("Water", box(2 * (hx - gap), surface - d - gap, 2 * (hz - gap)), water,
             translation=[0, (surface + d + gap) / 2, 0])
     # On the bottom, inside the water and clear of its faces.
@@ -467,8 +478,10 @@ def water_pool():
     g.sun("Sun", [-0.3, -1, -0.5], 0.6)
     g.camera("above", [0.3, 3.0, 1.3], [0, d, 0], 50)
     g.camera("grazing", [0.3, 0.3, 1.8], [0, -0.25, -1.5], 45)
-    g.camera("under_water", [0.9, -0.9, 0.6], [-0.3, -0.1, -0.4], 70)
-    g.write("water_pool.glb", [0.45, 0.6, 0.8], [0.2, 0.2, 0.2])
+    if not layered:
+        g.camera("under_water", [0.9, -0.9, 0.6], [-0.3, -0.1, -0.4], 70)
+    g.write("rippled_pool.glb" if layered else "water_pool.glb", [0.45, 0.6, 0.8],
+            [0.2, 0.2, 0.2])
 
 
 def facing_mirrors():
@@ -729,48 +742,6 @@ def brushed_metal():
     g.write("brushed_metal.glb", [0.05, 0.06, 0.08], [0.15, 0.15, 0.15])
 
 
-def rippled_pool():
-    """water_pool.glb with layers: the water's reflection and refraction looked up through a
-    scrolling ripple map and mixed by Fresnel, moving caustics over the basin's tiles."""
-    g = Stage()
-    paving = g.lit("Paving", (1, 1, 1), g.texture("paving", checker_png(
-        (200, 190, 170), (160, 150, 135), cells=4)))
-    tiles = g.lit("Tiles", (1, 1, 1), g.texture("tiles", tiles_png()))
-    wall = g.lit("Wall", (1, 1, 1), g.texture("stripes", stripes_png()))
-    ripples = g.texture("ripples", ripples_png())
-    caustics = g.texture("caustics", caustics_png())
-    g.layered(tiles, "base * (lighting + 0.5 * texture(%d, 0.05, 0.03))" % caustics)
-    hx, hz, depth, size = 1.5, 1.0, 1.2, 4.5
-    g.thing("Floor", merge(floor_rect(-size, size, hz, size),
-                           floor_rect(-size, size, -size, -hz),
-                           floor_rect(-size, -hx, -hz, hz),
-                           floor_rect(hx, size, -hz, hz)), paving)
-    d = -depth
-    g.thing("Basin", merge(floor_rect(-hx, hx, -hz, hz, d, 2),
-                           quad([-hx, d, -hz], [2 * hx, 0, 0], [0, depth, 0], 2),
-                           quad([hx, d, hz], [-2 * hx, 0, 0], [0, depth, 0], 2),
-                           quad([-hx, d, hz], [0, 0, -2 * hz], [0, depth, 0], 2),
-                           quad([hx, d, -hz], [0, 0, 2 * hz], [0, depth, 0], 2)), tiles)
-    g.thing("BackWall", quad([-size, 0, -size], [2 * size, 0, 0], [0, 2.5, 0], 0.5), wall)
-    gap, surface = 0.001, -0.1
-    water = g.glass("Water", (0.85, 0.95, 1.0), 1.333, depth)
-    g.layered(water, "waves = texture(%d, 0.03, 0.02); "
-                     "fresnel(offset(reflection, waves, 0.01), "
-                     "factor * offset(refraction, waves, 0.02))" % ripples)
-    g.thing("Water", box(2 * (hx - gap), surface - d - gap, 2 * (hz - gap)), water,
-            translation=[0, (surface + d + gap) / 2, 0])
-    bottom = d + 2 * gap
-    g.thing("RedBox", box(0.4, 0.4, 0.4), g.lit("Red", (0.8, 0.12, 0.08)),
-            translation=[-0.6, bottom + 0.2, 0.25], rotation=quat_axis_angle((0, 1, 0), 20))
-    g.thing("YellowBox", box(0.3, 0.6, 0.3), g.lit("Yellow", (0.9, 0.75, 0.1)),
-            translation=[0.7, bottom + 0.3, -0.35], rotation=quat_axis_angle((0, 1, 0), -35))
-    g.point_light("Lamp", [0.5, 3.0, 2.0], 14, (1, 0.95, 0.88))
-    g.sun("Sun", [-0.3, -1, -0.5], 0.6)
-    g.camera("above", [0.3, 3.0, 1.3], [0, d, 0], 50)
-    g.camera("grazing", [0.3, 0.3, 1.8], [0, -0.25, -1.5], 45)
-    g.write("rippled_pool.glb", [0.45, 0.6, 0.8], [0.2, 0.2, 0.2])
-
-
 def unlit_panels():
     g = Gltf("vitrum scenes/make_examples.py")
     g.doc["extensionsUsed"] = ["KHR_materials_unlit"]
@@ -806,5 +777,5 @@ if __name__ == "__main__":
     facing_mirrors()
     glass_slab()
     layer_gallery()
-    rippled_pool()
+    water_pool(layered=True)
     brushed_metal()

@@ -530,6 +530,8 @@ int runRender(const RenderOptions& options) {
     settings.time = options.time; // the same picture every frame, and every run
     std::vector<double> milliseconds, planMilliseconds;
     FrameStats stats;
+    std::size_t programsCompiled = 0;
+    double compileMilliseconds = 0.0;
     for (int frame = 0; frame < options.frames; ++frame) {
         const auto start = std::chrono::steady_clock::now();
         Result<FrameStats> drawn = renderer->renderFrame(*camera, settings);
@@ -540,6 +542,8 @@ int runRender(const RenderOptions& options) {
         milliseconds.push_back(std::chrono::duration<double, std::milli>(end - start).count());
         stats = drawn.value();
         planMilliseconds.push_back(stats.planMilliseconds);
+        programsCompiled += stats.programsCompiled;
+        compileMilliseconds += stats.compileMilliseconds;
     }
     const Image8 image = toSrgb8(renderer->readFrame());
     std::optional<FramePoints> points;
@@ -575,6 +579,8 @@ int runRender(const RenderOptions& options) {
                 describePortalImages(settings, stats).c_str(), settings.maxDepth);
     std::printf("  %zu triangles drawn in %zu draw calls; %s\n", stats.trianglesDrawn,
                 stats.drawCalls, portalSummary(*scene).c_str());
+    std::printf("  %zu GL programs compiled in %.0f ms (by the first frame, kept for the rest)\n",
+                programsCompiled, compileMilliseconds);
     printFrameFiles({options.out, options.maskOut, options.pointsOut});
     if (!options.debugViews.empty())
         std::printf("  wrote %zu view images to %s\n", renderer->viewImages().size(),

@@ -9,4 +9,9 @@ namespace vitrum {
 // is 1 GiB.
 inline constexpr int kMaxImageSide = 16384;
 
+// The largest index of refraction vitrum reads (KHR_materials_ior): beyond every real
+// material (diamond 2.42, the densest glasses about 2.1), and far from where Snell's and
+// Fresnel's formulas lose their float precision.
+inline constexpr double kMaxIor = 10.0;
+
 } // namespace vitrum

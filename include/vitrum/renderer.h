@@ -19,6 +19,11 @@ struct FrameStats {
     std::size_t views = 0;         // the root and every portal view
     std::int64_t portalPixels = 0; // of every portal view's image together
     double planMilliseconds = 0.0; // CPU time spent planning the view tree
+    // GL programs compiled and linked for this frame (the first frame that needs a pass of a
+    // material's layer expression, a view geometry or an output builds it; later ones reuse
+    // it), and the CPU time that took.
+    std::size_t programsCompiled = 0;
+    double compileMilliseconds = 0.0;
     // The image cache (RenderSettings::cache, cutFallback), this frame: views not drawn because
     // a kept image stood for them, views drawn fresh and kept, kept images evicted, cut paths
     // that showed a latest image; and what it holds after the frame.

@@ -9,6 +9,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <initializer_list>
 #include <string_view>
 
@@ -188,6 +189,8 @@ Status ProgramVariants::splitMaterials(int textureUnits) {
 
 Status ProgramVariants::prepare(const std::vector<ProgramKey::Geometry>& geometries, bool points,
                                 bool grid, bool fades, int textureUnits) {
+    lastCompiled_ = 0;
+    lastCompileMilliseconds_ = 0.0;
     if (textureUnits != textureUnits_)
         if (Status split = splitMaterials(textureUnits); !split)
             return split;
@@ -213,9 +216,14 @@ Status ProgramVariants::prepare(const std::vector<ProgramKey::Geometry>& geometr
                         key.fade = fading;
                         if (programs_.contains(key))
                             continue;
+                        const auto start = std::chrono::steady_clock::now();
                         Result<gl::Program> built = buildProgram(key, listedLights_, material.name);
                         if (!built)
                             return built.error();
+                        ++lastCompiled_;
+                        lastCompileMilliseconds_ += std::chrono::duration<double, std::milli>(
+                                                        std::chrono::steady_clock::now() - start)
+                                                        .count();
                         const GLuint id = built->id();
                         glProgramUniform3fv(id, shader::kAmbient, 1,
                                             glm::value_ptr(scene_.settings.ambient));

@@ -102,6 +102,10 @@ public:
         return blurs_[static_cast<std::size_t>(material)][refraction ? 1 : 0];
     }
 
+    // What the last prepare() compiled: programs and milliseconds.
+    std::size_t lastCompiled() const { return lastCompiled_; }
+    double lastCompileMilliseconds() const { return lastCompileMilliseconds_; }
+
     // The variant for `key`; null when prepare() did not make it.
     Compiled* find(const ProgramKey& key);
 
@@ -116,6 +120,8 @@ private:
     std::vector<std::vector<MaterialPass>> passes_, wholes_; // by material
     std::vector<std::array<bool, 2>> blurs_;                 // by material
     std::map<ProgramKey, Compiled> programs_;
+    std::size_t lastCompiled_ = 0;
+    double lastCompileMilliseconds_ = 0.0;
 };
 
 } // namespace vitrum

@@ -829,6 +829,8 @@ struct Renderer::Impl {
                          " vitrum keeps)"};
         if (Status prepared = preparePrograms(tree, settings); !prepared)
             return prepared.error();
+        stats.programsCompiled = programs.lastCompiled();
+        stats.compileMilliseconds = programs.lastCompileMilliseconds();
         currentProgram = 0; // the host may have used programs of its own since
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, shader::kLightsBinding, gpu.lights.id());
         glBindBufferBase(GL_UNIFORM_BUFFER, shader::kLightsBinding, gpu.lights.id());

@@ -428,10 +428,18 @@ private:
                                           prefix + "KHR_materials_volume.thicknessFactor");
             if (const json* ior = member(extension("KHR_materials_ior"), "ior")) {
                 const auto v = number(ior);
-                if (!v || !isFloat(*v) || *v <= 0.0)
-                    refuse(object, "extensions.KHR_materials_ior.ior " +
-                                       (v ? formatNumber(*v) : ior->dump()) +
-                                       " must be a number greater than 0");
+                const std::string prefix =
+                    "extensions.KHR_materials_ior.ior " + (v ? formatNumber(*v) : ior->dump());
+                // 0 is the extension's own value for KHR_materials_specular's full control of
+                // reflection, which vitrum does not read; Snell's law needs n >= 1.
+                if (v && *v == 0.0)
+                    refuse(object, prefix +
+                                       ": 0 serves KHR_materials_specular, which vitrum "
+                                       "does not support; give the index itself (1 to " +
+                                       formatNumber(kMaxIor) + ")");
+                if (!v || !isFloat(*v) || *v < 1.0 || *v > kMaxIor)
+                    refuse(object, prefix + " must be a number from 1 to " + formatNumber(kMaxIor) +
+                                       " (below 1 KHR_materials_ior allows only 0)");
                 material.ior = static_cast<float>(*v);
             }
             for (const json* e : {transmission, volume})

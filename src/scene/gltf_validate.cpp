@@ -1,10 +1,12 @@
 #include "scene/gltf_validate.h"
 
 #include "scene/gltf_refusal.h"
+#include "vitrum/geometry.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <set>
 
 namespace vitrum::gltf {
@@ -735,14 +737,23 @@ void checkCameras(const tinygltf::Model& model) {
         if (c.type != "perspective")
             refuse(object, "type " + quoted(c.type) + " is not perspective (VALUE_NOT_IN_LIST)");
         const tinygltf::PerspectiveCamera& p = c.perspective;
+        // Finite as the 32-bit floats vitrum computes with.
         auto positive = [](double v) { return std::isfinite(static_cast<float>(v)) && v > 0.0; };
         if (!positive(p.yfov))
-            refuse(object, "yfov must be a positive number");
+            refuse(object, "yfov " + formatNumber(p.yfov) + " must be a positive number");
+        if (p.yfov >= std::numbers::pi)
+            refuse(object, "yfov " + formatNumber(p.yfov) +
+                               " must be less than pi: no perspective sees 180 degrees or more "
+                               "(CAMERA_YFOV_GEQUAL_PI)");
         if (!positive(p.znear))
-            refuse(object, "znear must be a positive number");
+            refuse(object, "znear " + formatNumber(p.znear) + " must be a positive number");
         // tinygltf gives 0 for an absent zfar or aspectRatio.
-        if (p.zfar != 0.0 && !(positive(p.zfar) && p.zfar > p.znear))
-            refuse(object, "zfar must be greater than znear (CAMERA_ZFAR_LEQUAL_ZNEAR)");
+        if (p.zfar != 0.0 && !positive(p.zfar))
+            refuse(object, "zfar " + formatNumber(p.zfar) +
+                               " must be a positive number a 32-bit float holds");
+        if (p.zfar != 0.0 && !(p.zfar > p.znear))
+            refuse(object, "zfar " + formatNumber(p.zfar) + " must be greater than znear " +
+                               formatNumber(p.znear) + " (CAMERA_ZFAR_LEQUAL_ZNEAR)");
         if (p.aspectRatio != 0.0 && !positive(p.aspectRatio))
             refuse(object, "aspectRatio must be a positive number");
     }

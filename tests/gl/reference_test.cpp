@@ -5,6 +5,7 @@
 #include "support/test_scenes.h"
 #include "vitrum/metrics.h"
 #include "vitrum/renderer.h"
+#include "vitrum/shapes.h"
 #include "vitrum/tracer.h"
 
 namespace vitrum {
@@ -117,15 +118,24 @@ RenderSettings fineMirror() {
     return settings;
 }
 
-TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
-    Camera view;
-    Scene scene = mirrorRoom(test::mirrorMaterial(0.9f), view);
+// Renders the mirror room's scene both ways and expects them to agree above 40 dB where the
+// view sees the portal, which fills a good part of it; returns the pair.
+Pair expectAgreementInTheMask(Scene& scene, const Camera& view) {
     (void)finalizeScene(scene);
     const Pair pair = renderBoth(scene, view, fineMirror());
     Result<ImageMetrics> m = compareImages(pair.reference, pair.raster, &pair.mask);
-    ASSERT_TRUE(m) << m.error().message;
-    EXPECT_GT(m->pixels, 4000u); // the mirror fills a good part of the view
-    EXPECT_GE(m->psnr, 40.0);
+    EXPECT_TRUE(m) << m.error().message;
+    if (m) {
+        EXPECT_GT(m->pixels, 4000u);
+        EXPECT_GE(m->psnr, 40.0);
+    }
+    return pair;
+}
+
+TEST(Reference, MirrorsAgreeAbove40dBInTheMask) {
+    Camera view;
+    Scene scene = mirrorRoom(test::mirrorMaterial(0.9f), view);
+    const Pair pair = expectAgreementInTheMask(scene, view);
     // The box is in the reflection (and, by the PSNR, where the tracer puts it).
     int blue = 0;
     for (size_t i = 0; i < pair.raster.rgba.size(); i += 4)
@@ -154,12 +164,7 @@ TEST(Reference, ALayeredMirrorAgreesAbove40dBInTheMask) {
         }
     scene.images.push_back(std::move(stain));
     scene.textures.push_back({0, {}});
-    (void)finalizeScene(scene);
-    const Pair pair = renderBoth(scene, view, fineMirror());
-    Result<ImageMetrics> m = compareImages(pair.reference, pair.raster, &pair.mask);
-    ASSERT_TRUE(m) << m.error().message;
-    EXPECT_GT(m->pixels, 4000u);
-    EXPECT_GE(m->psnr, 40.0);
+    const Pair pair = expectAgreementInTheMask(scene, view);
     // And the expression shows: the plain mirror's picture is far from it.
     Camera same;
     Scene plain = mirrorRoom(test::mirrorMaterial(1.0f), same);
@@ -168,6 +173,17 @@ TEST(Reference, ALayeredMirrorAgreesAbove40dBInTheMask) {
     Result<ImageMetrics> apart = compareImages(pair.raster, unlayered.raster, &pair.mask);
     ASSERT_TRUE(apart);
     EXPECT_LT(apart->psnr, 25.0);
+}
+
+// A thin glass pane in the mirror's place, its layers a Fresnel mix of its reflection and a
+// tinted refraction plus a little lighting: the rasterizer's per-pixel F, portal images and
+// lighting against the tracer's F and rays.
+TEST(Reference, ALayeredFresnelPaneAgreesAbove40dBInTheMask) {
+    Material pane = makeGlassMaterial("pane", glm::vec3(1.0f), 1.5f, 0.0f);
+    pane.layers = "fresnel(reflection, rgb(0.6, 0.8, 1.0) * refraction) + 0.1 * lighting";
+    Camera view;
+    Scene scene = mirrorRoom(pane, view);
+    expectAgreementInTheMask(scene, view);
 }
 
 // The pool's floor and boxes seen through its surface from 40° off the vertical, the walls out

@@ -623,6 +623,31 @@ json triangleWith(const std::function<void(json&)>& edit) {
     return doc;
 }
 
+// The triangle with one material of these members.
+fs::path withMaterial(const fs::path& dir, const json& material) {
+    return writeGltf(dir, triangleWith([&](json& d) { d["materials"] = json::array({material}); }));
+}
+
+// The triangle with one camera, "eye", of these perspective members.
+fs::path withPerspective(const fs::path& dir, const json& perspective) {
+    return writeGltf(
+        dir, triangleWith([&](json& d) {
+            d["cameras"] = json::array(
+                {{{"name", "eye"}, {"type", "perspective"}, {"perspective", perspective}}});
+        }));
+}
+
+// The triangle whose material "bad" has KHR_materials_ior's `ior`.
+fs::path withIor(const fs::path& dir, double ior) {
+    return withMaterial(dir,
+                        {{"name", "bad"}, {"extensions", {{"KHR_materials_ior", {{"ior", ior}}}}}});
+}
+
+// The triangle whose material "tile" has extras.vitrum.layers `layers`.
+fs::path withLayers(const fs::path& dir, const json& layers) {
+    return withMaterial(dir, {{"name", "tile"}, {"extras", {{"vitrum", {{"layers", layers}}}}}});
+}
+
 fs::path glassWith(const fs::path& dir, const json& vitrum) {
     return writeGltf(dir, glassWithSettings(vitrum).withBuffer());
 }
@@ -939,57 +964,46 @@ const std::vector<BadInput>& badInputs() {
                  }));
          },
          "cameras[0] \"top\": orthographic cameras are not supported"},
-        {"ior zero",
+        {"ior zero", [](const fs::path& dir) { return withIor(dir, 0.0); },
+         "materials[0] \"bad\": extensions.KHR_materials_ior.ior 0: 0 serves "
+         "KHR_materials_specular, which vitrum does not support; give the index itself (1 to 10)"},
+        {"ior below one", [](const fs::path& dir) { return withIor(dir, 0.5); },
+         "materials[0] \"bad\": extensions.KHR_materials_ior.ior 0.5 must be a number from 1 to 10 "
+         "(below 1 KHR_materials_ior allows only 0)"},
+        {"ior beyond any material", [](const fs::path& dir) { return withIor(dir, 1e30); },
+         "materials[0] \"bad\": extensions.KHR_materials_ior.ior 1e+30 must be a number from 1 to "
+         "10 (below 1 KHR_materials_ior allows only 0)"},
+        {"yfov of pi or more",
          [](const fs::path& dir) {
-             return writeGltf(dir, triangleWith([](json& d) {
-                                  d["materials"] = json::array(
-                                      {{{"name", "bad"},
-                                        {"extensions", {{"KHR_materials_ior", {{"ior", 0.0}}}}}}});
-                              }));
+             return withPerspective(dir, {{"yfov", 3.5}, {"znear", 0.1}});
          },
-         "materials[0] \"bad\": extensions.KHR_materials_ior.ior 0 must be a number greater than "
-         "0"},
+         "cameras[0] \"eye\": yfov 3.5 must be less than pi: no perspective sees 180 degrees or "
+         "more (CAMERA_YFOV_GEQUAL_PI)"},
+        {"zfar beyond a float",
+         [](const fs::path& dir) {
+             return withPerspective(dir, {{"yfov", 1.0}, {"znear", 0.1}, {"zfar", 1e300}});
+         },
+         "cameras[0] \"eye\": zfar 1e+300 must be a positive number a 32-bit float holds"},
+        {"zfar before znear",
+         [](const fs::path& dir) {
+             return withPerspective(dir, {{"yfov", 1.0}, {"znear", 0.5}, {"zfar", 0.25}});
+         },
+         "cameras[0] \"eye\": zfar 0.25 must be greater than znear 0.5 (CAMERA_ZFAR_LEQUAL_ZNEAR)"},
         {"layer expression that does not parse",
-         [](const fs::path& dir) {
-             return writeGltf(
-                 dir, triangleWith([](json& d) {
-                     d["materials"] = json::array(
-                         {{{"name", "tile"},
-                           {"extras", {{"vitrum", {{"layers", "base * lightning"}}}}}}});
-                 }));
-         },
+         [](const fs::path& dir) { return withLayers(dir, "base * lightning"); },
          "materials[0] \"tile\": extras.vitrum.layers, column 8: unknown layer 'lightning' "
          "(layers: base, factor, vertex_colour, lighting, reflection, refraction, transmission, "
          "emissive, occlusion, textures texture(i), and the expression's own definitions)"},
         {"layer expression with a layer its material lacks",
-         [](const fs::path& dir) {
-             return writeGltf(
-                 dir, triangleWith([](json& d) {
-                     d["materials"] = json::array(
-                         {{{"name", "tile"},
-                           {"extras", {{"vitrum", {{"layers", "lerp(base, reflection, 0.5)"}}}}}}});
-                 }));
-         },
+         [](const fs::path& dir) { return withLayers(dir, "lerp(base, reflection, 0.5)"); },
          "materials[0] \"tile\": extras.vitrum.layers, column 12: reflection: only mirrors and "
          "glass have portal images, and this material is lit"},
         {"layer expression naming a texture the file lacks",
-         [](const fs::path& dir) {
-             return writeGltf(dir, triangleWith([](json& d) {
-                                  d["materials"] = json::array(
-                                      {{{"name", "tile"},
-                                        {"extras", {{"vitrum", {{"layers", "texture(0)"}}}}}}});
-                              }));
-         },
+         [](const fs::path& dir) { return withLayers(dir, "texture(0)"); },
          "materials[0] \"tile\": extras.vitrum.layers, column 1: texture 0 does not exist (the "
          "scene has 0 textures)"},
         {"layer expression that is not text",
-         [](const fs::path& dir) {
-             return writeGltf(dir, triangleWith([](json& d) {
-                                  d["materials"] =
-                                      json::array({{{"name", "tile"},
-                                                    {"extras", {{"vitrum", {{"layers", 3}}}}}}});
-                              }));
-         },
+         [](const fs::path& dir) { return withLayers(dir, 3); },
          "materials[0] \"tile\": extras.vitrum.layers must be a string: a layer expression "
          "(README \"Layer expressions\")"},
         {"second texture coordinates",
