@@ -13,15 +13,18 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 #include <vector>
 
 #include <unistd.h>
@@ -220,6 +223,10 @@ Result<RenderSettings> renderSettings(const std::string& sizeText, const PortalO
 
 namespace {
 
+// Points on the command line lie within this many metres of the origin, so that the
+// direction between two of them is a finite float.
+constexpr float kMaxPointMetres = 1e6f;
+
 // "X,Y,Z": three finite numbers.
 Result<glm::vec3> parsePoint(const std::string& option, const std::string& text) {
     glm::vec3 p(0.0f);
@@ -227,6 +234,10 @@ Result<glm::vec3> parsePoint(const std::string& option, const std::string& text)
     if (std::sscanf(text.c_str(), "%f,%f,%f%c", &p.x, &p.y, &p.z, &end) != 3 ||
         !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         return Error{option + " '" + text + "': expected X,Y,Z in metres, for example 0,1.5,3"};
+    if (glm::any(glm::greaterThan(glm::abs(p), glm::vec3(kMaxPointMetres))))
+        return Error{option + " '" + text + "': each coordinate must be within " +
+                     std::to_string(static_cast<int>(kMaxPointMetres / 1000.0f)) +
+                     " km of the origin"};
     return p;
 }
 
@@ -267,11 +278,12 @@ Result<Camera> chooseCamera(const Scene& scene, const CameraOptions& options) {
         camera.name = "eye " + options.eye;
         camera.world = glm::inverse(glm::lookAt(*eye, *target, glm::vec3(0.0f, 1.0f, 0.0f)));
     }
-    if (options.fovDegrees != 0.0) {
-        if (!(options.fovDegrees > 0.0 && options.fovDegrees < 180.0))
-            return Error{"--fov " + std::to_string(options.fovDegrees) +
-                         ": must be between 0 and 180 degrees"};
-        camera.yfov = glm::radians(static_cast<float>(options.fovDegrees));
+    if (options.fovDegrees) {
+        const double fov = *options.fovDegrees;
+        if (!(fov > 0.0 && fov < 180.0))
+            return Error{"--fov " + formatNumber(fov) +
+                         ": must be more than 0 and less than 180 degrees"};
+        camera.yfov = glm::radians(static_cast<float>(fov));
     }
     return camera;
 }
@@ -385,23 +397,63 @@ struct FrameFiles {
 };
 
 // Writes each file that has a path, each whole or not at all, making missing folders.
+// Checks, before any work, that `path` (given as `option`; a folder when `folder`) can be
+// written: it names something, its folder exists or is made now, it is not a folder itself
+// (or is one, for a folder), and this user may write there.
+Status checkOutput(const std::string& option, const std::string& path, bool folder = false) {
+    namespace fs = std::filesystem;
+    if (path.empty())
+        return Error{option + " '': names no " + (folder ? "folder" : "file")};
+    const fs::path target(path);
+    const fs::path parent = folder                     ? target
+                            : target.has_parent_path() ? target.parent_path()
+                                                       : fs::path(".");
+    std::error_code error;
+    fs::create_directories(parent, error);
+    if (error || !fs::is_directory(parent))
+        return Error{option + " " + path + ": cannot make the folder " + parent.string() + " (" +
+                     (error ? error.message() : "a file of that name is in the way") + ")"};
+    if (!folder && fs::is_directory(target))
+        return Error{option + " " + path + ": is a folder, not a file"};
+    if (::access(parent.c_str(), W_OK) != 0)
+        return Error{option + " " + path + ": cannot write in " + parent.string() + " (" +
+                     std::strerror(errno) + ")"};
+    return {};
+}
+
+// checkOutput for each file of a frame that is asked for (the image unless `withImage` is
+// false: a camera path's statistics alone).
+Status checkFrameFiles(const FrameFiles& files, bool withImage = true) {
+    for (const auto& [option, path, asked] :
+         {std::tuple{"--out", files.image, withImage}, std::tuple{"--mask-out", files.mask, false},
+          std::tuple{"--points-out", files.points, false}})
+        if (asked || !path.empty())
+            if (Status ok = checkOutput(option, path); !ok)
+                return ok;
+    return {};
+}
+
+// Writes the frame's files (each atomically: whole or not at all); when one fails, those
+// already written go too, so that no half set of outputs is left.
 Status writeFrameFiles(const FrameFiles& files, const Image8& image, const Image8* mask,
                        const PointImage* points) {
-    for (const std::string& path : {files.image, files.mask, files.points}) {
-        const std::filesystem::path file(path);
-        if (!path.empty() && file.has_parent_path()) {
-            std::error_code ignored;
-            std::filesystem::create_directories(file.parent_path(), ignored);
-        }
-    }
-    if (Status written = writePng(files.image, image); !written)
-        return written;
+    std::vector<std::string> written;
+    const auto keep = [&](const std::string& path, Status status) {
+        if (status)
+            written.push_back(path);
+        else
+            for (const std::string& done : written)
+                std::remove(done.c_str());
+        return status;
+    };
+    if (Status ok = keep(files.image, writePng(files.image, image)); !ok)
+        return ok;
     if (!files.mask.empty() && mask)
-        if (Status written = writePng(files.mask, *mask); !written)
-            return written;
+        if (Status ok = keep(files.mask, writePng(files.mask, *mask)); !ok)
+            return ok;
     if (!files.points.empty() && points)
-        if (Status written = writePfm(files.points, *points); !written)
-            return written;
+        if (Status ok = keep(files.points, writePfm(files.points, *points)); !ok)
+            return ok;
     return {};
 }
 
@@ -512,6 +564,15 @@ int runRender(const RenderOptions& options) {
     settings.writePoints = !options.maskOut.empty() || !options.pointsOut.empty();
     if (const std::optional<SettingProblem> problem = findProblem(settings))
         return fail(optionProblem(*problem));
+    // Where the outputs go is checked before the scene is read.
+    const bool withImage = options.path.path.empty() || !options.noImages;
+    if (Status writable = checkFrameFiles(
+            {withImage ? options.out : "", options.maskOut, options.pointsOut}, withImage);
+        !writable)
+        return fail(writable.error().message);
+    if (!options.debugViews.empty())
+        if (Status writable = checkOutput("--debug-views", options.debugViews, true); !writable)
+            return fail(writable.error().message);
     Result<std::unique_ptr<DrawingSession>> session = openSession(options.scene, options.camera);
     if (!session)
         return fail(session.error().message);
@@ -559,8 +620,6 @@ int runRender(const RenderOptions& options) {
         !written)
         return fail(written.error().message);
     if (!options.debugViews.empty()) {
-        std::error_code ignored;
-        std::filesystem::create_directories(options.debugViews, ignored);
         for (const ViewImage& view : renderer->viewImages())
             if (Status written =
                     writePng(std::filesystem::path(options.debugViews) / (view.name + ".png"),
@@ -603,6 +662,9 @@ int runTrace(const TraceOptions& options) {
         return fail(optionProblem(*problem, problem->setting == "size" ? options.size : ""));
     if (Status parsed = parseFresnel(options.fresnel, settings.fresnel); !parsed)
         return fail(parsed.error().message);
+    if (Status writable = checkFrameFiles({options.out, options.maskOut, options.pointsOut});
+        !writable)
+        return fail(writable.error().message);
     Result<SceneAndCamera> opened = openSceneAndCamera(options.scene, options.camera);
     if (!opened)
         return fail(opened.error().message);
@@ -718,6 +780,8 @@ int runInfo(const InfoOptions& options) {
 }
 
 int runExportDefault(const std::string& path) {
+    if (Status writable = checkOutput("export-default", path); !writable)
+        return fail(writable.error().message);
     const Scene scene = makeDefaultScene();
     if (Status written = saveSceneGlb(scene, path); !written)
         return fail(written.error().message);

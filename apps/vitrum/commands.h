@@ -43,10 +43,10 @@ struct PortalOptions {
 
 // The camera as typed: a scene camera by name, optionally moved to --eye looking at --target.
 struct CameraOptions {
-    std::string name;        // empty: the scene's first camera (a framing one when it has none)
-    std::string eye;         // "X,Y,Z" in metres, with target; empty: where the camera is
-    std::string target;      // "X,Y,Z", the point looked at (+Y stays up)
-    double fovDegrees = 0.0; // vertical field of view; 0: the camera's own
+    std::string name;   // empty: the scene's first camera (a framing one when it has none)
+    std::string eye;    // "X,Y,Z" in metres, with target; empty: where the camera is
+    std::string target; // "X,Y,Z", the point looked at (+Y stays up)
+    std::optional<double> fovDegrees; // vertical field of view; none: the camera's own
 };
 
 // A camera path as typed: "walkthrough" (the built-in scene's) or a path file, sampled at fps.

@@ -287,7 +287,7 @@ public:
         readSettings(sceneIndex);
         if (sceneIndex != -1)
             for (int root : model_.scenes[static_cast<std::size_t>(sceneIndex)].nodes)
-                visit(root, glm::mat4(1.0f), -1);
+                visit(root);
         assignCells();
         for (const PortalNode& portal : portalNodes_)
             scene_.cellPortals.push_back(buildCellPortal(portal));
@@ -826,7 +826,29 @@ private:
         return it->second;
     }
 
-    void visit(int nodeIndex, const glm::mat4& parentWorld, int cell) {
+    // The node tree under `root`, depth first in glTF's order, with an explicit stack: a
+    // chain of nodes thousands deep must not exhaust the call stack.
+    void visit(int root) {
+        struct Pending {
+            int node;
+            glm::mat4 parentWorld;
+            int cell;
+        };
+        std::vector<Pending> stack{{root, glm::mat4(1.0f), -1}};
+        while (!stack.empty()) {
+            const Pending next = stack.back();
+            stack.pop_back();
+            const auto [world, cell] = visitOne(next.node, next.parentWorld, next.cell);
+            const std::vector<int>& children =
+                model_.nodes[static_cast<std::size_t>(next.node)].children;
+            for (auto child = children.rbegin(); child != children.rend(); ++child)
+                stack.push_back({*child, world, cell});
+        }
+    }
+
+    // One node of the tree: its instance, camera or light; returns its world matrix and cell,
+    // which its children start from.
+    std::pair<glm::mat4, int> visitOne(int nodeIndex, const glm::mat4& parentWorld, int cell) {
         const auto i = static_cast<std::size_t>(nodeIndex);
         const tinygltf::Node& node = model_.nodes[i];
         const std::string object = objectName("nodes", i, node.name);
@@ -869,8 +891,7 @@ private:
             light.direction = glm::normalize(minusZ);
             scene_.lights.push_back(light);
         }
-        for (int child : node.children)
-            visit(child, world, cell);
+        return {world, cell};
     }
 
     Camera buildCamera(std::size_t nodeIndex, const glm::mat4& world) const {
@@ -1028,11 +1049,42 @@ private:
     std::uint64_t elements_ = 0; // spent of maxElements
 };
 
+// JSON that nests arrays and objects deeper than this is refused before any parser sees it:
+// parsers recurse (tinygltf's overflowed the stack at about 20,000 levels), and glTF needs a
+// handful (extras perhaps a few more).
+constexpr std::size_t kMaxJsonNesting = 256;
+
+void checkJsonNesting(std::string_view text) {
+    std::size_t depth = 0;
+    bool inString = false, escaped = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (inString) {
+            if (escaped)
+                escaped = false;
+            else if (c == '\\')
+                escaped = true;
+            else if (c == '"')
+                inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonNesting)
+                refuse("JSON", "arrays and objects nest deeper than " +
+                                   std::to_string(kMaxJsonNesting) + " levels (at byte " +
+                                   std::to_string(i) + ")");
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+}
+
 Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& name,
                    const fs::path& folder) {
     if (bytes.size() > gltf::maxFileBytes)
         refuse("file", "more than the limit of 2 GiB");
     gltf::Container container = gltf::splitContainer(bytes, name);
+    checkJsonNesting(container.json);
     json root;
     try {
         root = json::parse(container.json.begin(), container.json.end());

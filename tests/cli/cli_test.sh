@@ -107,8 +107,7 @@ expect_refusal "unknown camera" "^vitrum: error: <default>: --camera 'nowhere': 
 expect_refusal "size 0x0" "^vitrum: error: --size '0x0': width and height must be 1 to 16384" render --size 0x0 "${out[@]}"
 expect_refusal "size 99999x99999" "^vitrum: error: --size '99999x99999': width and height must be 1 to 16384" render --size 99999x99999 "${out[@]}"
 expect_refusal "size not a size" "^vitrum: error: --size 'big': expected WIDTHxHEIGHT" render --size big "${out[@]}"
-expect_refusal "unwritable output" "^vitrum: error: $work/no/such/dir/x.png|^vitrum: error: /proc/x.png: " render --size 8x8 --out /proc/x.png
-expect_refusal "export to a missing folder" "^vitrum: error: $work/missing/x.glb: " export-default "$work/missing/x.glb"
+expect_refusal "unwritable output" "^vitrum: error: (--out )?/proc/x.png: " render --size 8x8 --out /proc/x.png
 
 expect_refusal "portal resolution 0" "^vitrum: error: --portal-res '0': must be 1 to 16384" render --portal-res 0 "${out[@]}"
 expect_refusal "portal resolution not a number" "^vitrum: error: --portal-res 'big': expected adaptive or a number N" render --portal-res big "${out[@]}"
@@ -167,6 +166,16 @@ expect_refusal "a split blending cannot form (Eq. 4)" "^vitrum: error: $work/eq4
 expect_refusal "texture units out of range" "^vitrum: error: --texture-units 300: must be 1 to 256, or 0 for all this GL has$" render --texture-units 300 "${out[@]}"
 expect_refusal "more texture units than this GL has" "^vitrum: error: texture units 250: this GL allows 1 to [0-9]+ a pass \(GL_MAX_TEXTURE_IMAGE_UNITS [0-9]+, less the 10 vitrum keeps\)$" render --texture-units 250 "${out[@]}"
 expect_refusal "a negative time" "^vitrum: error: --time -1: must be 0 to 1000000 seconds$" render --time -1 "${out[@]}"
+# Outputs are checked before the scene is read: nothing is rendered, nothing left behind.
+mkdir -p "$work/a_folder"
+touch "$work/a_file"
+expect_refusal "an empty --out" "^vitrum: error: --out '': names no file$" render --out ""
+expect_refusal "--out names a folder" "^vitrum: error: --out $work/a_folder: is a folder, not a file$" render --out "$work/a_folder"
+expect_refusal "a file where the mask's folder would be" "^vitrum: error: --mask-out $work/a_file/mask.png: cannot make the folder $work/a_file \(" render --mask-out "$work/a_file/mask.png" "${out[@]}"
+expect_refusal "a file where the views' folder would be" "^vitrum: error: --debug-views $work/a_file/views: cannot make the folder $work/a_file/views \(" render --debug-views "$work/a_file/views" "${out[@]}"
+expect_refusal "trace checks its outputs too" "^vitrum: error: --points-out $work/a_folder: is a folder, not a file$" trace --points-out "$work/a_folder" "${out[@]}"
+expect_output "export-default makes its folder as render does" "^wrote the default scene to $work/new/sub/room.glb" export-default "$work/new/sub/room.glb"
+expect_refusal "export-default onto a folder" "^vitrum: error: export-default $work/a_folder: is a folder, not a file$" export-default "$work/a_folder"
 expect_refusal "cache error NaN" "^vitrum: error: --cache-error nan: must be 0 to 1000 pixels" render --cache-error nan "${out[@]}"
 expect_refusal "unknown refraction mode" "^vitrum: error: --refraction 'bent': expected paper, paper-center, axis, apparent-depth, vertex or none" render --refraction bent "${out[@]}"
 expect_refusal "negative depth" "^vitrum: error: --max-depth -1: must be 0 to 64" render --max-depth -1 "${out[@]}"
@@ -243,7 +252,9 @@ expect_refusal "points with MSAA" "^vitrum: error: --msaa 4: world points and th
 expect_output "--eye and --target move the camera" "camera 'eye 0,1.5,3', 16x16" render --eye 0,1.5,3 --target 0,1,0 --fov 70 --size 16x16 --frames 1 "${out[@]}"
 expect_refusal "--eye without --target" "^vitrum: error: --eye and --target: give both, or neither" render --eye 0,1,2 "${out[@]}"
 expect_refusal "--eye not a point" "^vitrum: error: --eye '1,2': expected X,Y,Z in metres" render --eye 1,2 --target 0,0,0 "${out[@]}"
-expect_refusal "--fov 200" "^vitrum: error: --fov 200.000000: must be between 0 and 180 degrees" render --fov 200 "${out[@]}"
+expect_refusal "--fov 200" "^vitrum: error: --fov 200: must be more than 0 and less than 180 degrees$" render --fov 200 "${out[@]}"
+expect_refusal "--fov 0 is refused, not ignored" "^vitrum: error: --fov 0: must be more than 0 and less than 180 degrees$" render --fov 0 "${out[@]}"
+expect_refusal "--eye far beyond the scene" "^vitrum: error: --eye '1e30,0,0': each coordinate must be within 1000 km of the origin$" render --eye 1e30,0,0 --target 0,0,0 "${out[@]}"
 
 # Benchmarks, once each at a tiny size: they run and say what they measured.
 expect_output "bench table1 prints the table" "^\| 12 \| [0-9.]+ \| " bench table1 --size 64x36 --frames 1 --warmup 0 --json "$work/table1.json"

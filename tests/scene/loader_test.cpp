@@ -989,6 +989,16 @@ const std::vector<BadInput>& badInputs() {
              return withPerspective(dir, {{"yfov", 1.0}, {"znear", 0.5}, {"zfar", 0.25}});
          },
          "cameras[0] \"eye\": zfar 0.25 must be greater than znear 0.5 (CAMERA_ZFAR_LEQUAL_ZNEAR)"},
+        {"JSON nested 20,000 deep",
+         [](const fs::path& dir) {
+             // The text itself: a json value that deep would take the test's own stack.
+             const std::string doc = triangle().withBuffer().dump();
+             const std::string deep = std::string(20000, '[') + std::string(20000, ']');
+             test::writeFile(dir / "scene.gltf",
+                             doc.substr(0, doc.size() - 1) + ",\"extras\":" + deep + "}");
+             return dir / "scene.gltf";
+         },
+         "JSON: arrays and objects nest deeper than 256 levels (at byte ..."},
         {"layer expression that does not parse",
          [](const fs::path& dir) { return withLayers(dir, "base * lightning"); },
          "materials[0] \"tile\": extras.vitrum.layers, column 8: unknown layer 'lightning' "
@@ -1115,6 +1125,23 @@ const std::vector<BadInput>& badInputs() {
          "nodes[4] \"door\": extras.vitrum.portal: cell \"C\" is not a cell of the scene"},
     };
     return table;
+}
+
+TEST(LoaderScene, ANodeChainThousandsDeepLoadsWithoutExhaustingTheStack) {
+    // 12,000 nodes each the only child of the one before, the last with the triangle.
+    json doc = triangle().withBuffer();
+    const int depth = 12000;
+    json nodes = json::array();
+    for (int i = 0; i < depth - 1; ++i)
+        nodes.push_back({{"children", {i + 1}}, {"translation", {0.0, 0.001, 0.0}}});
+    nodes.push_back({{"mesh", 0}});
+    doc["nodes"] = nodes;
+    doc["scenes"] = json::array({{{"nodes", {0}}}});
+    Result<Scene> scene = loadScene(writeGltf(test::makeTempDir("deep-chain"), doc));
+    ASSERT_TRUE(scene) << scene.error().message;
+    ASSERT_EQ(scene->instances.size(), 1u);
+    // Each level moves it 1 mm up (to float rounding, 12,000 products of matrices deep).
+    EXPECT_NEAR(scene->instances[0].world[3].y, 0.001f * (depth - 1), 0.01f);
 }
 
 TEST(LoaderBadInput, EachIsRefusedInOneLineNamingFileObjectAndReason) {
