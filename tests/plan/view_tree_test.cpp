@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -128,6 +129,54 @@ TEST(ViewTree, NeverRecursesBeyondTheViewBudget) {
     for (const View& view : tree.views)
         for (const PortalDraw& draw : view.portals)
             EXPECT_NE(draw.portal, view.portal); // never rendered into its own image
+}
+
+// Issue 13's bounded work: whatever the scene, a frame's views stay within the budget, the
+// budget's statistics say where it cut, and the cut falls on the least valuable candidates.
+void expectWithinTheBudget(const ViewTree& tree, const RenderSettings& s) {
+    EXPECT_LE(tree.views.size(), static_cast<size_t>(s.maxViews) + 1);
+    EXPECT_GT(tree.budget.cutByViews + tree.budget.cutByPixels, 0);
+    EXPECT_GE(tree.budget.lowestWorth, tree.budget.highestCutWorth);
+    EXPECT_LE(tree.budget.portalPixels, s.maxPortalPixels);
+    for (const View& view : tree.views)
+        EXPECT_LE(view.depth, s.maxDepth);
+}
+
+TEST(ViewTree, AHallOfAHundredFacingMirrorsStaysWithinTheBudgets) {
+    // A hundred mirrors round a circle of 5 m, each facing its centre, seen from there.
+    Scene scene;
+    scene.source = "hall of mirrors";
+    const int count = 100;
+    const float radius = 5.0f;
+    for (int i = 0; i < count; ++i) {
+        const float a = 2.0f * glm::pi<float>() * static_cast<float>(i) / count;
+        const float turn = std::atan2(-std::cos(a), -std::sin(a)); // +Z onto the inward normal
+        place(scene, "mirror" + std::to_string(i),
+              makeQuad(2.0f * glm::pi<float>() * radius / count, 2.0f, 0), test::mirrorMaterial(),
+              glm::rotate(translation({radius * std::cos(a), 0.0f, radius * std::sin(a)}), turn,
+                          glm::vec3(0, 1, 0)));
+    }
+    (void)finalizeScene(scene);
+    ASSERT_EQ(scene.portals.size(), static_cast<size_t>(count));
+    const RenderSettings s = settings(16);
+    const ViewTree tree =
+        planViews(scene, lookingAt({0.1f, 0.2f, 0.0f}, {1, 0.2f, 0.3f}, 90.0f), s);
+    expectWithinTheBudget(tree, s);
+    EXPECT_EQ(tree.views.size(), static_cast<size_t>(s.maxViews) + 1); // it fills the budget
+}
+
+TEST(ViewTree, AThousandSidedGlassCylinderStaysWithinTheBudgets) {
+    Scene scene;
+    scene.source = "glass cylinder";
+    place(scene, "cylinder", makeCylinder(0.5f, 1.0f, 1000, 0), test::glassVolume(1.5f),
+          glm::mat4(1));
+    place(scene, "floor", makeQuad(10.0f, 10.0f, 0), test::unlitMaterial(glm::vec3(0.5f)),
+          glm::rotate(translation({0, -1, 0}), glm::radians(-90.0f), glm::vec3(1, 0, 0)));
+    (void)finalizeScene(scene);
+    ASSERT_EQ(scene.portals.size(), 1002u); // the sides and the two caps
+    const RenderSettings s = settings(6);
+    const ViewTree tree = planViews(scene, lookingAt({0.3f, 0.8f, 3.0f}, {0, 0, 0}, 50.0f), s);
+    expectWithinTheBudget(tree, s);
 }
 
 Scene glassCube() {
