@@ -369,6 +369,30 @@ void checkPrimitiveIndices(const json& root) {
     }
 }
 
+// A node's mesh, camera and skin and a primitive's material, where present, are indices: a
+// negative one (tinygltf reads -1 as "none") or one that is not a whole number is refused, not
+// taken as absent.
+void checkIndexMembers(const json& root) {
+    const auto check = [](const std::string& object, const json& item,
+                          std::initializer_list<const char*> keys) {
+        for (const char* key : keys)
+            if (item.is_object() && item.contains(key) && !jsonIndex(item, key))
+                refuse(object, std::string(key) + " " + item[key].dump() +
+                                   " is not an index (UNRESOLVED_REFERENCE)");
+    };
+    if (const json* nodes = jsonArray(root, "nodes"))
+        for (std::size_t i = 0; i < nodes->size(); ++i)
+            check(objectName("nodes", i, jsonName((*nodes)[i])), (*nodes)[i],
+                  {"mesh", "camera", "skin"});
+    if (const json* meshes = jsonArray(root, "meshes"))
+        for (std::size_t m = 0; m < meshes->size(); ++m)
+            if (const json* primitives = jsonArray((*meshes)[m], "primitives"))
+                for (std::size_t p = 0; p < primitives->size(); ++p)
+                    check(objectName("meshes", m, jsonName((*meshes)[m])) + " primitives[" +
+                              str(p) + "]",
+                          (*primitives)[p], {"material", "indices"});
+}
+
 // ---- The parsed model ----
 
 void checkBufferViews(const tinygltf::Model& model) {
@@ -779,6 +803,7 @@ void checkBeforeParsing(const json& root, const Container& container, const UriS
     const std::vector<std::uint64_t> bufferLengths = checkBuffers(root, container, sandbox);
     checkImages(root, bufferLengths, sandbox);
     checkRequiredProperties(root);
+    checkIndexMembers(root);
     checkPrimitiveIndices(root);
 }
 

@@ -999,6 +999,18 @@ const std::vector<BadInput>& badInputs() {
              return dir / "scene.gltf";
          },
          "JSON: arrays and objects nest deeper than 256 levels (at byte ..."},
+        {"a node's mesh -1",
+         [](const fs::path& dir) {
+             return writeGltf(dir, triangleWith([](json& d) { d["nodes"][0]["mesh"] = -1; }));
+         },
+         "nodes[0]: mesh -1 is not an index (UNRESOLVED_REFERENCE)"},
+        {"a primitive's material -1",
+         [](const fs::path& dir) {
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["meshes"][0]["primitives"][0]["material"] = -1;
+                              }));
+         },
+         "meshes[0] primitives[0]: material -1 is not an index (UNRESOLVED_REFERENCE)"},
         {"layer expression that does not parse",
          [](const fs::path& dir) { return withLayers(dir, "base * lightning"); },
          "materials[0] \"tile\": extras.vitrum.layers, column 8: unknown layer 'lightning' "
