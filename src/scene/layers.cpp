@@ -512,13 +512,19 @@ private:
 
 // The distinct texture resources of a subtree, as in layerTextureUnits: glTF texture i as i,
 // the base colour texture as -1, the portal images as -2 and -3, their blurred lookups (another
-// unit, with a mipmapping sampler) as -4 and -5.
-void collectUnits(const LayerExpression& e, int node, bool baseTextured, std::set<int>& units) {
+// unit, with a mipmapping sampler) as -4 and -5. Each node is visited once: the expression is a
+// graph (a definition used twice is one node), and a walk that revisited shared nodes would
+// take exponential time through definitions of definitions.
+void collectUnits(const LayerExpression& e, int node, bool baseTextured, std::set<int>& units,
+                  std::vector<bool>& visited) {
+    if (visited[static_cast<std::size_t>(node)])
+        return;
+    visited[static_cast<std::size_t>(node)] = true;
     const LayerNode& n = e.nodes[static_cast<std::size_t>(node)];
     if (n.op == LayerOp::Blur) {
         const LayerOp image = e.nodes[static_cast<std::size_t>(n.args[0])].op;
         units.insert(image == LayerOp::Reflection ? -4 : -5);
-        collectUnits(e, n.args[1], baseTextured, units);
+        collectUnits(e, n.args[1], baseTextured, units, visited);
         return;
     }
     switch (n.op) {
@@ -532,15 +538,24 @@ void collectUnits(const LayerExpression& e, int node, bool baseTextured, std::se
     default: break;
     }
     for (const int arg : n.args)
-        collectUnits(e, arg, baseTextured, units);
+        collectUnits(e, arg, baseTextured, units, visited);
 }
 
-void collectTextures(const LayerExpression& e, int node, std::vector<int>& textures) {
-    if (node < 0)
+void collectUnits(const LayerExpression& e, int node, bool baseTextured, std::set<int>& units) {
+    std::vector<bool> visited(e.nodes.size(), false);
+    collectUnits(e, node, baseTextured, units, visited);
+}
+
+// The glTF textures under `node`, each once, in the order a walk of its arguments first meets
+// them; each node visited once (as collectUnits).
+void collectTextures(const LayerExpression& e, int node, std::vector<int>& textures,
+                     std::vector<bool>& visited) {
+    if (node < 0 || visited[static_cast<std::size_t>(node)])
         return;
+    visited[static_cast<std::size_t>(node)] = true;
     const LayerNode& n = e.nodes[static_cast<std::size_t>(node)];
     for (const int arg : n.args)
-        collectTextures(e, arg, textures);
+        collectTextures(e, arg, textures, visited);
     if (n.op == LayerOp::Texture &&
         std::find(textures.begin(), textures.end(), n.texture) == textures.end())
         textures.push_back(n.texture);
@@ -556,8 +571,9 @@ public:
         if (!chain(e_.root(), result.passes))
             result.problem = problem_;
         for (LayerPass& pass : result.passes) {
-            collectTextures(e_, pass.colour, pass.textures);
-            collectTextures(e_, pass.alpha, pass.textures);
+            std::vector<bool> visited(e_.nodes.size(), false);
+            collectTextures(e_, pass.colour, pass.textures, visited);
+            collectTextures(e_, pass.alpha, pass.textures, visited);
         }
         result.expression = std::move(e_);
         return result;
@@ -599,6 +615,9 @@ private:
     // it, in order: a sum or product of many is split by what fits a pass, whatever its
     // parentheses (both operators are associative and commutative).
     void operands(int n, LayerOp op, std::vector<int>& out) const {
+        // Shared definitions expand here (x * x is two terms): past the cap the walk stops.
+        if (out.size() > kMaxLayerNodes)
+            return;
         if (node(n).op != op) {
             out.push_back(n);
             return;
@@ -629,6 +648,10 @@ private:
         const LayerBlend blend = at.op == LayerOp::Add ? LayerBlend::Add : LayerBlend::Modulate;
         std::vector<int> terms;
         operands(n, at.op, terms);
+        if (terms.size() > kMaxLayerNodes)
+            return fail(at, std::string(at.op == LayerOp::Add ? "'+'" : "'*'") + " has more than " +
+                                std::to_string(kMaxLayerNodes) +
+                                " terms once its definitions are expanded");
         // Consecutive operands share a pass while their units fit.
         std::vector<std::vector<int>> groups{{}};
         for (const int term : terms) {
@@ -674,7 +697,24 @@ private:
         return true;
     }
 
+    // The passes of node `n`, appended to `out`: made once a node (a shared definition is
+    // split once) and at most kMaxPasses.
     bool chain(int n, std::vector<LayerPass>& out) {
+        auto found = chains_.find(n);
+        if (found == chains_.end()) {
+            std::vector<LayerPass> made;
+            if (!chainOf(n, made))
+                return false;
+            if (made.size() > kMaxPasses)
+                return fail(node(n), "needs more than " + std::to_string(kMaxPasses) +
+                                         " passes of " + std::to_string(units_) + " texture units");
+            found = chains_.emplace(n, std::move(made)).first;
+        }
+        out.insert(out.end(), found->second.begin(), found->second.end());
+        return true;
+    }
+
+    bool chainOf(int n, std::vector<LayerPass>& out) {
         if (fits({n})) {
             out.push_back(pass(n, LayerBlend::Replace));
             return true;
@@ -725,9 +765,12 @@ private:
         }
     }
 
+    static constexpr std::size_t kMaxPasses = 64;
+
     LayerExpression e_;
     int units_;
     bool baseTextured_;
+    std::map<int, std::vector<LayerPass>> chains_; // by node, once made
     std::optional<LayerProblem> problem_;
 };
 

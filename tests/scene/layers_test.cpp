@@ -235,6 +235,23 @@ TEST(LayerPasses, SplitsFollowingTheGrouping) {
               "replace[0 textures] alpha[0 textures, 1-F] alpha[0 textures, 1-a]");
 }
 
+TEST(LayerPasses, DefinitionsOfDefinitionsAreCountedAndSplitOncePerNode) {
+    // x40 is texture(0) to the power 2^40 through shared definitions: a walk that did not
+    // visit each node once would take 2^40 steps.
+    std::string text = "x0 = texture(0) * texture(1);";
+    for (int i = 1; i <= 40; ++i)
+        text += " x" + std::to_string(i) + " = x" + std::to_string(i - 1) + " * x" +
+                std::to_string(i - 1) + ";";
+    text += " x40 + reflection";
+    const LayerExpression e = parsed(text);
+    EXPECT_EQ(layerTextureUnits(e, e.root(), false), 3);
+    EXPECT_EQ(passesOf(text, 2), "replace[2 textures] add[0 textures]");
+    // At one unit x40 must be split as a product of its terms: refused once they pass 256,
+    // not expanded 2^40 times.
+    EXPECT_EQ(passesOf(text, 1),
+              "refused at 675: '*' has more than 256 terms once its definitions are expanded");
+}
+
 TEST(LayerPasses, RefusesWhatBlendingCannotFormNamingTheOperator) {
     // Eq. 4: (C1 + C2)(C3 + C4) with one unit a pass: both sides need passes of their own.
     EXPECT_EQ(passesOf("(texture(0) + texture(1)) * (texture(2) + texture(3))", 1),
