@@ -15,6 +15,7 @@ option(VITRUM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(VITRUM_WITH_TRACER "Build the reference ray tracer (needs Embree); without it, tracing \
 reports that it is not built" ON)
 option(VITRUM_WITH_WINDOW "Build the GLFW window context (vitrum::window) and the viewer" ON)
+option(VITRUM_FUZZ "Build the libFuzzer targets (fuzz/; clang, with the sanitizers)" OFF)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
@@ -39,6 +40,16 @@ if(VITRUM_SANITIZE)
     # GCC's maybe-uninitialized analysis gives false positives on ASan-instrumented code.
     target_compile_options(vitrum_warnings INTERFACE -fsanitize=address,undefined
         -fno-omit-frame-pointer -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
+    target_link_options(vitrum_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(VITRUM_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "VITRUM_FUZZ needs clang (libFuzzer): configure with "
+                            "-DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+    endif()
+    # Every room is instrumented for coverage and checked; the targets add libFuzzer's main.
+    target_compile_options(vitrum_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+        -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(vitrum_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 add_library(vitrum::warnings ALIAS vitrum_warnings)
@@ -71,6 +82,9 @@ if(VITRUM_WITH_WINDOW)
 endif()
 add_subdirectory(apps/vitrum)
 include(cmake/install.cmake)
+if(VITRUM_FUZZ)
+    add_subdirectory(fuzz)
+endif()
 
 if(VITRUM_BUILD_TESTS)
     if(NOT VITRUM_WITH_TRACER)

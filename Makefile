@@ -6,9 +6,10 @@ MAKEFLAGS += --no-print-directory
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 MINIMAL_BUILD ?= build-minimal
+FUZZ_BUILD ?= build-fuzz
 VITRUM = $(BUILD)/apps/vitrum/vitrum
 
-.PHONY: all demo test bench setup build test-release test-sanitizers test-minimal clean
+.PHONY: all demo test bench setup build test-release test-sanitizers test-minimal fuzz clean
 
 all: build
 
@@ -25,8 +26,8 @@ demo: build
 
 # Builds everything and runs every test: a Release build with warnings as errors, then the
 # tests again under AddressSanitizer and UndefinedBehaviorSanitizer, then the program built
-# without the tracer (Embree) and the window (GLFW).
-test: test-release test-sanitizers test-minimal
+# without the tracer (Embree) and the window (GLFW), then a minute of fuzzing each loader target.
+test: test-release test-sanitizers test-minimal fuzz
 
 test-release: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -45,9 +46,18 @@ test-minimal: setup
 	@cmake --build $(MINIMAL_BUILD) -j $(JOBS) --target vitrum
 	@scripts/check_minimal_build.sh $(MINIMAL_BUILD)/apps/vitrum/vitrum
 
+# The libFuzzer targets (fuzz/), built with clang and the sanitizers, each run over its kept
+# regressions and then fuzzed for FUZZ_SECONDS (default 60).
+fuzz: setup
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
+		-DCMAKE_CXX_COMPILER=clang++-14 -DVITRUM_FUZZ=ON -DVITRUM_BUILD_TESTS=OFF \
+		-DVITRUM_WITH_TRACER=OFF -DVITRUM_WITH_WINDOW=OFF -DVITRUM_WERROR=ON >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_targets
+	@scripts/fuzz.sh $(FUZZ_BUILD)
+
 # Regenerates BENCHMARKS.md, its charts (docs/bench) and bench/results: about 10 minutes.
 bench: build
 	@bench/run.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) $(MINIMAL_BUILD) out
+	rm -rf $(BUILD) $(ASAN_BUILD) $(MINIMAL_BUILD) $(FUZZ_BUILD) out

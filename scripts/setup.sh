@@ -11,6 +11,7 @@ packages=(
     libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev
     libgtest-dev libbenchmark-dev libembree-dev gnuplot-nox python3
     libimgui-dev xvfb
+    clang-14 libclang-rt-14-dev assimp-testmodels
 )
 # Node.js runs the glTF validator in the tests; any installed node and npm will do.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)

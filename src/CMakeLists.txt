@@ -19,7 +19,7 @@ vitrum_room(plan
             plan/frame_plan.cpp
     DEPS vitrum::scene vitrum::math)
 
-vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp
+vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp gl/object_counts.cpp
     DEPS PkgConfig::EPOXY PkgConfig::EGL)
 
 # The windowed context lives apart so that only programs with windows link GLFW.

@@ -640,6 +640,7 @@ int runRender(const RenderOptions& options) {
                 stats.drawCalls, portalSummary(*scene).c_str());
     std::printf("  %zu GL programs compiled in %.0f ms (by the first frame, kept for the rest)\n",
                 programsCompiled, compileMilliseconds);
+    std::printf("  GL objects: %s\n", stats.glObjects.describe().c_str());
     printFrameFiles({options.out, options.maskOut, options.pointsOut});
     if (!options.debugViews.empty())
         std::printf("  wrote %zu view images to %s\n", renderer->viewImages().size(),

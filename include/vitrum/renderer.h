@@ -3,6 +3,7 @@
 #pragma once
 
 #include "vitrum/error.h"
+#include "vitrum/gl_objects.h"
 #include "vitrum/image.h"
 #include "vitrum/scene.h"
 #include "vitrum/settings.h"
@@ -30,6 +31,8 @@ struct FrameStats {
     std::size_t cacheHits = 0, cacheMisses = 0, cacheEvictions = 0, cacheFallbacks = 0;
     std::size_t cacheImages = 0;
     double cacheMiB = 0.0;
+    // vitrum's GL objects after the frame (glObjectCounts()): a steady frame creates none.
+    GlObjectCounts glObjects;
 };
 
 // One view's image, kept when asked for (RenderSettings::keepViewImages).

@@ -902,6 +902,7 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
                                settings.width, settings.height, 0, 0, settings.width,
                                settings.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     r.pool.endFrame();
+    stats.glObjects = glObjectCounts();
     r.submitEnd = r.profiler.millisecondsSinceFrameStart();
     if (std::string error = gl::takeGlErrors(); !error.empty())
         return Error{"rendering failed (" + error + ")"};

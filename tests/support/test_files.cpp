@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <vector>
 
 #include <stdlib.h> // mkdtemp (POSIX)
@@ -38,6 +39,15 @@ void writeFile(const std::filesystem::path& path, std::string_view bytes) {
     out.close();
     if (!out)
         fail("cannot write " + path.string());
+}
+
+std::vector<std::uint8_t> readBytes(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                    std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof())
+        fail("cannot read " + path.string());
+    return bytes;
 }
 
 } // namespace vitrum::test

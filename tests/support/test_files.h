@@ -1,9 +1,11 @@
 // Temporary files for tests.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace vitrum::test {
 
@@ -14,5 +16,8 @@ std::filesystem::path makeTempDir(const std::string& tag);
 // Writes `bytes` to `path` (replacing it), creating its parent folders; aborts the test
 // program when it cannot, since no test can go on without its input.
 void writeFile(const std::filesystem::path& path, std::string_view bytes);
+
+// The whole file; aborts the test program when it cannot be read.
+std::vector<std::uint8_t> readBytes(const std::filesystem::path& path);
 
 } // namespace vitrum::test
