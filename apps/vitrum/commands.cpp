@@ -50,10 +50,26 @@ int fail(const std::string& message) {
     return 1;
 }
 
+namespace {
+LoadLimits loadLimits;
+} // namespace
+
+Status setLoadLimits(double imageMiB, double geometryMiB) {
+    constexpr double kMiB = 1024.0 * 1024.0, kMaxMiB = 1024.0 * 1024.0;
+    for (const auto& [option, value] :
+         {std::pair{"--max-image-mib", imageMiB}, std::pair{"--max-geometry-mib", geometryMiB}})
+        if (!(value >= 1.0 && value <= kMaxMiB))
+            return Error{std::string(option) + " " + formatNumber(value) +
+                         ": must be 1 to 1048576 (MiB)"};
+    loadLimits.imageBytes = static_cast<std::uint64_t>(imageMiB * kMiB);
+    loadLimits.geometryBytes = static_cast<std::uint64_t>(geometryMiB * kMiB);
+    return {};
+}
+
 Result<Scene> openScene(const std::string& path) {
     if (path.empty())
         return makeDefaultScene();
-    return loadScene(path);
+    return loadScene(path, loadLimits);
 }
 
 // "WIDTHxHEIGHT" as two numbers; their range is the library's to check (findProblem).

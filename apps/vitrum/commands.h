@@ -87,6 +87,9 @@ int fail(const std::string& message); // prints "vitrum: error: ..." and returns
 std::string optionProblem(const SettingProblem& problem, const std::string& typed = {});
 // A command-line parser's message as one line, with where to look for the options.
 std::string commandLineError(const std::string& message);
+// --max-image-mib and --max-geometry-mib, for every scene openScene loads after: 1 MiB to
+// 1 TiB each.
+Status setLoadLimits(double imageMiB, double geometryMiB);
 Result<Scene> openScene(const std::string& path); // empty: the built-in default scene
 // "WIDTHxHEIGHT": parseSize reads the two numbers, frameSize also checks them against the
 // library's range for a frame (the message names --size as typed).

@@ -103,6 +103,14 @@ int main(int argc, char** argv) {
     CLI::App app{"vitrum: real-time reflection and refraction on flat surfaces through portals"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "vitrum 0.1.0");
+    double maxImageMiB = 1024.0, maxGeometryMiB = 1024.0;
+    app.add_option("--max-image-mib", maxImageMiB,
+                   "Loading a scene: its textures may decode to this many MiB, all together "
+                   "(before the command: vitrum --max-image-mib 4096 render big.glb)")
+        ->capture_default_str();
+    app.add_option("--max-geometry-mib", maxGeometryMiB,
+                   "Loading a scene: its meshes' vertices and indices may take this many MiB")
+        ->capture_default_str();
 
     RenderOptions render;
     CLI::App* renderCommand =
@@ -298,6 +306,8 @@ int main(int argc, char** argv) {
         }
         return fail(commandLineError(error.what()));
     }
+    if (vitrum::Status limits = setLoadLimits(maxImageMiB, maxGeometryMiB); !limits)
+        return fail(limits.error().message);
     if (table1Command->parsed())
         return runBenchTable1(table1);
     if (sceneBenchCommand->parsed())

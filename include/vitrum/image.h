@@ -74,9 +74,16 @@ struct ImageSize {
     int width = 0, height = 0;
 };
 
-// The size a PNG or JPEG held in memory declares, from its header alone. Fails as decodeImage
-// does for data that is no such image, or for a side above kMaxImageSide.
+// The size a PNG or JPEG held in memory declares, from its header. Fails as decodeImage does
+// for data that is no such image, for a side above kMaxImageSide, and for a PNG whose chunks
+// run past the data, lack IEND or have a wrong CRC. Messages start with "WHAT: ".
 Result<ImageSize> imageSize(std::span<const std::uint8_t> bytes, const std::string& what);
+
+// PNG's (and zlib's) CRC-32: ISO 3309's polynomial, reflected.
+std::uint32_t crc32(std::span<const std::uint8_t> bytes);
+
+// "image/png" or "image/jpeg" by the data's signature; nullptr for anything else.
+const char* imageMimeType(std::span<const std::uint8_t> bytes);
 
 // Decodes a PNG or JPEG held in memory into RGBA8, once imageSize accepts it. `what` names the
 // source in the error.

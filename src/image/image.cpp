@@ -4,6 +4,7 @@
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -74,6 +75,84 @@ Result<std::vector<std::uint8_t>> readRegularFile(const std::filesystem::path& p
     return bytes;
 }
 
+namespace {
+
+constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
+bool isPng(std::span<const std::uint8_t> bytes) {
+    return bytes.size() >= 8 &&
+           std::equal(std::begin(kPngSignature), std::end(kPngSignature), bytes.begin());
+}
+
+bool isJpeg(std::span<const std::uint8_t> bytes) {
+    return bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff;
+}
+
+std::uint32_t bigEndian32(std::span<const std::uint8_t> bytes, std::size_t at) {
+    return std::uint32_t{bytes[at]} << 24 | std::uint32_t{bytes[at + 1]} << 16 |
+           std::uint32_t{bytes[at + 2]} << 8 | std::uint32_t{bytes[at + 3]};
+}
+
+std::string hex32(std::uint32_t value) {
+    char text[11];
+    std::snprintf(text, sizeof text, "0x%08x", value);
+    return text;
+}
+
+// stb_image decodes a PNG without looking at its CRCs or its end: a file damaged in transfer
+// would give a picture of garbage. Each chunk must lie inside the data with its CRC right, up
+// to IEND. The glTF validator's codes name the failures.
+Status checkPngChunks(std::span<const std::uint8_t> bytes, const std::string& what) {
+    std::size_t at = 8;
+    while (true) {
+        if (bytes.size() - at < 12)
+            return Error{what + ": PNG ends at byte " + std::to_string(bytes.size()) +
+                         " before its IEND chunk (IMAGE_UNEXPECTED_EOS)"};
+        const std::uint32_t length = bigEndian32(bytes, at);
+        const std::string type(reinterpret_cast<const char*>(&bytes[at + 4]), 4);
+        const bool printable = std::all_of(type.begin(), type.end(), [](char c) {
+            return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+        });
+        const std::string name = printable ? "chunk " + type : "a chunk";
+        if (length > bytes.size() - at - 12)
+            return Error{what + ": PNG " + name + " at byte " + std::to_string(at) + " of " +
+                         std::to_string(length) + " bytes runs past the end of the data (" +
+                         std::to_string(bytes.size()) + " bytes) (IMAGE_UNEXPECTED_EOS)"};
+        const std::uint32_t stored = bigEndian32(bytes, at + 8 + length);
+        const std::uint32_t computed = crc32(bytes.subspan(at + 4, std::size_t{length} + 4));
+        if (stored != computed)
+            return Error{what + ": PNG " + name + " at byte " + std::to_string(at) + ": CRC " +
+                         hex32(stored) + " does not match its data's " + hex32(computed) +
+                         " (IMAGE_DATA_INVALID)"};
+        at += std::size_t{length} + 12;
+        if (type == "IEND")
+            return {};
+    }
+}
+
+} // namespace
+
+std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
+    static const auto table = [] {
+        std::array<std::uint32_t, 256> t{};
+        for (std::uint32_t n = 0; n < 256; ++n) {
+            std::uint32_t c = n;
+            for (int k = 0; k < 8; ++k)
+                c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+            t[n] = c;
+        }
+        return t;
+    }();
+    std::uint32_t c = 0xffffffffu;
+    for (const std::uint8_t b : bytes)
+        c = table[(c ^ b) & 0xff] ^ (c >> 8);
+    return c ^ 0xffffffffu;
+}
+
+const char* imageMimeType(std::span<const std::uint8_t> bytes) {
+    return isPng(bytes) ? "image/png" : isJpeg(bytes) ? "image/jpeg" : nullptr;
+}
+
 Result<ImageSize> imageSize(std::span<const std::uint8_t> bytes, const std::string& what) {
     if (bytes.size() > static_cast<size_t>(INT32_MAX))
         return Error{what + ": image data of " + std::to_string(bytes.size()) +
@@ -82,16 +161,11 @@ Result<ImageSize> imageSize(std::span<const std::uint8_t> bytes, const std::stri
     // A PNG's size is the first thing in it, read here because stb_image says only "unknown
     // image type" of sides it will not decode: the signature, then IHDR's big-endian width
     // and height.
-    constexpr std::uint8_t kPngStart[16] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n',
-                                            0,    0,   0,   13,  'I',  'H',  'D',  'R'};
-    const auto bigEndian = [&](size_t at) {
-        return std::uint64_t{bytes[at]} << 24 | std::uint64_t{bytes[at + 1]} << 16 |
-               std::uint64_t{bytes[at + 2]} << 8 | std::uint64_t{bytes[at + 3]};
-    };
-    if (bytes.size() >= 24 &&
-        std::equal(std::begin(kPngStart), std::end(kPngStart), bytes.begin())) {
-        width = bigEndian(16);
-        height = bigEndian(20);
+    constexpr std::uint8_t kIhdr[8] = {0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+    if (isPng(bytes) && bytes.size() >= 24 &&
+        std::equal(std::begin(kIhdr), std::end(kIhdr), bytes.begin() + 8)) {
+        width = bigEndian32(bytes, 16);
+        height = bigEndian32(bytes, 20);
     } else {
         int w = 0, h = 0, channels = 0;
         if (!stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &channels))
@@ -104,6 +178,9 @@ Result<ImageSize> imageSize(std::span<const std::uint8_t> bytes, const std::stri
         return Error{what + ": a " + std::to_string(width) + "x" + std::to_string(height) +
                      " image; images may be 1 to " + std::to_string(kMaxImageSide) +
                      " pixels a side"};
+    if (isPng(bytes))
+        if (Status chunks = checkPngChunks(bytes, what); !chunks)
+            return chunks.error();
     return ImageSize{static_cast<int>(width), static_cast<int>(height)};
 }
 

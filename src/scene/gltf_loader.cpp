@@ -20,6 +20,7 @@
 #include "scene/gltf_container.h"
 #include "scene/gltf_refusal.h"
 #include "scene/gltf_validate.h"
+#include "vitrum/image.h"
 #include "vitrum/layers.h"
 #include "vitrum/limits.h"
 
@@ -49,11 +50,16 @@ using gltf::refuse;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// Limits on what a file may make the loader allocate, whatever its size: accessors may share
-// one buffer view, so a small file can name a huge mesh many times over.
+// Images may be no larger than every GL 4.5 can hold; what all of a file's images and meshes
+// may make the loader allocate is LoadLimits' (scene_io.h).
 constexpr int maxImageSide = kMaxImageSide;
-constexpr std::uint64_t maxPixels = std::uint64_t{1} << 30;   // decoded, all images together
-constexpr std::uint64_t maxElements = std::uint64_t{1} << 28; // vertices and indices together
+
+// A limit as set: whole MiB as such, anything else in bytes.
+std::string mebibytes(std::uint64_t bytes) {
+    constexpr std::uint64_t kMiB = std::uint64_t{1} << 20;
+    return bytes >= kMiB && bytes % kMiB == 0 ? std::to_string(bytes / kMiB) + " MiB"
+                                              : std::to_string(bytes) + " bytes";
+}
 // extras.vitrum.resolution: GL 4.5 guarantees textures of kMaxImageSide a side, no more.
 constexpr int maxPortalResolution = kMaxImageSide;
 
@@ -271,8 +277,9 @@ struct PortalNode {
 
 class SceneBuilder {
 public:
-    SceneBuilder(const tinygltf::Model& model, const json& root, Scene& scene)
-        : model_(model), root_(root), scene_(scene) {}
+    SceneBuilder(const tinygltf::Model& model, const json& root, const LoadLimits& limits,
+                 Scene& scene)
+        : model_(model), root_(root), scene_(scene), limits_(limits) {}
 
     void build() {
         buildImagesAndTextures();
@@ -299,33 +306,54 @@ private:
         return name.empty() ? "nodes[" + std::to_string(i) + "]" : name;
     }
 
+    // The encoded bytes of images[i], checked: its format matches its mimeType and its
+    // header passes the image room's rules (imageSize).
+    std::span<const std::uint8_t> encodedImage(std::size_t i, ImageSize& size) const {
+        const tinygltf::Image& image = model_.images[i];
+        const std::string object = objectName("images", i, image.name);
+        std::span<const std::uint8_t> data(image.image);
+        if (image.bufferView != -1) {
+            const tinygltf::BufferView& v =
+                model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
+            data = std::span(model_.buffers[static_cast<std::size_t>(v.buffer)].data)
+                       .subspan(v.byteOffset, v.byteLength);
+        }
+        if (data.size() > static_cast<std::size_t>(INT_MAX))
+            refuse(object, "more than 2 GiB of encoded image");
+        // tinygltf gives a data URI's media type as the image's mimeType too.
+        if (const char* format = imageMimeType(data);
+            format != nullptr && !image.mimeType.empty() && image.mimeType != format)
+            refuse(object, "mimeType " + quoted(image.mimeType) + " but the data is " +
+                               quoted(format) + " (IMAGE_MIME_TYPE_INVALID)");
+        // imageSize's messages start with the name given, here the object's.
+        Result<ImageSize> header = imageSize(data, object);
+        if (!header)
+            refuse(object, header.error().message.substr(object.size() + 2));
+        size = *header;
+        return data;
+    }
+
     void buildImagesAndTextures() {
+        // Every header first: what all images decode to is refused before any is decoded.
+        std::vector<std::span<const std::uint8_t>> encoded;
+        std::uint64_t decodedBytes = 0;
+        for (std::size_t i = 0; i < model_.images.size(); ++i) {
+            ImageSize size;
+            encoded.push_back(encodedImage(i, size));
+            decodedBytes += 4 * static_cast<std::uint64_t>(size.width) *
+                            static_cast<std::uint64_t>(size.height);
+            if (decodedBytes > limits_.imageBytes)
+                refuse(objectName("images", i, model_.images[i].name),
+                       "the images decode to more than " + mebibytes(limits_.imageBytes) +
+                           " (LoadLimits::imageBytes; vitrum --max-image-mib)");
+        }
         for (std::size_t i = 0; i < model_.images.size(); ++i) {
             const tinygltf::Image& image = model_.images[i];
             const std::string object = objectName("images", i, image.name);
-            const std::uint8_t* bytes = image.image.data();
-            std::size_t size = image.image.size();
-            if (image.bufferView != -1) {
-                const tinygltf::BufferView& v =
-                    model_.bufferViews[static_cast<std::size_t>(image.bufferView)];
-                bytes =
-                    model_.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset;
-                size = v.byteLength;
-            }
-            if (size > static_cast<std::size_t>(INT_MAX))
-                refuse(object, "more than 2 GiB of encoded image");
-            const int length = static_cast<int>(size);
             int w = 0, h = 0, channels = 0;
-            if (!stbi_info_from_memory(bytes, length, &w, &h, &channels))
-                refuse(object, "cannot be decoded: " + stbReason());
-            if (w > maxImageSide || h > maxImageSide)
-                refuse(object, std::to_string(w) + "×" + std::to_string(h) +
-                                   " pixels is more than the limit of " +
-                                   std::to_string(maxImageSide) + " a side");
-            pixels_ += static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
-            if (pixels_ > maxPixels)
-                refuse(object, "the images hold more than the limit of 2^30 pixels in all");
-            stbi_uc* pixels = stbi_load_from_memory(bytes, length, &w, &h, &channels, 4);
+            stbi_uc* pixels =
+                stbi_load_from_memory(encoded[i].data(), static_cast<int>(encoded[i].size()), &w,
+                                      &h, &channels, 4);
             if (pixels == nullptr)
                 refuse(object, "cannot be decoded: " + stbReason());
             // stb may decode a size other than the one its header gave.
@@ -552,10 +580,12 @@ private:
         }
     }
 
-    void spend(std::uint64_t elements, const std::string& object) {
-        elements_ += elements;
-        if (elements_ > maxElements)
-            refuse(object, "the meshes hold more than the limit of 2^28 vertices and indices");
+    void spendGeometry(std::uint64_t bytes, const std::string& object) {
+        geometryBytes_ += bytes;
+        if (geometryBytes_ > limits_.geometryBytes)
+            refuse(object, "the meshes need more than " + mebibytes(limits_.geometryBytes) +
+                               " of vertices and indices (LoadLimits::geometryBytes; vitrum "
+                               "--max-geometry-mib)");
     }
 
     Primitive buildPrimitive(const tinygltf::Primitive& p, const std::string& object) {
@@ -568,7 +598,11 @@ private:
         // Strips and fans give up to three corners per index; flat normals a vertex per corner.
         const std::uint64_t triangleCorners =
             p.mode == TINYGLTF_MODE_TRIANGLES ? corners : 3 * std::uint64_t{corners};
-        spend(n + corners + triangleCorners * (flat ? 2 : 1), object);
+        // Vertices, the file's indices and the unrolled triangle list; flat normals give a
+        // vertex a corner.
+        spendGeometry(n * sizeof(Vertex) + (corners + triangleCorners) * sizeof(std::uint32_t) +
+                          (flat ? triangleCorners * sizeof(Vertex) : 0),
+                      object);
         std::vector<Vertex> vertices(n);
         for (std::size_t i = 0; i < n; ++i)
             vertices[i].position = positions.vec<3>(i);
@@ -1045,8 +1079,8 @@ private:
     std::vector<PortalNode> portalNodes_;
     std::map<std::string, int> cellIndex_;
     int defaultMaterial_ = -1;
-    std::uint64_t pixels_ = 0;   // spent of maxPixels
-    std::uint64_t elements_ = 0; // spent of maxElements
+    LoadLimits limits_;
+    std::uint64_t geometryBytes_ = 0; // spent of limits_.geometryBytes
 };
 
 // JSON that nests arrays and objects deeper than this is refused before any parser sees it:
@@ -1080,7 +1114,7 @@ void checkJsonNesting(std::string_view text) {
 }
 
 Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& name,
-                   const fs::path& folder) {
+                   const fs::path& folder, const LoadLimits& limits) {
     if (bytes.size() > gltf::maxFileBytes)
         refuse("file", "more than the limit of 2 GiB");
     gltf::Container container = gltf::splitContainer(bytes, name);
@@ -1120,7 +1154,7 @@ Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& na
 
     Scene scene;
     scene.source = name;
-    SceneBuilder(model, root, scene).build();
+    SceneBuilder(model, root, limits, scene).build();
     if (Status status = finalizeScene(scene); !status)
         return status.error();
     return scene;
@@ -1142,18 +1176,18 @@ Result<Scene> loadGuarded(const std::string& name, const auto& body) {
 
 } // namespace
 
-Result<Scene> loadScene(const fs::path& path) {
+Result<Scene> loadScene(const fs::path& path, const LoadLimits& limits) {
     const std::string name = path.string();
     return loadGuarded(name, [&]() -> Result<Scene> {
         const std::vector<std::uint8_t> bytes = gltf::readSceneFile(path);
         const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
-        return load(bytes, name, folder);
+        return load(bytes, name, folder, limits);
     });
 }
 
 Result<Scene> loadSceneFromMemory(const std::vector<std::uint8_t>& bytes, const std::string& name,
-                                  const fs::path& folder) {
-    return loadGuarded(name, [&]() -> Result<Scene> { return load(bytes, name, folder); });
+                                  const fs::path& folder, const LoadLimits& limits) {
+    return loadGuarded(name, [&]() -> Result<Scene> { return load(bytes, name, folder, limits); });
 }
 
 } // namespace vitrum

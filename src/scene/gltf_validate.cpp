@@ -369,28 +369,246 @@ void checkPrimitiveIndices(const json& root) {
     }
 }
 
-// A node's mesh, camera and skin and a primitive's material, where present, are indices: a
-// negative one (tinygltf reads -1 as "none") or one that is not a whole number is refused, not
-// taken as absent.
-void checkIndexMembers(const json& root) {
-    const auto check = [](const std::string& object, const json& item,
-                          std::initializer_list<const char*> keys) {
-        for (const char* key : keys)
-            if (item.is_object() && item.contains(key) && !jsonIndex(item, key))
-                refuse(object, std::string(key) + " " + item[key].dump() +
-                                   " is not an index (UNRESOLVED_REFERENCE)");
-    };
+// ---- Member types: what each glTF property vitrum reads must be (TYPE_MISMATCH) ----
+
+// tinygltf skips a property of the wrong type and goes on with its default: a material whose
+// pbrMetallicRoughness is an array would silently draw white. Every property vitrum reads is
+// checked here against the glTF schema's type; unknown properties are left alone, as glTF
+// allows.
+enum class Kind { Index, Integer, Number, String, Boolean, Object, Array };
+
+struct Field;
+using Schema = std::vector<Field>;
+
+struct Field {
+    const char* key;
+    Kind kind;
+    const Schema* members = nullptr; // an object's members, or those of an array's objects
+    Kind element = Kind::Object;     // an array's elements
+    std::size_t length = 0;          // an array's exact length; 0: any
+};
+
+Field indexArray(const char* key) { return {key, Kind::Array, nullptr, Kind::Index}; }
+Field numbers(const char* key, std::size_t length = 0) {
+    return {key, Kind::Array, nullptr, Kind::Number, length};
+}
+Field strings(const char* key) { return {key, Kind::Array, nullptr, Kind::String}; }
+Field object(const char* key, const Schema& members) { return {key, Kind::Object, &members}; }
+Field objects(const char* key, const Schema& members) {
+    return {key, Kind::Array, &members, Kind::Object};
+}
+
+const char* kindName(Kind kind) {
+    switch (kind) {
+    case Kind::Index: return "an index";
+    case Kind::Integer: return "an integer";
+    case Kind::Number: return "a number";
+    case Kind::String: return "a string";
+    case Kind::Boolean: return "a boolean";
+    case Kind::Object: return "an object";
+    case Kind::Array: return "an array";
+    }
+    return "?";
+}
+
+bool isKind(const json& value, Kind kind) {
+    switch (kind) {
+    case Kind::Index: // a negative or fractional index is refused as unresolved, below
+    case Kind::Integer: return value.is_number_integer();
+    case Kind::Number: return value.is_number();
+    case Kind::String: return value.is_string();
+    case Kind::Boolean: return value.is_boolean();
+    case Kind::Object: return value.is_object();
+    case Kind::Array: return value.is_array();
+    }
+    return false;
+}
+
+// At most 40 characters of the value as JSON, ASCII only (the rest escaped), so that a
+// message stays short and on one line.
+std::string shortDump(const json& value) {
+    std::string text = value.dump(-1, ' ', true);
+    if (text.size() > 40)
+        text = text.substr(0, 37) + "...";
+    return text;
+}
+
+void checkValue(const std::string& object, const std::string& path, const json& value,
+                Kind kind, const Schema* members);
+
+void checkMembers(const std::string& object, const std::string& prefix, const json& item,
+                  const Schema& schema) {
+    for (const Field& field : schema) {
+        const auto it = item.find(field.key);
+        if (it == item.end())
+            continue;
+        const std::string path = prefix.empty() ? field.key : prefix + "." + field.key;
+        checkValue(object, path, *it, field.kind, field.members);
+        if (field.kind != Kind::Array)
+            continue;
+        if (field.length != 0 && it->size() != field.length)
+            refuse(object, path + " has " + str(it->size()) + " elements, not " +
+                               str(field.length) + " (ARRAY_LENGTH_NOT_IN_LIST)");
+        for (std::size_t i = 0; i < it->size(); ++i)
+            checkValue(object, path + "[" + str(i) + "]", (*it)[i], field.element,
+                       field.members);
+    }
+}
+
+void checkValue(const std::string& object, const std::string& path, const json& value,
+                Kind kind, const Schema* members) {
+    const std::string what = (path.empty() ? "" : path + " ") + shortDump(value);
+    if (!isKind(value, kind)) {
+        // A number that is no index: a reference to nothing, as a missing object is.
+        const bool unresolvedIndex = kind == Kind::Index && value.is_number();
+        refuse(object, what + " is not " + kindName(kind) +
+                           (unresolvedIndex ? " (UNRESOLVED_REFERENCE)" : " (TYPE_MISMATCH)"));
+    }
+    if (kind == Kind::Index && value.is_number_integer() && !value.is_number_unsigned() &&
+        value.get<std::int64_t>() < 0)
+        refuse(object, what + " is not an index (UNRESOLVED_REFERENCE)");
+    if (kind == Kind::Object && members)
+        checkMembers(object, path, value, *members);
+}
+
+const Schema& rootSchema() {
+    using K = Kind;
+    static const Schema transform = {numbers("offset", 2), {"rotation", K::Number},
+                                     numbers("scale", 2), {"texCoord", K::Integer}};
+    static const Schema textureExtensions = {object("KHR_texture_transform", transform)};
+    static const Schema textureInfo = {{"index", K::Index},
+                                       {"texCoord", K::Integer},
+                                       {"scale", K::Number},
+                                       {"strength", K::Number},
+                                       object("extensions", textureExtensions),
+                                       {"extras", K::Object}};
+    static const Schema pbr = {numbers("baseColorFactor", 4), object("baseColorTexture", textureInfo),
+                               {"metallicFactor", K::Number}, {"roughnessFactor", K::Number},
+                               object("metallicRoughnessTexture", textureInfo)};
+    static const Schema transmission = {{"transmissionFactor", K::Number},
+                                        object("transmissionTexture", textureInfo)};
+    static const Schema volume = {{"thicknessFactor", K::Number},
+                                  object("thicknessTexture", textureInfo),
+                                  {"attenuationDistance", K::Number},
+                                  numbers("attenuationColor", 3)};
+    static const Schema ior = {{"ior", K::Number}};
+    static const Schema materialExtensions = {object("KHR_materials_transmission", transmission),
+                                              object("KHR_materials_volume", volume),
+                                              object("KHR_materials_ior", ior),
+                                              {"KHR_materials_unlit", K::Object}};
+    static const Schema material = {{"name", K::String},
+                                    object("pbrMetallicRoughness", pbr),
+                                    object("normalTexture", textureInfo),
+                                    object("occlusionTexture", textureInfo),
+                                    object("emissiveTexture", textureInfo),
+                                    numbers("emissiveFactor", 3),
+                                    {"alphaMode", K::String},
+                                    {"alphaCutoff", K::Number},
+                                    {"doubleSided", K::Boolean},
+                                    object("extensions", materialExtensions),
+                                    {"extras", K::Object}};
+    static const Schema nodeLight = {{"light", K::Index}};
+    static const Schema nodeExtensions = {object("KHR_lights_punctual", nodeLight)};
+    static const Schema node = {{"name", K::String},     indexArray("children"),
+                                {"mesh", K::Index},      {"camera", K::Index},
+                                {"skin", K::Index},      numbers("matrix", 16),
+                                numbers("translation", 3), numbers("rotation", 4),
+                                numbers("scale", 3),     numbers("weights"),
+                                object("extensions", nodeExtensions), {"extras", K::Object}};
+    static const Schema attributes = {{"POSITION", K::Index},   {"NORMAL", K::Index},
+                                      {"TEXCOORD_0", K::Index}, {"TEXCOORD_1", K::Index},
+                                      {"COLOR_0", K::Index},    {"TANGENT", K::Index}};
+    static const Schema primitive = {object("attributes", attributes), {"indices", K::Index},
+                                     {"material", K::Index}, {"mode", K::Integer},
+                                     {"targets", K::Array}, {"extras", K::Object}};
+    static const Schema mesh = {{"name", K::String}, objects("primitives", primitive),
+                                numbers("weights"), {"extras", K::Object}};
+    static const Schema accessor = {{"name", K::String},       {"bufferView", K::Index},
+                                    {"byteOffset", K::Integer}, {"componentType", K::Integer},
+                                    {"normalized", K::Boolean}, {"count", K::Integer},
+                                    {"type", K::String},       numbers("max"),
+                                    numbers("min"),            {"sparse", K::Object}};
+    static const Schema bufferView = {{"name", K::String},       {"buffer", K::Index},
+                                      {"byteOffset", K::Integer}, {"byteLength", K::Integer},
+                                      {"byteStride", K::Integer}, {"target", K::Integer}};
+    static const Schema buffer = {{"name", K::String}, {"uri", K::String},
+                                  {"byteLength", K::Integer}};
+    static const Schema image = {{"name", K::String}, {"uri", K::String},
+                                 {"mimeType", K::String}, {"bufferView", K::Index}};
+    static const Schema texture = {{"name", K::String}, {"sampler", K::Index},
+                                   {"source", K::Index}};
+    static const Schema sampler = {{"name", K::String},   {"magFilter", K::Integer},
+                                   {"minFilter", K::Integer}, {"wrapS", K::Integer},
+                                   {"wrapT", K::Integer}};
+    static const Schema perspective = {{"yfov", K::Number}, {"znear", K::Number},
+                                       {"zfar", K::Number}, {"aspectRatio", K::Number}};
+    static const Schema camera = {{"name", K::String}, {"type", K::String},
+                                  object("perspective", perspective), {"orthographic", K::Object}};
+    static const Schema scene = {{"name", K::String}, indexArray("nodes"), {"extras", K::Object}};
+    static const Schema channelTarget = {{"node", K::Index}, {"path", K::String}};
+    static const Schema channel = {{"sampler", K::Index}, object("target", channelTarget)};
+    static const Schema animationSampler = {{"input", K::Index}, {"output", K::Index},
+                                            {"interpolation", K::String}};
+    static const Schema animation = {{"name", K::String}, objects("channels", channel),
+                                     objects("samplers", animationSampler)};
+    static const Schema spot = {{"innerConeAngle", K::Number}, {"outerConeAngle", K::Number}};
+    static const Schema light = {{"name", K::String},     {"type", K::String},
+                                 numbers("color", 3),     {"intensity", K::Number},
+                                 {"range", K::Number},    object("spot", spot)};
+    static const Schema lights = {objects("lights", light)};
+    static const Schema rootExtensions = {object("KHR_lights_punctual", lights)};
+    static const Schema root = {{"scene", K::Index},
+                                strings("extensionsUsed"),
+                                strings("extensionsRequired"),
+                                object("extensions", rootExtensions),
+                                {"extras", K::Object},
+                                objects("scenes", scene),
+                                objects("nodes", node),
+                                objects("meshes", mesh),
+                                objects("accessors", accessor),
+                                objects("bufferViews", bufferView),
+                                objects("buffers", buffer),
+                                objects("materials", material),
+                                objects("textures", texture),
+                                objects("images", image),
+                                objects("samplers", sampler),
+                                objects("cameras", camera),
+                                objects("animations", animation)};
+    return root;
+}
+
+// Each top-level object is named as the other refusals name it (`materials[0] "Texture"`) and
+// the property by its path inside it (`pbrMetallicRoughness.baseColorTexture.index`).
+void checkTypes(const json& root) {
+    for (const Field& field : rootSchema()) {
+        const auto it = root.find(field.key);
+        if (it == root.end())
+            continue;
+        if (field.kind != Kind::Array || field.element != Kind::Object) {
+            checkValue(field.key, "", *it, field.kind, field.members);
+            if (field.kind == Kind::Array)
+                for (std::size_t i = 0; i < it->size(); ++i)
+                    checkValue(field.key, "[" + str(i) + "]", (*it)[i], field.element, nullptr);
+            continue;
+        }
+        // checkRootArrays has checked that the array and its elements are objects.
+        for (std::size_t i = 0; i < it->size(); ++i) {
+            const json& item = (*it)[i];
+            const std::string object = objectName(field.key, i, jsonName(item));
+            checkMembers(object, "", item, *field.members);
+        }
+    }
+    // tinygltf reads a node's matrix and then skips its translation, rotation and scale.
     if (const json* nodes = jsonArray(root, "nodes"))
-        for (std::size_t i = 0; i < nodes->size(); ++i)
-            check(objectName("nodes", i, jsonName((*nodes)[i])), (*nodes)[i],
-                  {"mesh", "camera", "skin"});
-    if (const json* meshes = jsonArray(root, "meshes"))
-        for (std::size_t m = 0; m < meshes->size(); ++m)
-            if (const json* primitives = jsonArray((*meshes)[m], "primitives"))
-                for (std::size_t p = 0; p < primitives->size(); ++p)
-                    check(objectName("meshes", m, jsonName((*meshes)[m])) + " primitives[" +
-                              str(p) + "]",
-                          (*primitives)[p], {"material", "indices"});
+        for (std::size_t i = 0; i < nodes->size(); ++i) {
+            const json& node = (*nodes)[i];
+            if (node.contains("matrix") &&
+                (node.contains("translation") || node.contains("rotation") ||
+                 node.contains("scale")))
+                refuse(objectName("nodes", i, jsonName(node)),
+                       "has both a matrix and translation, rotation or scale "
+                       "(NODE_MATRIX_TRS)");
+    }
 }
 
 // ---- The parsed model ----
@@ -437,6 +655,25 @@ void checkAccessors(const tinygltf::Model& model) {
         const auto view = static_cast<std::size_t>(a.bufferView);
         const tinygltf::BufferView& v = model.bufferViews[view];
         const std::string viewObject = objectName("bufferViews", view, v.name);
+        // Components are read in place: each must start on a multiple of its size.
+        const auto component = static_cast<std::uint64_t>(componentBytes(a.componentType));
+        if (a.byteOffset % component != 0)
+            refuse(object, "byteOffset " + str(a.byteOffset) + " is not a multiple of the " +
+                               str(component) + " bytes of its component type " +
+                               "(ACCESSOR_OFFSET_ALIGNMENT)");
+        if ((v.byteOffset + a.byteOffset) % component != 0)
+            refuse(object, "byteOffset " + str(a.byteOffset) + " in " + viewObject +
+                               " at byteOffset " + str(v.byteOffset) + " starts at byte " +
+                               str(v.byteOffset + a.byteOffset) + ", not a multiple of the " +
+                               str(component) + " bytes of its component type " +
+                               "(ACCESSOR_TOTAL_OFFSET_ALIGNMENT)");
+        const auto components = static_cast<std::size_t>(componentCount(a.type));
+        for (const auto& [bound, values] : {std::pair{"min", &a.minValues},
+                                            std::pair{"max", &a.maxValues}})
+            if (!values->empty() && values->size() != components)
+                refuse(object, std::string(bound) + " has " + str(values->size()) +
+                                   " numbers, not the " + str(components) + " of a " +
+                                   typeName(a.type) + " (ARRAY_LENGTH_NOT_IN_LIST)");
         const std::uint64_t element = elementBytes(a);
         if (v.byteStride != 0 && v.byteStride < element)
             refuse(object, "byteStride " + str(v.byteStride) + " of " + viewObject +
@@ -645,10 +882,6 @@ void checkNodes(const tinygltf::Model& model) {
         checkFinite(object, "translation", node.translation, 3);
         checkFinite(object, "rotation", node.rotation, 4);
         checkFinite(object, "scale", node.scale, 3);
-        if (!node.matrix.empty() &&
-            !(node.translation.empty() && node.rotation.empty() && node.scale.empty()))
-            refuse(object, "has both a matrix and translation, rotation or scale "
-                           "(NODE_MATRIX_TRS)");
         if (!node.rotation.empty()) {
             double length2 = 0.0;
             for (double q : node.rotation)
@@ -800,10 +1033,10 @@ int componentBytes(int componentType) {
 void checkBeforeParsing(const json& root, const Container& container, const UriSandbox& sandbox) {
     checkRootArrays(root);
     checkAsset(root);
+    checkTypes(root);
     const std::vector<std::uint64_t> bufferLengths = checkBuffers(root, container, sandbox);
     checkImages(root, bufferLengths, sandbox);
     checkRequiredProperties(root);
-    checkIndexMembers(root);
     checkPrimitiveIndices(root);
 }
 

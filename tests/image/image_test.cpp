@@ -1,9 +1,11 @@
 #include "vitrum/image.h"
 
 #include "support/test_files.h"
+#include "support/test_images.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include <sys/stat.h>
@@ -72,16 +74,7 @@ TEST(Png, UnreadableFileIsAnErrorNamingIt) {
     EXPECT_NE(image.error().message.find("/nonexistent/vitrum/x.png"), std::string::npos);
 }
 
-// A PNG signature and an IHDR chunk claiming width x height, RGBA8, with no pixel data.
-std::vector<std::uint8_t> pngHeaderClaiming(std::uint32_t width, std::uint32_t height) {
-    std::vector<std::uint8_t> bytes = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n',
-                                       0,    0,   0,   13,  'I',  'H',  'D',  'R'};
-    for (const std::uint32_t side : {width, height})
-        for (int shift = 24; shift >= 0; shift -= 8)
-            bytes.push_back(static_cast<std::uint8_t>(side >> shift));
-    bytes.insert(bytes.end(), {8, 6, 0, 0, 0, 0, 0, 0, 0}); // depth, RGBA, 3 zeros; a CRC
-    return bytes;
-}
+using test::pngHeaderClaiming;
 
 TEST(Png, AHeaderClaimingMoreThanTheLargestSideIsRefusedBeforeDecoding) {
     const std::vector<std::uint8_t> huge = pngHeaderClaiming(100000, 100000);
@@ -95,6 +88,44 @@ TEST(Png, AHeaderClaimingMoreThanTheLargestSideIsRefusedBeforeDecoding) {
     Result<ImageSize> claimed = imageSize(pngHeaderClaiming(16384, 16384), "big.png");
     ASSERT_TRUE(claimed) << claimed.error().message;
     EXPECT_EQ(claimed->width, 16384); // read from the header: nothing decoded
+}
+
+TEST(Crc32, GivesTheCheckValueOfIso3309) {
+    const std::string text = "123456789"; // the standard check input
+    EXPECT_EQ(crc32(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size())),
+              0xcbf43926u);
+}
+
+TEST(Png, DamagedChunksAreRefusedNamingTheChunkAndWhere) {
+    const std::vector<std::uint8_t> good = encodePng(Image8{2, 1, {1, 2, 3, 4, 5, 6, 7, 8}});
+    ASSERT_TRUE(imageSize(good, "good.png"));
+    EXPECT_STREQ(imageMimeType(good), "image/png");
+    // One bit of the pixel data flipped: stb would decode it to other pixels.
+    std::vector<std::uint8_t> flipped = good;
+    const auto idat = std::search(flipped.begin(), flipped.end(), std::begin("IDAT"),
+                                  std::begin("IDAT") + 4);
+    ASSERT_NE(idat, flipped.end());
+    idat[5] ^= 1;
+    Result<ImageSize> crc = imageSize(flipped, "flipped.png");
+    ASSERT_FALSE(crc);
+    const std::string at = std::to_string(idat - flipped.begin() - 4);
+    EXPECT_EQ(crc.error().message.rfind("flipped.png: PNG chunk IDAT at byte " + at + ": CRC 0x", 0),
+              0u)
+        << crc.error().message;
+    EXPECT_TRUE(crc.error().message.ends_with(" (IMAGE_DATA_INVALID)")) << crc.error().message;
+    EXPECT_FALSE(decodeImage(flipped, "flipped.png"));
+    // Cut inside IDAT, and cut before IEND.
+    const std::vector<std::uint8_t> cut(good.begin(), good.begin() + (idat - flipped.begin()) + 8);
+    const unsigned length = unsigned{idat[-4]} << 24 | unsigned{idat[-3]} << 16 |
+                            unsigned{idat[-2]} << 8 | unsigned{idat[-1]};
+    EXPECT_EQ(imageSize(cut, "cut.png").error().message,
+              "cut.png: PNG chunk IDAT at byte " + at + " of " + std::to_string(length) +
+                  " bytes runs past the end of the data (" + std::to_string(cut.size()) +
+                  " bytes) (IMAGE_UNEXPECTED_EOS)");
+    const std::vector<std::uint8_t> noEnd(good.begin(), good.end() - 12);
+    EXPECT_EQ(imageSize(noEnd, "no-end.png").error().message,
+              "no-end.png: PNG ends at byte " + std::to_string(noEnd.size()) +
+                  " before its IEND chunk (IMAGE_UNEXPECTED_EOS)");
 }
 
 TEST(ReadRegularFile, RefusesDirectoriesFifosDevicesAndLargeFilesNamingThem) {

@@ -3,6 +3,7 @@
 
 #include "scene/gltf_builder.h"
 #include "support/test_files.h"
+#include "support/test_images.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <functional>
+#include <sys/stat.h>
 
 namespace vitrum {
 namespace {
@@ -819,7 +821,7 @@ const std::vector<BadInput>& badInputs() {
                                   d["images"] = json::array({{{"uri", "bad.png"}}});
                               }));
          },
-         "images[0]: cannot be decoded: unknown image type"},
+         "images[0]: cannot decode image (unknown image type)"},
         {"image bufferView out of range",
          [](const fs::path& dir) {
              GltfBuilder b = triangle();
@@ -1010,7 +1012,7 @@ const std::vector<BadInput>& badInputs() {
                                   d["meshes"][0]["primitives"][0]["material"] = -1;
                               }));
          },
-         "meshes[0] primitives[0]: material -1 is not an index (UNRESOLVED_REFERENCE)"},
+         "meshes[0]: primitives[0].material -1 is not an index (UNRESOLVED_REFERENCE)"},
         {"layer expression that does not parse",
          [](const fs::path& dir) { return withLayers(dir, "base * lightning"); },
          "materials[0] \"tile\": extras.vitrum.layers, column 8: unknown layer 'lightning' "
@@ -1128,6 +1130,120 @@ const std::vector<BadInput>& badInputs() {
              return writeGltf(dir, b.withBuffer());
          },
          "nodes[3] \"Empty\": extras.vitrum.refraction needs a mesh: the portals it applies to"},
+        {"matrix beside translation",
+         [](const fs::path& dir) {
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0,
+                                                             0, 0, 1, 0, 0, 0, 0, 1};
+                                  d["nodes"][0]["translation"] = {0, 1, 0};
+                              }));
+         },
+         "nodes[0]: has both a matrix and translation, rotation or scale (NODE_MATRIX_TRS)"},
+        {"accessor offset not a multiple of its component",
+         [](const fs::path& dir) {
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["accessors"][0]["byteOffset"] = 2;
+                                  d["accessors"][0]["count"] = 2;
+                              }));
+         },
+         "accessors[0]: byteOffset 2 is not a multiple of the 4 bytes of its component type "
+         "(ACCESSOR_OFFSET_ALIGNMENT)"},
+        {"buffer view offset leaving an accessor misaligned",
+         [](const fs::path& dir) {
+             GltfBuilder b = triangle();
+             b.bin += std::string(4, '\0');
+             json doc = b.withBuffer();
+             doc["bufferViews"][0]["byteOffset"] = 2;
+             return writeGltf(dir, doc);
+         },
+         "accessors[0]: byteOffset 0 in bufferViews[0] at byteOffset 2 starts at byte 2, not a "
+         "multiple of the 4 bytes of its component type (ACCESSOR_TOTAL_OFFSET_ALIGNMENT)"},
+        {"min of the wrong length",
+         [](const fs::path& dir) {
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["accessors"][0]["min"] = {0, 0};
+                                  d["accessors"][0]["max"] = {1, 1, 0};
+                              }));
+         },
+         "accessors[0]: min has 2 numbers, not the 3 of a VEC3 (ARRAY_LENGTH_NOT_IN_LIST)"},
+        {"member of the wrong type",
+         [](const fs::path& dir) {
+             return withMaterial(dir, {{"name", "tile"}, {"pbrMetallicRoughness", {"shiny"}}});
+         },
+         "materials[0] \"tile\": pbrMetallicRoughness [\"shiny\"] is not an object "
+         "(TYPE_MISMATCH)"},
+        {"nested member of the wrong type",
+         [](const fs::path& dir) {
+             return withMaterial(dir, {{"name", "tile"},
+                                       {"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, "1", 1}}}}});
+         },
+         "materials[0] \"tile\": pbrMetallicRoughness.baseColorFactor[2] \"1\" is not a number "
+         "(TYPE_MISMATCH)"},
+        {"array of the wrong length",
+         [](const fs::path& dir) {
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["nodes"][0]["rotation"] = {0, 0, 1};
+                              }));
+         },
+         "nodes[0]: rotation has 3 elements, not 4 (ARRAY_LENGTH_NOT_IN_LIST)"},
+        {"image data not of its mimeType",
+         [](const fs::path& dir) {
+             GltfBuilder b = triangle();
+             b.doc["images"] = json::array(
+                 {{{"bufferView", b.addView(pngBytes(Image8{1, 1, {1, 2, 3, 4}}))},
+                   {"mimeType", "image/jpeg"}}});
+             return writeGlb(dir, b.glb());
+         },
+         "images[0]: mimeType \"image/jpeg\" but the data is \"image/png\" "
+         "(IMAGE_MIME_TYPE_INVALID)"},
+        {"PNG with a wrong CRC",
+         [](const fs::path& dir) {
+             std::string png = pngBytes(Image8{1, 1, {1, 2, 3, 4}});
+             png[png.find("IDAT") + 5] ^= 1;
+             test::writeFile(dir / "damaged.png", png);
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["images"] = json::array({{{"uri", "damaged.png"}}});
+                              }));
+         },
+         "images[0]: PNG chunk IDAT at byte 33: CRC ..."},
+        {"image uri naming a folder",
+         [](const fs::path& dir) {
+             fs::create_directories(dir / "textures");
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["images"] = json::array({{{"uri", "textures"}}});
+                              }));
+         },
+         "images[0]: uri \"textures\": not a regular file"},
+        {"image uri naming a FIFO",
+         [](const fs::path& dir) {
+             if (mkfifo((dir / "pipe.png").c_str(), 0600) != 0)
+                 ADD_FAILURE() << "mkfifo failed";
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["images"] = json::array({{{"uri", "pipe.png"}}});
+                              }));
+         },
+         "images[0]: uri \"pipe.png\": not a regular file"},
+        {"image over the largest side",
+         [](const fs::path& dir) {
+             const std::vector<std::uint8_t> png = test::pngHeaderClaiming(100000, 100000);
+             test::writeFile(dir / "huge.png", std::string(png.begin(), png.end()));
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  d["images"] = json::array({{{"uri", "huge.png"}}});
+                              }));
+         },
+         "images[0]: a 100000x100000 image; images may be 1 to 16384 pixels a side"},
+        {"images decoding past the memory limit",
+         [](const fs::path& dir) {
+             // Five headers of 16384² each claim 5 GiB decoded in a file of 300 bytes.
+             const std::vector<std::uint8_t> png = test::pngHeaderClaiming(16384, 16384);
+             test::writeFile(dir / "big.png", std::string(png.begin(), png.end()));
+             return writeGltf(dir, triangleWith([](json& d) {
+                                  for (int i = 0; i < 5; ++i)
+                                      d["images"].push_back({{"uri", "big.png"}});
+                              }));
+         },
+         "images[1]: the images decode to more than 1024 MiB (LoadLimits::imageBytes; vitrum "
+         "--max-image-mib)"},
         {"portal to an unknown cell",
          [](const fs::path& dir) {
              json doc = twoRooms(squareDoor).withBuffer();
@@ -1198,6 +1314,79 @@ TEST(LoaderBadInput, KeptFilesInTestsDataAreRefused) {
         ASSERT_FALSE(scene) << file;
         EXPECT_EQ(scene.error().message, path.string() + ": " + expected);
     }
+}
+
+// Debian's assimp-testmodels (scripts/setup.sh installs them): the malformed glTF 2.0 files
+// assimp's own tests keep, each refused with the reason it was made for.
+TEST(LoaderBadInput, AssimpsMalformedTestModelsAreRefusedForWhatTheyBreak) {
+    const fs::path models = "/usr/share/assimp/models/glTF2";
+    ASSERT_TRUE(fs::is_directory(models))
+        << models << " is missing: scripts/setup.sh installs Debian's assimp-testmodels";
+    const std::pair<const char*, const char*> malformed[] = {
+        {"RecursiveNodes/RecursiveNodes.gltf", "nodes[0]: is its own ancestor (NODE_LOOP)"},
+        {"IndexOutOfRange/IndexOutOfRange.gltf",
+         "accessors[0]: index 255 (element 0) is not below the vertex count 24 of meshes[0] "
+         "\"Mesh\" primitives[0] (ACCESSOR_INDEX_OOB)"},
+        {"IndexOutOfRange/AllIndicesOutOfRange.gltf",
+         "accessors[0]: index 65535 (element 0) is not below the vertex count 24 of meshes[0] "
+         "\"Mesh\" primitives[0] (ACCESSOR_INDEX_OOB)"},
+        {"MissingBin/BoxTextured.gltf", "buffers[0]: uri \"BoxTextured0.bin\": file not found"},
+        {"BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb",
+         "accessors[2]: element 0 is not a finite number (ACCESSOR_INVALID_FLOAT)"},
+        {"IncorrectVertexArrays/Cube.gltf",
+         "bufferViews[2]: byteOffset 504 + byteLength 432 exceeds buffers[0] length 514 "
+         "(BUFFER_VIEW_TOO_LONG)"},
+        {"SchemaFailures/sceneWrongType.gltf", "scene: \"hello\" is not an index (TYPE_MISMATCH)"},
+        {"wrongTypes/badArray.gltf",
+         "meshes[0] \"Mesh\": primitives {\"indices\":0,\"material\":0,\"mode\":4,\"n... is not "
+         "an array (TYPE_MISMATCH)"},
+        {"wrongTypes/badExtension.gltf",
+         "materials[0] \"Texture\": pbrMetallicRoughness.baseColorTexture.extensions."
+         "KHR_texture_transform \"Not an object\" is not an object (TYPE_MISMATCH)"},
+        {"wrongTypes/badNumber.gltf",
+         "materials[0] \"Texture\": normalTexture.scale \"not a number\" is not a number "
+         "(TYPE_MISMATCH)"},
+        {"wrongTypes/badObject.gltf",
+         "materials[0] \"Texture\": pbrMetallicRoughness [\"not an object\"] is not an object "
+         "(TYPE_MISMATCH)"},
+        {"wrongTypes/badString.gltf", "scenes[0]: name 42 is not a string (TYPE_MISMATCH)"},
+        {"wrongTypes/badUint.gltf",
+         "materials[0] \"Texture\": pbrMetallicRoughness.baseColorTexture.index -1 is not an "
+         "index (UNRESOLVED_REFERENCE)"},
+    };
+    for (const auto& [file, expected] : malformed) {
+        const fs::path path = models / file;
+        Result<Scene> scene = loadScene(path);
+        ASSERT_FALSE(scene) << file;
+        EXPECT_EQ(scene.error().message, path.string() + ": " + expected);
+    }
+    // And the well-formed models of the same set that vitrum reads load.
+    for (const char* file : {"BoxTextured-glTF/BoxTextured.gltf",
+                             "BoxTextured-glTF-Binary/BoxTextured.glb",
+                             "BoxTextured-glTF-Embedded/BoxTextured.gltf",
+                             "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}) {
+        Result<Scene> scene = loadScene(models / file);
+        EXPECT_TRUE(scene) << file << ": " << scene.error().message;
+    }
+}
+
+TEST(LoaderBadInput, LoadLimitsRefuseWhatWouldTakeMoreMemoryBeforeTakingIt) {
+    GltfBuilder b = triangle();
+    b.doc["images"] = json::array({{{"bufferView", b.addView(pngBytes(Image8{4, 4, std::vector<std::uint8_t>(64, 9)}))},
+                                    {"mimeType", "image/png"}}});
+    const std::vector<std::uint8_t> glb = toBytes(b.glb());
+    ASSERT_TRUE(loadSceneFromMemory(glb, "fits.glb", {}));
+    // 4 x 4 RGBA8 is 64 bytes decoded; the triangle's 3 vertices are 144 bytes, 12 of indices.
+    LoadLimits images;
+    images.imageBytes = 63;
+    EXPECT_EQ(loadSceneFromMemory(glb, "images.glb", {}, images).error().message,
+              "images.glb: images[0]: the images decode to more than 63 bytes "
+              "(LoadLimits::imageBytes; vitrum --max-image-mib)");
+    LoadLimits geometry;
+    geometry.geometryBytes = 100;
+    EXPECT_EQ(loadSceneFromMemory(glb, "geometry.glb", {}, geometry).error().message,
+              "geometry.glb: meshes[0] primitives[0]: the meshes need more than 100 bytes of "
+              "vertices and indices (LoadLimits::geometryBytes; vitrum --max-geometry-mib)");
 }
 
 TEST(LoaderBadInput, FromMemoryNoFileMayBeRead) {
