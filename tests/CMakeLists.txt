@@ -5,7 +5,8 @@ include(GoogleTest)
 file(GLOB VITRUM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS
     math/*_test.cpp image/*_test.cpp scene/*_test.cpp plan/*_test.cpp trace/*_test.cpp
     render/*_test.cpp)
-add_executable(vitrum_unit_tests ${VITRUM_UNIT_TEST_SOURCES} support/test_files.cpp)
+add_executable(vitrum_unit_tests ${VITRUM_UNIT_TEST_SOURCES} support/test_files.cpp
+    support/golden.cpp)
 target_link_libraries(vitrum_unit_tests PRIVATE vitrum::trace vitrum::plan vitrum::scene
     vitrum::math vitrum::image vitrum::internal vitrum::warnings GTest::gtest_main)
 target_include_directories(vitrum_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
@@ -17,7 +18,7 @@ gtest_discover_tests(vitrum_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "u
 # GL tests: one headless context (EGL) shared by the executable; label "gl".
 file(GLOB VITRUM_GL_TEST_SOURCES CONFIGURE_DEPENDS gl/*_test.cpp)
 add_executable(vitrum_gl_tests ${VITRUM_GL_TEST_SOURCES} gl/gl_environment.cpp
-    support/test_files.cpp)
+    support/test_files.cpp support/golden.cpp)
 target_link_libraries(vitrum_gl_tests PRIVATE vitrum::render vitrum::trace vitrum::gl
     vitrum::scene vitrum::image vitrum::internal vitrum::warnings
     GTest::gtest_main)

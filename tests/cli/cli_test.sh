@@ -254,6 +254,7 @@ expect_refusal "--eye without --target" "^vitrum: error: --eye and --target: giv
 expect_refusal "--eye not a point" "^vitrum: error: --eye '1,2': expected X,Y,Z in metres" render --eye 1,2 --target 0,0,0 "${out[@]}"
 expect_refusal "--fov 200" "^vitrum: error: --fov 200: must be more than 0 and less than 180 degrees$" render --fov 200 "${out[@]}"
 expect_refusal "--fov 0 is refused, not ignored" "^vitrum: error: --fov 0: must be more than 0 and less than 180 degrees$" render --fov 0 "${out[@]}"
+expect_refusal "a load limit out of range" "^vitrum: error: --max-image-mib 0: must be 1 to 1048576 \(MiB\)$" --max-image-mib 0 info
 expect_refusal "--eye far beyond the scene" "^vitrum: error: --eye '1e30,0,0': each coordinate must be within 1000 km of the origin$" render --eye 1e30,0,0 --target 0,0,0 "${out[@]}"
 
 # Benchmarks, once each at a tiny size: they run and say what they measured.
