@@ -172,6 +172,28 @@ EOF
 sed 's/^/> /; s/^> $/>/' "$results/layers.md" >>"$out"
 cat >>"$out" <<'EOF'
 
+## Soak: thousands of frames, scenes loaded and unloaded
+
+`bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
+draws each along an orbit for 250 frames with the image cache at 4 MiB (so it fills and
+evicts all the time) and unloads it, 3000 frames in all, sampling resident memory and
+vitrum's live GL objects every 10 frames. It fails on a GL object not given back or a GL
+error; `ctest -R soak_short` runs 120 small frames of it in the test suite. Its last result,
+`bench/results/soak.md`, and the curve (`docs/bench/soak.png`, data `bench/results/soak.dat`):
+
+![resident memory and GL objects over the soak](docs/bench/soak.png)
+
+EOF
+sed 's/^/> /; s/^> $/>/' "$results/soak.md" >>"$out"
+cat >>"$out" <<'EOF'
+
+Memory climbs to 170-177 MiB over the first four visits and jumps once, to 347 MiB, when
+rippled_pool is first loaded (frame 1000: its 512² textures and their mip chains, its
+caustic and ripple programs), then stays between 332 and 349 MiB for the remaining 2000
+frames, in which every scene is loaded twice more: a plateau, not a leak (the highest of the
+second half is 10 MiB below that of the first). vitrum's GL objects (up to 2,258 while the
+glass cube is drawn) return to 0 after every visit, and the driver reported no error.
+
 ## CPU side: planning, portal math, loading (micro-benchmarks)
 
 Google Benchmark (Debian's library is built without optimisation, which it warns about; the

@@ -48,6 +48,14 @@ add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_F
 set_tests_properties(cli PROPERTIES LABELS "cli;gl" TIMEOUT 300
     ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT};${VITRUM_CLI_ASAN_OPTIONS}")
 
+# The soak, short: four scenes loaded, drawn and unloaded in turn with the cache evicting; the
+# run fails on a GL object not given back or a GL error (bench/soak.sh runs the long one).
+add_test(NAME soak_short COMMAND $<TARGET_FILE:vitrum> bench soak --frames 120 --frames-per-visit 30
+    --size 64x36 default ${PROJECT_SOURCE_DIR}/scenes/glass_cube.glb
+    ${PROJECT_SOURCE_DIR}/scenes/facing_mirrors.glb ${PROJECT_SOURCE_DIR}/scenes/layer_gallery.glb)
+set_tests_properties(soak_short PROPERTIES LABELS "gl" TIMEOUT 300
+    ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT};${VITRUM_CLI_ASAN_OPTIONS}")
+
 # The viewer: its window-free pieces, and the window itself in a virtual X display.
 if(TARGET vitrum_viewer)
     add_executable(vitrum_viewer_tests viewer/viewer_test.cpp)

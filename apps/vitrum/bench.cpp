@@ -2,8 +2,11 @@
 
 #include "scenes.h"
 #include "vitrum/context.h"
+#include "vitrum/gl_objects.h"
+#include "vitrum/log.h"
 #include "vitrum/renderer.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -14,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <thread>
 
 #include <unistd.h>
@@ -863,6 +867,162 @@ int runBenchPath(const BenchOptions& options) {
             !written)
             return fail(written.error().message);
     }
+    return 0;
+}
+
+} // namespace vitrum::app
+
+namespace vitrum::app {
+namespace {
+
+// Resident memory of this process, MiB (/proc/self/statm's second field, in pages).
+double residentMiB() {
+    std::ifstream statm("/proc/self/statm");
+    long pages = 0, resident = 0;
+    statm >> pages >> resident;
+    return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
+           (1024.0 * 1024.0);
+}
+
+// An orbit inside the scene's bounds: one turn a visit around the middle at 0.6 of the
+// smaller half-width, the eye rising and falling, so that mirrors and glass come into view
+// and leave it.
+Camera orbitCamera(const Scene& scene, double turn) {
+    const Bounds bounds = scene.bounds();
+    const glm::vec3 middle = 0.5f * (bounds.min + bounds.max);
+    const glm::vec3 half = 0.5f * (bounds.max - bounds.min);
+    const float radius = 0.6f * std::max(0.1f, std::min(half.x, half.z));
+    const auto angle = static_cast<float>(2.0 * std::numbers::pi * turn);
+    const glm::vec3 eye = middle + glm::vec3(radius * std::cos(angle),
+                                             0.25f * half.y * std::sin(2.0f * angle),
+                                             radius * std::sin(angle));
+    const glm::vec3 target = middle + glm::vec3(0.0f, -0.1f * half.y, 0.0f);
+    Camera camera;
+    camera.name = "orbit";
+    camera.world = glm::inverse(glm::lookAt(eye, target, glm::vec3(0.0f, 1.0f, 0.0f)));
+    camera.yfov = 1.0f;
+    return camera;
+}
+
+} // namespace
+
+int runBenchSoak(const SoakOptions& options) {
+    if (options.frames < 1 || options.frames > 10000000)
+        return fail("--frames " + std::to_string(options.frames) + ": must be 1 to 10000000");
+    if (options.framesPerVisit < 1 || options.framesPerVisit > options.frames)
+        return fail("--frames-per-visit " + std::to_string(options.framesPerVisit) +
+                    ": must be 1 to --frames");
+    if (options.sampleEvery < 1)
+        return fail("--sample-every " + std::to_string(options.sampleEvery) +
+                    ": must be at least 1");
+    Result<RenderSettings> settings = renderSettings(options.size, PortalOptions{});
+    if (!settings)
+        return fail(settings.error().message);
+    settings->cache = true;
+    settings->cacheMemoryMiB = options.cacheMiB;
+    settings->cutFallback = RenderSettings::CutFallback::LatestImage;
+    if (std::optional<SettingProblem> problem = findProblem(*settings))
+        return fail(optionProblem(*problem));
+    std::vector<std::string> scenes = options.scenes;
+    if (scenes.empty())
+        scenes.push_back("default");
+    // Every scene is read once before GL is touched, so that a bad file is refused first.
+    for (const std::string& path : scenes)
+        if (Result<Scene> scene = openScene(path == "default" ? "" : path); !scene)
+            return fail(scene.error().message);
+
+    Result<std::unique_ptr<Context>> context = createHeadlessContext();
+    if (!context)
+        return fail(context.error().message);
+    std::size_t glErrors = 0;
+    setLogSink([&](LogLevel level, std::string_view message) {
+        if (level == LogLevel::Error) {
+            ++glErrors;
+            std::fprintf(stderr, "vitrum: error: %.*s\n", static_cast<int>(message.size()),
+                         message.data());
+        }
+    });
+    const GlObjectCounts atStart = glObjectCounts();
+    const double startMiB = residentMiB();
+    std::FILE* csv = options.csv.empty() ? nullptr : std::fopen(options.csv.c_str(), "w");
+    if (!options.csv.empty() && !csv)
+        return fail(options.csv + ": cannot be written");
+    if (csv)
+        std::fprintf(csv, "# frame resident_mib gl_objects_live cache_mib cache_hits "
+                          "cache_evictions visit\n");
+
+    std::vector<double> resident;
+    std::size_t hits = 0, misses = 0, evictions = 0, visits = 0;
+    std::int64_t mostObjects = 0;
+    int frame = 0;
+    while (frame < options.frames) {
+        const std::string& path = scenes[visits % scenes.size()];
+        Result<Scene> scene = openScene(path == "default" ? "" : path);
+        if (!scene)
+            return fail(scene.error().message);
+        {
+            Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
+            if (!renderer)
+                return fail(renderer.error().message);
+            for (int i = 0; i < options.framesPerVisit && frame < options.frames; ++i, ++frame) {
+                showProgress("soak: frame " + std::to_string(frame + 1) + " of " +
+                             std::to_string(options.frames) + ", " + scene->source);
+                RenderSettings atTime = *settings;
+                atTime.time = frame / 30.0; // fades on a 30 fps clock
+                Result<FrameStats> drawn = (*renderer)->renderFrame(
+                    orbitCamera(*scene, static_cast<double>(i) / options.framesPerVisit), atTime);
+                if (!drawn)
+                    return fail(drawn.error().message);
+                (*renderer)->finish();
+                hits += drawn->cacheHits;
+                misses += drawn->cacheMisses;
+                evictions += drawn->cacheEvictions;
+                mostObjects = std::max(mostObjects, drawn->glObjects.live());
+                if (frame % options.sampleEvery == 0) {
+                    resident.push_back(residentMiB());
+                    if (csv)
+                        std::fprintf(csv, "%d %.2f %lld %.2f %zu %zu %zu\n", frame,
+                                     resident.back(),
+                                     static_cast<long long>(drawn->glObjects.live()),
+                                     drawn->cacheMiB, hits, evictions, visits);
+                }
+            }
+        }
+        ++visits;
+    }
+    showProgress("");
+    const GlObjectCounts atEnd = glObjectCounts();
+    setLogSink({});
+    if (csv)
+        std::fclose(csv);
+
+    // The plateau: the highest resident memory of the last half of the samples against that
+    // of the first half (past the first visit, which loads the driver and compiles programs).
+    const std::size_t half = resident.size() / 2;
+    const double firstHalf = half ? *std::max_element(resident.begin(), resident.begin() + half) : 0;
+    const double lastHalf = half ? *std::max_element(resident.begin() + half, resident.end()) : 0;
+    std::printf("bench soak: %d frames of %dx%d in %zu visits of %zu scenes, %d frames a visit; "
+                "cache %s MiB\n",
+                options.frames, settings->width, settings->height, visits, scenes.size(),
+                options.framesPerVisit, formatNumber(options.cacheMiB).c_str());
+    printMachine(describeMachine(**context));
+    std::printf("  resident memory: %.1f MiB at the start, highest %.1f MiB in the first half "
+                "and %.1f MiB in the second (%+.1f MiB), %.1f MiB at the end\n",
+                startMiB, firstHalf, lastHalf, lastHalf - firstHalf,
+                resident.empty() ? startMiB : resident.back());
+    std::printf("  GL objects: %lld live at the start, %lld at most while drawing, %lld at the "
+                "end (%s)\n",
+                static_cast<long long>(atStart.live()), static_cast<long long>(mostObjects),
+                static_cast<long long>(atEnd.live()), atEnd.describe().c_str());
+    std::printf("  image cache: %zu hits, %zu misses, %zu evictions; GL errors: %zu\n", hits,
+                misses, evictions, glErrors);
+    if (!options.csv.empty())
+        std::printf("  wrote the curve to %s\n", options.csv.c_str());
+    if (atEnd.live() != atStart.live())
+        return fail("soak: " + std::to_string(atEnd.live() - atStart.live()) +
+                    " GL objects were not given back (" + atEnd.describe() + ")");
+    if (glErrors != 0)
+        return fail("soak: the driver reported " + std::to_string(glErrors) + " GL errors");
     return 0;
 }
 

@@ -6,6 +6,7 @@
 #include "commands.h"
 
 #include <string>
+#include <vector>
 
 namespace vitrum::app {
 
@@ -27,5 +28,19 @@ int runBenchTable1(const BenchOptions& options);
 int runBenchScene(const BenchOptions& options);
 int runBenchScaling(const BenchOptions& options);
 int runBenchPath(const BenchOptions& options);
+
+// `vitrum bench soak`: scenes loaded, drawn along an orbit and unloaded in turn for thousands
+// of frames, with the image cache filling and evicting; resident memory and vitrum's GL
+// objects sampled along the way.
+struct SoakOptions {
+    std::vector<std::string> scenes; // files; "default" (or none at all) for the built-in scene
+    std::string size = "320x180";
+    int frames = 3000;         // in all
+    int framesPerVisit = 250;  // a scene is loaded, drawn this many frames, and unloaded
+    int sampleEvery = 10;      // frames between samples of the curve
+    double cacheMiB = 4.0;     // small, so that the cache evicts
+    std::string csv;           // the curve, or empty
+};
+int runBenchSoak(const SoakOptions& options);
 
 } // namespace vitrum::app

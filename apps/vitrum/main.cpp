@@ -256,6 +256,26 @@ int main(int argc, char** argv) {
     pathBenchCommand->add_option("--json", pathBench.json,
                                  "Also write every frame's figures to this JSON file");
     addPortalOptions(pathBenchCommand, pathBench.portals);
+    SoakOptions soak;
+    CLI::App* soakCommand = benchCommand->add_subcommand(
+        "soak", "Load, draw along an orbit and unload scenes in turn for thousands of frames: "
+                "resident memory, GL objects and errors along the way");
+    soakCommand->add_option("scenes", soak.scenes,
+                            "The .gltf or .glb files to visit in turn; default for the built-in "
+                            "scene (the default)");
+    soakCommand->add_option("--size", soak.size, "Frame size WIDTHxHEIGHT")->capture_default_str();
+    soakCommand->add_option("--frames", soak.frames, "Frames in all")->capture_default_str();
+    soakCommand
+        ->add_option("--frames-per-visit", soak.framesPerVisit,
+                     "Frames a scene is drawn between its loading and unloading")
+        ->capture_default_str();
+    soakCommand->add_option("--sample-every", soak.sampleEvery, "Frames between samples")
+        ->capture_default_str();
+    soakCommand->add_option("--cache-mib", soak.cacheMiB, "Image cache memory (small: it evicts)")
+        ->capture_default_str();
+    soakCommand->add_option("--csv", soak.csv,
+                            "Write the curve: frame, resident MiB, GL objects live, cache MiB, "
+                            "hits, evictions, visit");
     CLI::App* scalingCommand = benchCommand->add_subcommand(
         "scaling", "Cost against triangles, portals, depth, portal resolution and frame size");
     addTiming(scalingCommand, scaling);
@@ -316,6 +336,8 @@ int main(int argc, char** argv) {
         return runBenchScaling(scaling);
     if (pathBenchCommand->parsed())
         return runBenchPath(pathBench);
+    if (soakCommand->parsed())
+        return runBenchSoak(soak);
     if (compareCommand->parsed())
         return runCompare(compare);
     if (renderCommand->parsed())
