@@ -8,7 +8,7 @@ vitrum_room(scene
     SOURCES scene/scene.cpp scene/tinygltf_impl.cpp scene/gltf_loader.cpp scene/portals.cpp
             scene/gltf_container.cpp scene/gltf_validate.cpp
             scene/default_scene.cpp scene/gltf_writer.cpp scene/shapes.cpp
-            scene/media.cpp scene/camera_path.cpp scene/layers.cpp
+            scene/media.cpp scene/camera_path.cpp scene/layers.cpp scene/volumes.cpp
     DEPS vitrum::math vitrum::image
     PRIVATE_DEPS ${STB_LIBRARY})
 target_include_directories(vitrum_scene PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR}

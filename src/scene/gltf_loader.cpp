@@ -1113,6 +1113,83 @@ void checkJsonNesting(std::string_view text) {
     }
 }
 
+// Where in the document a JSON parse failed, as a SAX pass over it finds: the members and
+// elements open at the failure, `nodes`, `0`, `translation`, `0`.
+class JsonPathAtError : public nlohmann::json_sax<json> {
+public:
+    std::vector<std::string> path() const {
+        std::vector<std::string> out;
+        for (const Level& level : levels_)
+            if (level.array)
+                out.push_back("[" + std::to_string(level.index) + "]");
+            else if (!level.key.empty())
+                out.push_back(level.key);
+        return out;
+    }
+
+    bool null() override { return value(); }
+    bool boolean(bool) override { return value(); }
+    bool number_integer(number_integer_t) override { return value(); }
+    bool number_unsigned(number_unsigned_t) override { return value(); }
+    bool number_float(number_float_t, const string_t&) override { return value(); }
+    bool string(string_t&) override { return value(); }
+    bool binary(binary_t&) override { return value(); }
+    bool start_object(std::size_t) override {
+        levels_.push_back({false, 0, {}});
+        return true;
+    }
+    bool key(string_t& key) override {
+        levels_.back().key = key;
+        return true;
+    }
+    bool end_object() override {
+        levels_.pop_back();
+        return value();
+    }
+    bool start_array(std::size_t) override {
+        levels_.push_back({true, 0, {}});
+        return true;
+    }
+    bool end_array() override {
+        levels_.pop_back();
+        return value();
+    }
+    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+        return false;
+    }
+
+private:
+    struct Level {
+        bool array;
+        std::size_t index; // elements of an array finished
+        std::string key;   // the member of an object being read
+    };
+    bool value() {
+        if (!levels_.empty() && levels_.back().array)
+            ++levels_.back().index;
+        return true;
+    }
+    std::vector<Level> levels_;
+};
+
+// A JSON parse error refused naming where it lies: inside a top-level object's element the
+// glTF object (`nodes[0]: translation[0]: number overflow ...`), else the path after the
+// message.
+[[noreturn]] void refuseJsonError(std::string_view text, const std::string& message) {
+    JsonPathAtError where;
+    json::sax_parse(text.begin(), text.end(), &where);
+    const std::vector<std::string> path = where.path();
+    auto join = [&](std::size_t from) {
+        std::string out;
+        for (std::size_t i = from; i < path.size(); ++i)
+            out += (out.empty() || path[i][0] == '[' ? "" : ".") + path[i];
+        return out;
+    };
+    if (path.size() >= 3 && path[1][0] == '[')
+        refuse(path[0] + path[1], join(2) + ": " + message);
+    refuse("JSON", path.empty() ? message : message + " (in " + join(0) + ")");
+}
+
 Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& name,
                    const fs::path& folder, const LoadLimits& limits) {
     if (bytes.size() > gltf::maxFileBytes)
@@ -1123,7 +1200,7 @@ Result<Scene> load(const std::vector<std::uint8_t>& bytes, const std::string& na
     try {
         root = json::parse(container.json.begin(), container.json.end());
     } catch (const json::exception& e) {
-        refuse("JSON", withoutJsonPrefix(e.what()));
+        refuseJsonError(container.json, withoutJsonPrefix(e.what()));
     }
     if (!root.is_object())
         refuse("JSON", "the top level is not an object");

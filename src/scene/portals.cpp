@@ -1,5 +1,7 @@
 // Portal extraction (SCENES.md "Portals"): every connected group of coplanar faces of a mirror
 // or glass mesh becomes one flat polygon with one plane.
+#include "scene/volumes.h"
+#include "scene/welder.h"
 #include "vitrum/log.h"
 #include "vitrum/scene_io.h"
 
@@ -31,37 +33,6 @@ struct WorldTriangle {
 std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
     return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
-
-// Welds world positions that agree to within `cell` metres, so faces that share corners in
-// space are connected even where the mesh duplicates vertices for normals or UVs.
-class Welder {
-public:
-    explicit Welder(float cell) : cell_(cell) {}
-
-    std::uint32_t id(const glm::vec3& p) {
-        const glm::i64vec3 q(std::llround(p.x / cell_), std::llround(p.y / cell_),
-                             std::llround(p.z / cell_));
-        auto [it, inserted] = ids_.try_emplace(q, static_cast<std::uint32_t>(positions_.size()));
-        if (inserted)
-            positions_.push_back(p);
-        return it->second;
-    }
-    const glm::vec3& position(std::uint32_t id) const { return positions_[id]; }
-
-private:
-    struct KeyLess {
-        bool operator()(const glm::i64vec3& a, const glm::i64vec3& b) const {
-            if (a.x != b.x)
-                return a.x < b.x;
-            if (a.y != b.y)
-                return a.y < b.y;
-            return a.z < b.z;
-        }
-    };
-    float cell_;
-    std::map<glm::i64vec3, std::uint32_t, KeyLess> ids_;
-    std::vector<glm::vec3> positions_;
-};
 
 // Drops outline corners whose neighbours are collinear with them.
 std::vector<glm::vec3> withoutCollinearCorners(const std::vector<glm::vec3>& loop,
@@ -259,6 +230,8 @@ void extractPortals(Scene& scene) {
 } // namespace
 
 Status finalizeScene(Scene& scene) {
+    if (Status volumes = checkVolumes(scene); !volumes)
+        return volumes;
     extractPortals(scene);
     if (scene.cells.empty()) {
         scene.cells.push_back(Cell{"", scene.bounds(), false});

@@ -99,6 +99,15 @@ public:
         return addMesh(addFloats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3), -1, material);
     }
 
+    // A closed tetrahedron, its faces wound outwards: corners at the origin and 1 m along
+    // each axis. A glass volume needs a closed mesh.
+    int addTetrahedronMesh(int material = -1) {
+        const int positions = addFloats({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, "VEC3", 3);
+        const std::vector<std::uint16_t> faces = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+        return addMesh(positions, addAccessor(bytesOf(faces), 5123, "SCALAR", faces.size()),
+                       material);
+    }
+
     int addNode(const nlohmann::json& node, bool root = true) {
         const int index = push("nodes", node);
         if (root)

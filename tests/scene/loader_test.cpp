@@ -265,7 +265,7 @@ TEST(LoaderScene, GlassReadsVolumeIorAndFactors) {
     b.push("materials",
            {{"name", "thin"},
             {"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 0.25}}}}}});
-    b.addNode({{"mesh", b.addTriangleMesh(0)}});
+    b.addNode({{"mesh", b.addTetrahedronMesh(0)}});
     Result<Scene> scene = loadBuilt(b, "glass");
     ASSERT_TRUE(scene) << scene.error().message;
     const Material& water = scene->materials[0];
@@ -676,14 +676,14 @@ const std::vector<BadInput>& badInputs() {
              return dir / "scene.gltf";
          },
          "JSON: parse error at line 1, column 11: syntax error while parsing value - "
-         "unexpected end of input; expected '[', '{', or a literal"},
+         "unexpected end of input; expected '[', '{', or a literal (in asset)"},
         {"number beyond a double",
          [](const fs::path& dir) {
              test::writeFile(dir / "scene.gltf", "{\"asset\": {\"version\": \"2.0\"}, "
                                                  "\"nodes\": [{\"translation\": [1e999, 0, 0]}]}");
              return dir / "scene.gltf";
          },
-         "JSON: number overflow parsing '1e999'"},
+         "nodes[0]: translation[0]: number overflow parsing '1e999'"},
         {"glTF 1.0",
          [](const fs::path& dir) {
              return writeGltf(dir, {{"asset", {{"version", "1.0"}}}});
@@ -1244,6 +1244,32 @@ const std::vector<BadInput>& badInputs() {
          },
          "images[1]: the images decode to more than 1024 MiB (LoadLimits::imageBytes; vitrum "
          "--max-image-mib)"},
+        {"glass volume that is not closed",
+         [](const fs::path& dir) {
+             GltfBuilder b;
+             b.push("materials", {{"name", "water"},
+                                  {"extensions",
+                                   {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                                    {"KHR_materials_volume", {{"thicknessFactor", 0.2}}}}}});
+             b.addNode({{"name", "sheet"}, {"mesh", b.addTriangleMesh(0)}});
+             return writeGltf(dir, b.withBuffer());
+         },
+         "nodes[0] \"sheet\": its glass volume is not closed: the edge from (0, 0, 0) to (1, 0, "
+         "0) borders one face only (SCENES.md: a volume is a closed mesh)"},
+        {"two glass volumes nested",
+         [](const fs::path& dir) {
+             GltfBuilder b;
+             b.push("materials", {{"name", "glass"},
+                                  {"extensions",
+                                   {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                                    {"KHR_materials_volume", {{"thicknessFactor", 1.0}}}}}});
+             const int mesh = b.addTetrahedronMesh(0);
+             b.addNode({{"name", "big"}, {"mesh", mesh}, {"scale", {4, 4, 4}}});
+             b.addNode({{"name", "small"}, {"mesh", mesh}, {"translation", {0.2, 0.2, 0.2}}});
+             return writeGltf(dir, b.withBuffer());
+         },
+         "nodes[1] \"small\": its glass volume meets that of nodes[0] \"big\": lies inside it "
+         "(its corner (0.2, 0.2, 0.2)) (SCENES.md: volumes do not nest or touch)"},
         {"portal to an unknown cell",
          [](const fs::path& dir) {
              json doc = twoRooms(squareDoor).withBuffer();
