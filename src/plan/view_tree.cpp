@@ -672,9 +672,17 @@ private:
         } else if (static_cast<std::int64_t>(size.x) * size.y > left) {
             const double scale =
                 std::sqrt(static_cast<double>(left) / (static_cast<double>(size.x) * size.y));
-            const glm::ivec2 shrunk(
-                static_cast<int>(size.x * scale / kAdaptiveStep) * kAdaptiveStep,
-                static_cast<int>(size.y * scale / kAdaptiveStep) * kAdaptiveStep);
+            glm::ivec2 shrunk(static_cast<int>(size.x * scale / kAdaptiveStep) * kAdaptiveStep,
+                              static_cast<int>(size.y * scale / kAdaptiveStep) * kAdaptiveStep);
+            // A long, thin image keeps its short side at the minimum and gives up more of its
+            // long one, so that what is left goes to it and not to a less valuable square.
+            const int shortAxis = shrunk.x < shrunk.y ? 0 : 1;
+            if (shrunk[shortAxis] < kMinAdaptiveSide) {
+                shrunk[shortAxis] = kMinAdaptiveSide;
+                shrunk[1 - shortAxis] = std::min(
+                    size[1 - shortAxis],
+                    static_cast<int>(left / kMinAdaptiveSide / kAdaptiveStep) * kAdaptiveStep);
+            }
             if (c.fixedSide > 0 || shrunk.x < kMinAdaptiveSide || shrunk.y < kMinAdaptiveSide)
                 cut = StopReason::PixelBudget;
             else

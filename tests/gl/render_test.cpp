@@ -1,6 +1,7 @@
 // Rendering checked against facts known in advance (SCENES.md "Colour" and "Surfaces").
 #include "gl/gl_environment.h"
 #include "support/test_scenes.h"
+#include "vitrum/frame_plan.h"
 #include "vitrum/renderer.h"
 #include "vitrum/scene_io.h"
 #include "vitrum/shapes.h"
@@ -220,6 +221,35 @@ TEST(Render, DefaultSceneIsClosedAndLitWithPortalsFilledIn) {
         for (int x = 0; x < image.width; ++x)
             black += image.pixel(x, y)[0] + image.pixel(x, y)[1] + image.pixel(x, y)[2] == 0;
     EXPECT_LT(black, image.width * image.height / 200) << black << " black pixels";
+    EXPECT_NO_GL_ERROR();
+}
+
+} // namespace
+} // namespace vitrum
+
+namespace vitrum {
+namespace {
+
+// Issue 13's bounded work, on the render side: two mirrors facing each other (every view sees
+// the other mirror again) draw exactly the views the planner made, within the budgets.
+TEST(Render, FacingMirrorsDrawNoMoreViewsThanTheBudgetsAllow) {
+    Result<Scene> scene =
+        loadScene(std::filesystem::path(VITRUM_SOURCE_DIR) / "scenes" / "facing_mirrors.glb");
+    ASSERT_TRUE(scene) << scene.error().message;
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
+    ASSERT_TRUE(renderer) << renderer.error().message;
+    RenderSettings settings;
+    settings.width = 160;
+    settings.height = 90;
+    settings.maxDepth = 16;
+    settings.maxViews = 8;
+    Result<FrameStats> stats = (*renderer)->renderFrame(scene->cameras[0], settings);
+    ASSERT_TRUE(stats) << stats.error().message;
+    const FramePlan plan = planFrame(*scene, scene->cameras[0], settings);
+    EXPECT_EQ(stats->views, plan.views.size());
+    EXPECT_EQ(stats->views, static_cast<std::size_t>(settings.maxViews) + 1);
+    EXPECT_LE(stats->portalPixels, settings.maxPortalPixels);
+    EXPECT_NE(plan.description.find("by the view budget"), std::string::npos) << plan.description;
     EXPECT_NO_GL_ERROR();
 }
 

@@ -179,6 +179,48 @@ TEST(ViewTree, AThousandSidedGlassCylinderStaysWithinTheBudgets) {
     expectWithinTheBudget(tree, s);
 }
 
+// A portal inside a portal inside a portal: three mirrors framed one inside another on one
+// wall (4 m, 2 m and 1 m, each a little in front of the last) facing a fourth across the room,
+// so that every view sees every mirror again, and a glass pane in front of them all.
+Scene nestedPortals() {
+    Scene scene;
+    scene.source = "nested portals";
+    for (const auto& [size, z] : {std::pair{4.0f, -3.0f}, {2.0f, -2.9f}, {1.0f, -2.8f}})
+        place(scene, "mirror" + std::to_string(static_cast<int>(size)), makeQuad(size, size, 0),
+              test::mirrorMaterial(0.95f), translation({0, 0, z}));
+    place(scene, "facing", makeQuad(6.0f, 4.0f, 0), test::mirrorMaterial(0.95f),
+          glm::rotate(translation({0, 0, 3.0f}), glm::pi<float>(), glm::vec3(0, 1, 0)));
+    place(scene, "pane", makeBox({1.5f, 1.5f, 0.05f}, 0), test::glassVolume(1.5f),
+          translation({0.2f, 0.1f, -1.5f}));
+    (void)finalizeScene(scene);
+    return scene;
+}
+
+TEST(ViewTree, PortalsInsidePortalsInsidePortalsStayWithinTheBudgets) {
+    const Scene scene = nestedPortals();
+    ASSERT_EQ(scene.portals.size(), 10u); // four mirrors and the pane's six faces
+    const RenderSettings s; // the defaults: 128 views, depth 6, the default pixel budget
+    const auto start = std::chrono::steady_clock::now();
+    const ViewTree tree = planViews(scene, lookingAt({0.3f, 0.2f, 1.0f}, {0, 0, -3}, 60.0f), s);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    expectWithinTheBudget(tree, s);
+    // Mirror images the size of the screen: the pixel budget (8.3 Mpx) binds before the views'.
+    EXPECT_GT(tree.budget.cutByPixels, 0);
+    EXPECT_GE(tree.budget.portalPixels, s.maxPortalPixels * 9 / 10); // and it is spent
+    // With images of a quarter texel a pixel (not 2), the view budget binds instead.
+    RenderSettings small = s;
+    small.portalTexelsPerPixel = 0.25f;
+    const ViewTree views =
+        planViews(scene, lookingAt({0.3f, 0.2f, 1.0f}, {0, 0, -3}, 60.0f), small);
+    expectWithinTheBudget(views, small);
+    EXPECT_EQ(views.views.size(), static_cast<size_t>(small.maxViews) + 1);
+    EXPECT_GT(views.budget.cutByViews, 0);
+    // Not a timing assertion: a bound a hundred times what it takes, against a planner whose
+    // candidates would grow as 10^depth without the budget.
+    EXPECT_LT(seconds, 5.0);
+}
+
 Scene glassCube() {
     Scene scene;
     scene.source = "glass cube";
