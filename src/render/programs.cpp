@@ -87,8 +87,8 @@ std::string lightSum(const Scene& scene) {
     return sum + "\n";
 }
 
-Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& lights,
-                                 const std::string& material) {
+Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& layerGlsl,
+                                 const std::string& lights, const std::string& material) {
     const std::string defines = "#define SHADING " + std::to_string(key.shading) +
                                 "\n#define TEXTURED " + std::to_string(key.textured ? 1 : 0) +
                                 "\n#define WRITE_POINTS " + std::to_string(key.points ? 1 : 0) +
@@ -97,20 +97,6 @@ Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& light
                                 lights;
     // The layer pass only in the fragment stage, so that every pass of a material places its
     // vertices by the same code and later passes meet the first one's depth exactly.
-    std::string layers = key.layers;
-    if (layers.empty()) {
-        Material builtin;
-        builtin.kind = key.shading == kGlass    ? MaterialKind::Glass
-                       : key.shading == kMirror ? MaterialKind::Mirror
-                       : key.shading == kLit    ? MaterialKind::Lit
-                                                : MaterialKind::Unlit;
-        builtin.transmission = key.shading == kGlass ? 1.0f : 0.0f;
-        const LayerParse parsed = parseLayers(builtinLayers(builtin));
-        VITRUM_CHECK(!parsed.problem);
-        const LayerPasses split = splitLayers(parsed.expression, kUnlimitedUnits, false);
-        VITRUM_CHECK_EQ(split.passes.size(), 1u);
-        layers = layerPassGlsl(split.expression, split.passes[0]);
-    }
     const std::string fragmentDefines =
         defines + "#define LAYER_TEXTURE_COUNT " + std::to_string(key.layerTextures) + "\n";
     const std::vector<std::string_view> names = sourceNames();
@@ -120,7 +106,7 @@ Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& light
         stageSource(fragmentDefines +
                         (key.geometry == ProgramKey::kForward ? "" : "#define WARPED_VIEW\n"),
                     {"fresnel.glsl", "surface.frag"}) +
-        layerSource(layers);
+        layerSource(layerGlsl);
     if (key.geometry == ProgramKey::kForward)
         return gl::linkProgram("forward " + name, stageSource(defines, {"forward.vert"}), {}, {},
                                fragment, names);
@@ -177,7 +163,7 @@ Status ProgramVariants::splitMaterials(int textureUnits) {
                 drawn.key.shading = shadingOf(m);
                 drawn.key.textured =
                     baseTextured && layerPassUses(split.expression, pass, LayerOp::Base);
-                drawn.key.layers = layerPassGlsl(split.expression, pass);
+                drawn.key.layers = internLayers(layerPassGlsl(split.expression, pass));
                 drawn.key.layerTextures = static_cast<int>(pass.textures.size());
                 out.push_back(std::move(drawn));
             }
@@ -217,7 +203,9 @@ Status ProgramVariants::prepare(const std::vector<ProgramKey::Geometry>& geometr
                         if (programs_.contains(key))
                             continue;
                         const auto start = std::chrono::steady_clock::now();
-                        Result<gl::Program> built = buildProgram(key, listedLights_, material.name);
+                        Result<gl::Program> built =
+                            buildProgram(key, layerSources_[static_cast<std::size_t>(key.layers)],
+                                         listedLights_, material.name);
                         if (!built)
                             return built.error();
                         ++lastCompiled_;
@@ -232,6 +220,13 @@ Status ProgramVariants::prepare(const std::vector<ProgramKey::Geometry>& geometr
                     }
     }
     return {};
+}
+
+int ProgramVariants::internLayers(std::string glsl) {
+    const auto [it, added] = layerIds_.try_emplace(glsl, static_cast<int>(layerSources_.size()));
+    if (added)
+        layerSources_.push_back(std::move(glsl));
+    return it->second;
 }
 
 const std::vector<MaterialPass>& ProgramVariants::passes(int material, bool whole) const {

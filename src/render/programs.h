@@ -39,10 +39,11 @@ struct ProgramKey {
     bool points = false;   // writes world points (RenderSettings::writePoints)
     bool grid = false;     // the paper's grid mapping (Mapping::Kind::Grid)
     bool fade = false;     // mirrors and glass: mixes in a previous image (FADE)
-    // The pass of a layer expression its fragment stage computes (layerPassGlsl), sampling
-    // `layerTextures` glTF textures; empty: the built-in expression of `shading` (clear glass
-    // for kGlass), in one pass.
-    std::string layers;
+    // The pass of a layer expression its fragment stage computes: its GLSL (layerPassGlsl)
+    // by its index among the distinct pass sources (ProgramVariants interns them, so that a
+    // key stays a few integers, copied and compared on every draw), sampling `layerTextures`
+    // glTF textures.
+    int layers = 0;
     int layerTextures = 0;
     auto operator<=>(const ProgramKey&) const = default;
 };
@@ -56,10 +57,11 @@ inline constexpr size_t kMaxListedLights = 64;
 // loop) for more than kMaxListedLights.
 std::string lightSum(const Scene& scene);
 
-// Compiles and links one variant. A driver's error names the shader file and line, and
-// `material` (the first material the variant draws) when given.
-Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& lights,
-                                 const std::string& material = {});
+// Compiles and links one variant, its fragment stage computing the layer pass `layerGlsl`
+// (key.layers' source). A driver's error names the shader file and line, and `material` (the
+// first material the variant draws) when given.
+Result<gl::Program> buildProgram(const ProgramKey& key, const std::string& layerGlsl,
+                                 const std::string& lights, const std::string& material = {});
 
 // The program that draws a finished frame into a host's framebuffer, encoded to sRGB
 // (Renderer::drawFrameInto).
@@ -112,8 +114,13 @@ public:
 private:
     Status splitMaterials(int textureUnits);
 
+    // key.layers' index for a pass source, interning it.
+    int internLayers(std::string glsl);
+
     const Scene& scene_;
     int lightCount_;
+    std::map<std::string, int> layerIds_;  // each distinct pass source's index
+    std::vector<std::string> layerSources_; // by index
     std::string listedLights_;
     std::vector<bool> drawn_; // by material: some primitive draws with it
     int textureUnits_ = 0;    // that the passes were split for; 0 before the first prepare

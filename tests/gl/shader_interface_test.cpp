@@ -34,8 +34,23 @@ std::vector<Variant> allVariants() {
     Scene looped;
     looped.lights.resize(kMaxListedLights + 1);
     std::vector<Variant> variants;
-    const auto add = [&](const ProgramKey& key, const Scene& lights, const std::string& label) {
-        Result<gl::Program> program = buildProgram(key, lightSum(lights));
+    // The built-in expression of the key's shading (clear glass for kGlass), as the renderer
+    // would compile it for a material of that kind, unless `glsl` is given.
+    const auto builtin = [](Shading shading) {
+        Material m;
+        m.kind = shading == kGlass    ? MaterialKind::Glass
+                 : shading == kMirror ? MaterialKind::Mirror
+                 : shading == kLit    ? MaterialKind::Lit
+                                      : MaterialKind::Unlit;
+        m.transmission = shading == kGlass ? 1.0f : 0.0f;
+        const LayerParse parsed = parseLayers(builtinLayers(m));
+        const LayerPasses split = splitLayers(parsed.expression, 64, false);
+        return layerPassGlsl(split.expression, split.passes.at(0));
+    };
+    const auto add = [&](const ProgramKey& key, const Scene& lights, const std::string& label,
+                         const std::string& glsl = {}) {
+        Result<gl::Program> program =
+            buildProgram(key, glsl.empty() ? builtin(key.shading) : glsl, lightSum(lights));
         EXPECT_TRUE(program) << label << ": " << program.error().message;
         if (program)
             variants.push_back({label, std::move(program).value()});
@@ -61,9 +76,9 @@ std::vector<Variant> allVariants() {
             add(key(geometry, shading), listed, label);
             add(key(geometry, shading, true, true, false, true), listed, label + " all");
             ProgramKey textures = key(geometry, shading, true);
-            textures.layers = layerPassGlsl(layered.expression, layered.passes[0]);
             textures.layerTextures = 2;
-            add(textures, listed, label + " layer textures");
+            add(textures, listed, label + " layer textures",
+                layerPassGlsl(layered.expression, layered.passes[0]));
             if (geometry == ProgramKey::kForward)
                 add(key(geometry, shading), looped, label + " looped lights");
             if (geometry == ProgramKey::kForward && (shading == kMirror || shading == kGlass))
@@ -75,15 +90,13 @@ std::vector<Variant> allVariants() {
     tinted.transmission = 0.5f;
     const LayerParse lerp = parseLayers(builtinLayers(tinted));
     const LayerPasses onePass = splitLayers(lerp.expression, 8, true);
-    ProgramKey translucent = key(ProgramKey::kForward, kGlass, true);
-    translucent.layers = layerPassGlsl(onePass.expression, onePass.passes[0]);
-    add(translucent, listed, "glass with t < 1");
+    add(key(ProgramKey::kForward, kGlass, true), listed, "glass with t < 1",
+        layerPassGlsl(onePass.expression, onePass.passes[0]));
     // Both portal images blurred.
     const LayerParse blur = parseLayers("blur(reflection, 0.5) + blur(refraction, 0.25)");
     const LayerPasses blurPass = splitLayers(blur.expression, 8, false);
-    ProgramKey blurred = key(ProgramKey::kForward, kGlass);
-    blurred.layers = layerPassGlsl(blurPass.expression, blurPass.passes[0]);
-    add(blurred, listed, "blurred glass");
+    add(key(ProgramKey::kForward, kGlass), listed, "blurred glass",
+        layerPassGlsl(blurPass.expression, blurPass.passes[0]));
     Result<gl::Program> present = buildPresentProgram();
     EXPECT_TRUE(present) << present.error().message;
     if (present)
