@@ -110,6 +110,17 @@ def main():
               file=sys.stderr)
         return
     revision = run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"]).strip()
+    # The driver the goldens hold the pixels of: the golden test skips any other.
+    renderer = next(line.split()[1] for line in run([vitrum, "info", "--gl"]).splitlines()
+                    if line.startswith("renderer:"))
+    recorded = os.path.join(GOLDEN, "RENDERER")
+    if os.path.exists(recorded) and open(recorded).read().split()[0] != renderer:
+        if not args.approve_all:
+            sys.exit("approve_goldens: the goldens hold %s's pixels and this GL is %s: approve "
+                     "them all again (--approve-all), not some" % (open(recorded).read().split()[0],
+                                                                 renderer))
+    with open(recorded, "w") as f:
+        f.write(renderer + "\n")
     for name in chosen:
         with open(os.path.join(out, name + ".png"), "rb") as src, \
                 open(os.path.join(GOLDEN, name + ".png"), "wb") as dst:

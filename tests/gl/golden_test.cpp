@@ -10,6 +10,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 namespace vitrum {
 namespace {
@@ -19,6 +21,16 @@ namespace fs = std::filesystem;
 TEST(GoldenImages, EachViewRendersAsItsApprovedImage) {
     const fs::path source = VITRUM_SOURCE_DIR;
     const char* candidates = std::getenv("VITRUM_GOLDEN_OUT");
+    // Goldens hold one driver's pixels: tests/golden/RENDERER names it (the first word of
+    // GL_RENDERER when they were approved). Another rasterizer is skipped, saying so.
+    std::ifstream approvedOn(source / "tests" / "golden" / "RENDERER");
+    std::string renderer;
+    approvedOn >> renderer;
+    ASSERT_FALSE(renderer.empty()) << "tests/golden/RENDERER names no renderer";
+    const std::string here = test::glContext().info().renderer;
+    if (!candidates && here.substr(0, here.find(' ')) != renderer)
+        GTEST_SKIP() << "the golden images were approved on " << renderer << "; this GL is "
+                     << here << " (VITRUM_EGL_PLATFORM=surfaceless uses Mesa's llvmpipe)";
     const std::vector<test::GoldenView> views =
         test::readGoldenViews(source / "tests" / "golden" / "goldens.txt");
     ASSERT_FALSE(views.empty());
