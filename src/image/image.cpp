@@ -93,6 +93,12 @@ std::uint32_t bigEndian32(std::span<const std::uint8_t> bytes, std::size_t at) {
            std::uint32_t{bytes[at + 2]} << 8 | std::uint32_t{bytes[at + 3]};
 }
 
+// stb_image's reason for its last failure, which it may leave unset.
+std::string stbReason() {
+    const char* reason = stbi_failure_reason();
+    return reason != nullptr && *reason != '\0' ? reason : "unknown reason";
+}
+
 std::string hex32(std::uint32_t value) {
     char text[11];
     std::snprintf(text, sizeof text, "0x%08x", value);
@@ -169,7 +175,7 @@ Result<ImageSize> imageSize(std::span<const std::uint8_t> bytes, const std::stri
     } else {
         int w = 0, h = 0, channels = 0;
         if (!stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &channels))
-            return Error{what + ": cannot decode image (" + stbi_failure_reason() + ")"};
+            return Error{what + ": cannot decode image (" + stbReason() + ")"};
         width = static_cast<std::uint64_t>(w);
         height = static_cast<std::uint64_t>(h);
     }
@@ -191,7 +197,13 @@ Result<Image8> decodeImage(std::span<const std::uint8_t> bytes, const std::strin
     stbi_uc* pixels = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &width,
                                             &height, &channels, 4);
     if (!pixels)
-        return Error{what + ": cannot decode image (" + stbi_failure_reason() + ")"};
+        return Error{what + ": cannot decode image (" + stbReason() + ")"};
+    // stb may decode a size other than the one its header gave.
+    if (width > kMaxImageSide || height > kMaxImageSide) {
+        stbi_image_free(pixels);
+        return Error{what + ": decoded to more than " + std::to_string(kMaxImageSide) +
+                     " pixels a side"};
+    }
     Image8 image{
         width, height,
         std::vector<std::uint8_t>(pixels, pixels + static_cast<size_t>(width) * height * 4)};

@@ -24,8 +24,6 @@
 #include "vitrum/layers.h"
 #include "vitrum/limits.h"
 
-#include <stb_image.h>
-
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -50,9 +48,8 @@ using gltf::refuse;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// Images may be no larger than every GL 4.5 can hold; what all of a file's images and meshes
-// may make the loader allocate is LoadLimits' (scene_io.h).
-constexpr int maxImageSide = kMaxImageSide;
+// What all of a file's images and meshes may make the loader allocate is LoadLimits'
+// (scene_io.h); each image's side, the image room's (imageSize, decodeImage).
 
 // A limit as set: whole MiB as such, anything else in bytes.
 std::string mebibytes(std::uint64_t bytes) {
@@ -110,11 +107,6 @@ bool keepImageBytes(tinygltf::Image* image, int, std::string*, std::string*, int
     if (image->bufferView == -1 && bytes != nullptr && size > 0)
         image->image.assign(bytes, bytes + size);
     return true;
-}
-
-std::string stbReason() {
-    const char* reason = stbi_failure_reason();
-    return reason != nullptr && *reason != '\0' ? reason : "unknown reason";
 }
 
 std::string firstLine(const std::string& text) {
@@ -325,12 +317,18 @@ private:
             format != nullptr && !image.mimeType.empty() && image.mimeType != format)
             refuse(object, "mimeType " + quoted(image.mimeType) + " but the data is " +
                                quoted(format) + " (IMAGE_MIME_TYPE_INVALID)");
-        // imageSize's messages start with the name given, here the object's.
         Result<ImageSize> header = imageSize(data, object);
         if (!header)
-            refuse(object, header.error().message.substr(object.size() + 2));
+            refuseImage(i, header.error());
         size = *header;
         return data;
+    }
+
+    // The image room's error about images[i] as the loader's refusal: its messages start with
+    // the name they were given, here the object's.
+    [[noreturn]] void refuseImage(std::size_t i, const Error& error) const {
+        const std::string object = objectName("images", i, model_.images[i].name);
+        refuse(object, error.message.substr(object.size() + 2));
     }
 
     void buildImagesAndTextures() {
@@ -349,27 +347,16 @@ private:
         }
         for (std::size_t i = 0; i < model_.images.size(); ++i) {
             const tinygltf::Image& image = model_.images[i];
-            const std::string object = objectName("images", i, image.name);
-            int w = 0, h = 0, channels = 0;
-            stbi_uc* pixels =
-                stbi_load_from_memory(encoded[i].data(), static_cast<int>(encoded[i].size()), &w,
-                                      &h, &channels, 4);
-            if (pixels == nullptr)
-                refuse(object, "cannot be decoded: " + stbReason());
-            // stb may decode a size other than the one its header gave.
-            if (w > maxImageSide || h > maxImageSide) {
-                stbi_image_free(pixels);
-                refuse(object,
-                       "decoded to more than " + std::to_string(maxImageSide) + " pixels a side");
-            }
+            Result<Image8> pixels = decodeImage(encoded[i], objectName("images", i, image.name));
+            if (!pixels)
+                refuseImage(i, pixels.error());
             TextureImage decoded;
             decoded.name = !image.name.empty()  ? image.name
                            : !image.uri.empty() ? image.uri
                                                 : "images[" + std::to_string(i) + "]";
-            decoded.width = w;
-            decoded.height = h;
-            decoded.rgba.assign(pixels, pixels + static_cast<std::size_t>(w) * h * 4);
-            stbi_image_free(pixels);
+            decoded.width = pixels->width;
+            decoded.height = pixels->height;
+            decoded.rgba = std::move(pixels->rgba);
             scene_.images.push_back(std::move(decoded));
         }
         for (const tinygltf::Texture& t : model_.textures) {

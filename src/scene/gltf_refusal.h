@@ -47,7 +47,7 @@ inline std::string quoted(const std::string& text) {
 inline std::string objectName(const char* array, std::size_t index, const std::string& name = {}) {
     std::string out = std::string(array) + "[" + std::to_string(index) + "]";
     if (!name.empty())
-        out += " " + quoted(name);
+        out.append(" ").append(quoted(name)); // not " " + ...: GCC 12 warns falsely (restrict)
     return out;
 }
 

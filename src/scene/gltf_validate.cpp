@@ -392,7 +392,6 @@ Field indexArray(const char* key) { return {key, Kind::Array, nullptr, Kind::Ind
 Field numbers(const char* key, std::size_t length = 0) {
     return {key, Kind::Array, nullptr, Kind::Number, length};
 }
-Field strings(const char* key) { return {key, Kind::Array, nullptr, Kind::String}; }
 Field object(const char* key, const Schema& members) { return {key, Kind::Object, &members}; }
 Field objects(const char* key, const Schema& members) {
     return {key, Kind::Array, &members, Kind::Object};
@@ -433,8 +432,8 @@ std::string shortDump(const json& value) {
     return text;
 }
 
-void checkValue(const std::string& object, const std::string& path, const json& value,
-                Kind kind, const Schema* members);
+void checkValue(const std::string& object, const std::string& path, const json& value, Kind kind,
+                const Schema* members);
 
 void checkMembers(const std::string& object, const std::string& prefix, const json& item,
                   const Schema& schema) {
@@ -450,13 +449,12 @@ void checkMembers(const std::string& object, const std::string& prefix, const js
             refuse(object, path + " has " + str(it->size()) + " elements, not " +
                                str(field.length) + " (ARRAY_LENGTH_NOT_IN_LIST)");
         for (std::size_t i = 0; i < it->size(); ++i)
-            checkValue(object, path + "[" + str(i) + "]", (*it)[i], field.element,
-                       field.members);
+            checkValue(object, path + "[" + str(i) + "]", (*it)[i], field.element, field.members);
     }
 }
 
-void checkValue(const std::string& object, const std::string& path, const json& value,
-                Kind kind, const Schema* members) {
+void checkValue(const std::string& object, const std::string& path, const json& value, Kind kind,
+                const Schema* members) {
     const std::string what = (path.empty() ? "" : path + " ") + shortDump(value);
     if (!isKind(value, kind)) {
         // A number that is no index: a reference to nothing, as a missing object is.
@@ -473,8 +471,10 @@ void checkValue(const std::string& object, const std::string& path, const json& 
 
 const Schema& rootSchema() {
     using K = Kind;
-    static const Schema transform = {numbers("offset", 2), {"rotation", K::Number},
-                                     numbers("scale", 2), {"texCoord", K::Integer}};
+    static const Schema transform = {numbers("offset", 2),
+                                     {"rotation", K::Number},
+                                     numbers("scale", 2),
+                                     {"texCoord", K::Integer}};
     static const Schema textureExtensions = {object("KHR_texture_transform", transform)};
     static const Schema textureInfo = {{"index", K::Index},
                                        {"texCoord", K::Integer},
@@ -482,8 +482,10 @@ const Schema& rootSchema() {
                                        {"strength", K::Number},
                                        object("extensions", textureExtensions),
                                        {"extras", K::Object}};
-    static const Schema pbr = {numbers("baseColorFactor", 4), object("baseColorTexture", textureInfo),
-                               {"metallicFactor", K::Number}, {"roughnessFactor", K::Number},
+    static const Schema pbr = {numbers("baseColorFactor", 4),
+                               object("baseColorTexture", textureInfo),
+                               {"metallicFactor", K::Number},
+                               {"roughnessFactor", K::Number},
                                object("metallicRoughnessTexture", textureInfo)};
     static const Schema transmission = {{"transmissionFactor", K::Number},
                                         object("transmissionTexture", textureInfo)};
@@ -509,57 +511,75 @@ const Schema& rootSchema() {
                                     {"extras", K::Object}};
     static const Schema nodeLight = {{"light", K::Index}};
     static const Schema nodeExtensions = {object("KHR_lights_punctual", nodeLight)};
-    static const Schema node = {{"name", K::String},     indexArray("children"),
-                                {"mesh", K::Index},      {"camera", K::Index},
-                                {"skin", K::Index},      numbers("matrix", 16),
-                                numbers("translation", 3), numbers("rotation", 4),
-                                numbers("scale", 3),     numbers("weights"),
-                                object("extensions", nodeExtensions), {"extras", K::Object}};
+    static const Schema node = {{"name", K::String},
+                                indexArray("children"),
+                                {"mesh", K::Index},
+                                {"camera", K::Index},
+                                {"skin", K::Index},
+                                numbers("matrix", 16),
+                                numbers("translation", 3),
+                                numbers("rotation", 4),
+                                numbers("scale", 3),
+                                numbers("weights"),
+                                object("extensions", nodeExtensions),
+                                {"extras", K::Object}};
     static const Schema attributes = {{"POSITION", K::Index},   {"NORMAL", K::Index},
                                       {"TEXCOORD_0", K::Index}, {"TEXCOORD_1", K::Index},
                                       {"COLOR_0", K::Index},    {"TANGENT", K::Index}};
-    static const Schema primitive = {object("attributes", attributes), {"indices", K::Index},
-                                     {"material", K::Index}, {"mode", K::Integer},
-                                     {"targets", K::Array}, {"extras", K::Object}};
-    static const Schema mesh = {{"name", K::String}, objects("primitives", primitive),
-                                numbers("weights"), {"extras", K::Object}};
-    static const Schema accessor = {{"name", K::String},       {"bufferView", K::Index},
-                                    {"byteOffset", K::Integer}, {"componentType", K::Integer},
-                                    {"normalized", K::Boolean}, {"count", K::Integer},
-                                    {"type", K::String},       numbers("max"),
-                                    numbers("min"),            {"sparse", K::Object}};
-    static const Schema bufferView = {{"name", K::String},       {"buffer", K::Index},
+    static const Schema primitive = {object("attributes", attributes),
+                                     {"indices", K::Index},
+                                     {"material", K::Index},
+                                     {"mode", K::Integer},
+                                     {"targets", K::Array},
+                                     {"extras", K::Object}};
+    static const Schema mesh = {{"name", K::String},
+                                objects("primitives", primitive),
+                                numbers("weights"),
+                                {"extras", K::Object}};
+    static const Schema accessor = {{"name", K::String},
+                                    {"bufferView", K::Index},
+                                    {"byteOffset", K::Integer},
+                                    {"componentType", K::Integer},
+                                    {"normalized", K::Boolean},
+                                    {"count", K::Integer},
+                                    {"type", K::String},
+                                    numbers("max"),
+                                    numbers("min"),
+                                    {"sparse", K::Object}};
+    static const Schema bufferView = {{"name", K::String},        {"buffer", K::Index},
                                       {"byteOffset", K::Integer}, {"byteLength", K::Integer},
                                       {"byteStride", K::Integer}, {"target", K::Integer}};
-    static const Schema buffer = {{"name", K::String}, {"uri", K::String},
-                                  {"byteLength", K::Integer}};
-    static const Schema image = {{"name", K::String}, {"uri", K::String},
-                                 {"mimeType", K::String}, {"bufferView", K::Index}};
-    static const Schema texture = {{"name", K::String}, {"sampler", K::Index},
-                                   {"source", K::Index}};
-    static const Schema sampler = {{"name", K::String},   {"magFilter", K::Integer},
-                                   {"minFilter", K::Integer}, {"wrapS", K::Integer},
+    static const Schema buffer = {
+        {"name", K::String}, {"uri", K::String}, {"byteLength", K::Integer}};
+    static const Schema image = {
+        {"name", K::String}, {"uri", K::String}, {"mimeType", K::String}, {"bufferView", K::Index}};
+    static const Schema texture = {
+        {"name", K::String}, {"sampler", K::Index}, {"source", K::Index}};
+    static const Schema sampler = {{"name", K::String},
+                                   {"magFilter", K::Integer},
+                                   {"minFilter", K::Integer},
+                                   {"wrapS", K::Integer},
                                    {"wrapT", K::Integer}};
-    static const Schema perspective = {{"yfov", K::Number}, {"znear", K::Number},
-                                       {"zfar", K::Number}, {"aspectRatio", K::Number}};
-    static const Schema camera = {{"name", K::String}, {"type", K::String},
-                                  object("perspective", perspective), {"orthographic", K::Object}};
+    static const Schema perspective = {
+        {"yfov", K::Number}, {"znear", K::Number}, {"zfar", K::Number}, {"aspectRatio", K::Number}};
+    static const Schema camera = {{"name", K::String},
+                                  {"type", K::String},
+                                  object("perspective", perspective),
+                                  {"orthographic", K::Object}};
     static const Schema scene = {{"name", K::String}, indexArray("nodes"), {"extras", K::Object}};
     static const Schema channelTarget = {{"node", K::Index}, {"path", K::String}};
     static const Schema channel = {{"sampler", K::Index}, object("target", channelTarget)};
-    static const Schema animationSampler = {{"input", K::Index}, {"output", K::Index},
-                                            {"interpolation", K::String}};
-    static const Schema animation = {{"name", K::String}, objects("channels", channel),
-                                     objects("samplers", animationSampler)};
+    static const Schema animationSampler = {
+        {"input", K::Index}, {"output", K::Index}, {"interpolation", K::String}};
+    static const Schema animation = {
+        {"name", K::String}, objects("channels", channel), objects("samplers", animationSampler)};
     static const Schema spot = {{"innerConeAngle", K::Number}, {"outerConeAngle", K::Number}};
-    static const Schema light = {{"name", K::String},     {"type", K::String},
-                                 numbers("color", 3),     {"intensity", K::Number},
-                                 {"range", K::Number},    object("spot", spot)};
+    static const Schema light = {{"name", K::String},  {"type", K::String},
+                                 numbers("color", 3),  {"intensity", K::Number},
+                                 {"range", K::Number}, object("spot", spot)};
     static const Schema lights = {objects("lights", light)};
     static const Schema rootExtensions = {object("KHR_lights_punctual", lights)};
     static const Schema root = {{"scene", K::Index},
-                                strings("extensionsUsed"),
-                                strings("extensionsRequired"),
                                 object("extensions", rootExtensions),
                                 {"extras", K::Object},
                                 objects("scenes", scene),
@@ -584,11 +604,8 @@ void checkTypes(const json& root) {
         const auto it = root.find(field.key);
         if (it == root.end())
             continue;
-        if (field.kind != Kind::Array || field.element != Kind::Object) {
+        if (field.kind != Kind::Array) {
             checkValue(field.key, "", *it, field.kind, field.members);
-            if (field.kind == Kind::Array)
-                for (std::size_t i = 0; i < it->size(); ++i)
-                    checkValue(field.key, "[" + str(i) + "]", (*it)[i], field.element, nullptr);
             continue;
         }
         // checkRootArrays has checked that the array and its elements are objects.
@@ -602,13 +619,12 @@ void checkTypes(const json& root) {
     if (const json* nodes = jsonArray(root, "nodes"))
         for (std::size_t i = 0; i < nodes->size(); ++i) {
             const json& node = (*nodes)[i];
-            if (node.contains("matrix") &&
-                (node.contains("translation") || node.contains("rotation") ||
-                 node.contains("scale")))
+            if (node.contains("matrix") && (node.contains("translation") ||
+                                            node.contains("rotation") || node.contains("scale")))
                 refuse(objectName("nodes", i, jsonName(node)),
                        "has both a matrix and translation, rotation or scale "
                        "(NODE_MATRIX_TRS)");
-    }
+        }
 }
 
 // ---- The parsed model ----
@@ -668,8 +684,8 @@ void checkAccessors(const tinygltf::Model& model) {
                                str(component) + " bytes of its component type " +
                                "(ACCESSOR_TOTAL_OFFSET_ALIGNMENT)");
         const auto components = static_cast<std::size_t>(componentCount(a.type));
-        for (const auto& [bound, values] : {std::pair{"min", &a.minValues},
-                                            std::pair{"max", &a.maxValues}})
+        for (const auto& [bound, values] :
+             {std::pair{"min", &a.minValues}, std::pair{"max", &a.maxValues}})
             if (!values->empty() && values->size() != components)
                 refuse(object, std::string(bound) + " has " + str(values->size()) +
                                    " numbers, not the " + str(components) + " of a " +

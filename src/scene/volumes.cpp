@@ -1,5 +1,6 @@
 #include "scene/volumes.h"
 
+#include "scene/gltf_refusal.h"
 #include "scene/welder.h"
 #include "vitrum/geometry.h"
 
@@ -30,13 +31,14 @@ std::string point(const glm::vec3& p) {
     return text;
 }
 
+// As the loader names the node (`nodes[3] "cube"`); an instance made in code by its name.
 std::string instanceName(const Scene& scene, int instance) {
     const Instance& i = scene.instances[static_cast<size_t>(instance)];
-    // An unnamed node's instance is named "nodes[i]" already.
-    const std::string node = "nodes[" + std::to_string(i.node) + "]";
     if (i.node < 0)
-        return "\"" + i.name + "\"";
-    return i.name == node ? node : node + " \"" + i.name + "\"";
+        return gltf::quoted(i.name);
+    // An unnamed node's instance is named "nodes[i]" already.
+    const std::string node = gltf::objectName("nodes", static_cast<size_t>(i.node));
+    return gltf::objectName("nodes", static_cast<size_t>(i.node), i.name == node ? "" : i.name);
 }
 
 // The instance's faces of glass volume materials, welded; degenerate faces dropped.
