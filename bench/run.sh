@@ -172,6 +172,19 @@ EOF
 sed 's/^/> /; s/^> $/>/' "$results/layers.md" >>"$out"
 cat >>"$out" <<'EOF'
 
+## A/B: program keys without their GLSL text (2026-12-16)
+
+The renderer looked up each draw's program by a key that held its layer pass's GLSL, copying
+and comparing that text on every draw; it now holds an interned index (357f8d1). Measured
+once, interleaved, the binary before against after, on this machine:
+
+    farm-bench -n 6 --vs "sh -c 'exec OLD/vitrum render --size 320x180 --frames 60 ...'" \
+        -- sh -c 'exec build/apps/vitrum/vitrum render --size 320x180 --frames 60 ...'
+
+The default scene's median frame: **31.8 ms after against 34.4 ms before** (0.92; each
+run's own median of 60 frames, the median of 6 runs), the whole process 0.98. At 1280x720 the
+rasterizer's time dwarfs it. The peer room against three.js was not re-timed for this change.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
