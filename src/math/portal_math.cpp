@@ -360,7 +360,7 @@ RefractedPath refractedPath(const WarpInterfaces& w, const glm::vec3& eyeF, cons
 }
 
 float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3& eye,
-                              const glm::mat4& viewProjection, int width, int height,
+                              const glm::mat4& viewProjection, const glm::vec2& finalImageSize,
                               const glm::vec3& a, const glm::vec3& b) {
     const glm::vec4 ca = viewProjection * glm::vec4(refractedPath(interfaces, eye, a).warped, 1.0f);
     const glm::vec4 cb = viewProjection * glm::vec4(refractedPath(interfaces, eye, b).warped, 1.0f);
@@ -368,7 +368,7 @@ float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3&
         viewProjection * glm::vec4(refractedPath(interfaces, eye, 0.5f * (a + b)).warped, 1.0f);
     if (ca.w <= 1e-6f || cb.w <= 1e-6f || cm.w <= 1e-6f)
         return kMaxTessellationLevel; // an edge reaching behind the eye: as fine as allowed
-    const glm::vec2 half(0.5f * width, 0.5f * height);
+    const glm::vec2 half = 0.5f * finalImageSize;
     const glm::vec2 pa = half * glm::vec2(ca) / ca.w, pb = half * glm::vec2(cb) / cb.w,
                     pm = half * glm::vec2(cm) / cm.w;
     const float length = glm::length(pa - pb);

@@ -118,17 +118,18 @@ bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const g
                 glm::dvec3& exit, glm::dvec3& direction, double& length);
 
 // Vertex mode's tessellation level for an edge from a to b (world space) drawn by a view with
-// these interfaces and `viewProjection` into a width × height image: one segment per
-// kTessellationSegmentPixels of the warped edge's length on screen, and enough segments that
-// the warped curve strays less than kTessellationDeviationPixels from its chords (the
-// deviation of the warped midpoint from the chord, falling with the square of the segment
-// count), within [1, kMaxTessellationLevel]. The tessellation control shader in
-// src/render/shaders/warp.tesc computes the same.
+// these interfaces and `viewProjection` into an image of `finalImageSize` final-image pixels
+// (its texels times the final-image pixels one stands for: an image drawn at 2 texels a
+// pixel is tessellated as finely as one at 1): one segment per kTessellationSegmentPixels of
+// the warped edge's length on screen, and enough segments that the warped curve strays less
+// than kTessellationDeviationPixels from its chords (the deviation of the warped midpoint from
+// the chord, falling with the square of the segment count), within [1, kMaxTessellationLevel].
+// The tessellation control shader in src/render/shaders/warp.tesc computes the same.
 constexpr float kTessellationSegmentPixels = 8.0f;
 constexpr float kTessellationDeviationPixels = 0.25f;
 constexpr float kMaxTessellationLevel = 64.0f;
 float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3& eye,
-                              const glm::mat4& viewProjection, int width, int height,
+                              const glm::mat4& viewProjection, const glm::vec2& finalImageSize,
                               const glm::vec3& a, const glm::vec3& b);
 
 // Schlick's approximation and the exact dielectric Fresnel reflectance for light crossing from

@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -113,6 +114,15 @@ struct ViewTree {
     std::vector<View> views;
     PlanBudget budget;
 };
+
+// A view's image size in final-image pixels: its texels along each axis times the final-image
+// pixels one texel stands for (the square root of View::pixelScale, an area ratio). Vertex
+// mode's tessellation bounds its error in these pixels, so that an image drawn at 2 texels a
+// pixel is not tessellated four times as finely as the screen needs.
+inline glm::vec2 finalImageSize(const View& view) {
+    return glm::vec2(static_cast<float>(view.width), static_cast<float>(view.height)) *
+           std::sqrt(view.pixelScale);
+}
 
 // The largest portal image side the planner gives an adaptive view when the caller does not
 // know the GL's (the renderer passes GL_MAX_TEXTURE_SIZE).

@@ -379,8 +379,8 @@ struct Renderer::Impl {
         glUniform1f(shader::kLayerTime, static_cast<float>(frameSeconds));
         if (!warped)
             return;
-        glUniform2f(shader::kViewportSize, static_cast<float>(v.width),
-                    static_cast<float>(v.height));
+        const glm::vec2 finalSize = finalImageSize(v);
+        glUniform2f(shader::kFinalImageSize, finalSize.x, finalSize.y);
         glUniform1i(shader::kWarpCount, v.warp.count);
         glUniform3fv(shader::kWarpNormal, 1, glm::value_ptr(v.warp.normal));
         glUniform1fv(shader::kWarpOffsets, kMaxWarpInterfaces, v.warp.offsets);

@@ -44,7 +44,7 @@ namespace vitrum::shader {
     X(kClipPlane, clipPlane, 19)                                                                   \
     X(kGridSize, gridSize, 20)                                                                     \
     X(kWarpedLookup, warpedLookup, 22)                                                             \
-    X(kViewportSize, viewportSize, 23)                                                             \
+    X(kFinalImageSize, finalImageSize, 23)                                                         \
     X(kWarpCount, warpCount, 24)                                                                   \
     X(kWarpNormal, warpNormal, 25)                                                                 \
     X(kWarpOffsets, warpOffsets, 26)                                                               \

@@ -350,11 +350,11 @@ TEST(VertexTessellation, LevelGrowsWithTheWarpedEdgesLengthOnScreenAndStaysInRan
     const glm::mat4 viewProjection =
         glm::perspective(1.0f, 1.0f, 0.1f, 100.0f) *
         glm::lookAt(eye, glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
-    const float tiny = vertexTessellationLevel(w, eye, viewProjection, 512, 512,
+    const float tiny = vertexTessellationLevel(w, eye, viewProjection, glm::vec2(512.0f),
                                                {0.0f, -1.0f, 0.0f}, {0.001f, -1.0f, 0.0f});
-    const float shortEdge = vertexTessellationLevel(w, eye, viewProjection, 512, 512,
+    const float shortEdge = vertexTessellationLevel(w, eye, viewProjection, glm::vec2(512.0f),
                                                     {0.0f, -1.0f, 0.0f}, {0.2f, -1.0f, 0.0f});
-    const float longEdge = vertexTessellationLevel(w, eye, viewProjection, 512, 512,
+    const float longEdge = vertexTessellationLevel(w, eye, viewProjection, glm::vec2(512.0f),
                                                    {-3.0f, -1.0f, 0.0f}, {3.0f, -1.0f, 0.0f});
     EXPECT_EQ(tiny, 1.0f);
     EXPECT_GT(longEdge, shortEdge);

@@ -709,8 +709,9 @@ TEST(ViewTree, VertexModeGoesToTheViewsWorthIt) {
 
 // The tessellation's remaining error, measured on the CPU with the level rule the control
 // shader uses: for every edge segment and every small triangle of a uniform grid at the inner
-// level (GL's inner pattern is rings of about that size), the distance in pixels between where
-// a point's exact warp lands and where the flat tessellated triangle draws it.
+// level (GL's inner pattern is rings of about that size), the distance in final-image pixels
+// (finalImageSize) between where a point's exact warp lands and where the flat tessellated
+// triangle draws it.
 TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePool) {
     Result<Scene> loaded = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/water_pool.glb");
     ASSERT_TRUE(loaded) << loaded.error().message;
@@ -722,7 +723,7 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
         s.maxDepth = 2;
         s.refraction = RefractionMode::Vertex;
         s.vertexMinWorth = 0.0f;  // every refraction view warped
-        s.portalResolution = 256; // the error below is in these images' pixels
+        s.portalResolution = 256;
         const ViewTree tree = planViews(scene, *scene.findCamera(name), s);
         double worst = 0.0, sum = 0.0;
         size_t samples = 0, views = 0, overAPixel = 0;
@@ -731,7 +732,7 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
                 continue;
             ++views;
             const glm::mat4 vp = view.projection * view.view;
-            const glm::vec2 half(0.5f * view.width, 0.5f * view.height);
+            const glm::vec2 half = 0.5f * finalImageSize(view);
             auto warped = [&](glm::vec3 x) { return refractedPath(view.warp, view.eye, x).warped; };
             auto pixel = [&](glm::vec3 w, bool& inside) {
                 const glm::vec4 c = vp * glm::vec4(w, 1.0f);
@@ -771,7 +772,7 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
                         for (int e = 0; e < 3; ++e) {
                             const glm::vec3 a = p[e], b = p[(e + 1) % 3];
                             const int n = static_cast<int>(vertexTessellationLevel(
-                                view.warp, view.eye, vp, view.width, view.height, a, b));
+                                view.warp, view.eye, vp, finalImageSize(view), a, b));
                             inner = std::max(inner, static_cast<float>(n));
                             for (int k = 0; k < n; ++k) {
                                 const glm::vec3 s0 = a + (b - a) * (float(k) / n);

@@ -7,7 +7,9 @@
 layout(location = VIEW_PROJECTION_LOCATION) uniform mat4 viewProjection;
 layout(location = EYE_POSITION_LOCATION) uniform vec3 eyePosition;
 layout(location = CLIP_PLANE_LOCATION) uniform vec4 clipPlane;
-layout(location = VIEWPORT_SIZE_LOCATION) uniform vec2 viewportSize;
+// The view's image size in final-image pixels (finalImageSize() of src/plan/view_tree.h): the
+// tessellation's pixels.
+layout(location = FINAL_IMAGE_SIZE_LOCATION) uniform vec2 finalImageSize;
 layout(location = WARP_COUNT_LOCATION) uniform int warpCount;
 layout(location = WARP_NORMAL_LOCATION) uniform vec3 warpNormal; // towards the eye
 // Plane i: dot(warpNormal, x) + warpOffsets[i] = 0.

@@ -1,7 +1,8 @@
 // Vertex mode's tessellation control stage: the levels of vertexTessellationLevel() of
 // src/math/portal_math.cpp (one segment per TESSELLATION_SEGMENT_PIXELS of the warped edge,
 // and enough that the warped curve strays under TESSELLATION_DEVIATION_PIXELS from its
-// chords), and no patch where the triangle is clipped or off screen. Follows
+// chords, both in final-image pixels), and no patch where the triangle is clipped or off
+// screen. Follows
 // refracted_path.glsl.
 layout(vertices = 3) out;
 in vec3 vsPosition[];
@@ -18,7 +19,7 @@ vec4 clipOf(vec3 x) { return viewProjection * vec4(warp(x), 1.0); }
 float level(vec4 ca, vec4 cb, vec4 cm) {
     if (ca.w <= 1e-6 || cb.w <= 1e-6 || cm.w <= 1e-6)
         return MAX_TESSELLATION_LEVEL;
-    vec2 halfSize = 0.5 * viewportSize;
+    vec2 halfSize = 0.5 * finalImageSize;
     vec2 pa = halfSize * ca.xy / ca.w, pb = halfSize * cb.xy / cb.w, pm = halfSize * cm.xy / cm.w;
     float segments = max(length(pa - pb) / TESSELLATION_SEGMENT_PIXELS,
                          sqrt(length(pm - 0.5 * (pa + pb)) / TESSELLATION_DEVIATION_PIXELS));
