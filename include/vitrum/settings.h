@@ -61,8 +61,10 @@ struct RenderSettings {
     float cacheMaxErrorPixels = 0.5f;
     double cacheMemoryMiB = 64.0;
     // What a path cut by a limit (depth, view or pixel budget) shows: black, as SCENES.md says
-    // and comparisons with the tracer need, or that portal's latest image from the cache
-    // (kept whether or not `cache` reuses images), as three.js's Reflector does.
+    // of the depth limit and comparisons with the tracer need, or that portal's latest image
+    // from the cache (kept whether or not `cache` reuses images), as three.js's Reflector
+    // does. Under Black, glass seen from air whose views a budget cuts is not drawn: what
+    // lies behind it shows through, unbent (SCENES.md gives black to the depth limit alone).
     enum class CutFallback { Black, LatestImage } cutFallback = CutFallback::Black;
     // Section 5's maximum range: a portal farther than this (metres, from the eye of the view
     // that sees it; a portal's own extras.vitrum.range wins) gets no view of its own and shows

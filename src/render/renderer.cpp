@@ -259,9 +259,16 @@ struct Renderer::Impl {
             const Portal& portal = scene.portals[draw.portal];
             const Material& material = scene.materials[portal.material];
             // Glass out of range with no image to show (the transparent fallback, or no image
-            // kept yet): not drawn, so that what lies behind it shows through, unbent.
-            if (draw.stop == StopReason::OutOfRange && portal.kind == PortalKind::Glass &&
-                !images.contains({d, 0}) && !images.contains({d, 1}))
+            // kept yet), or seen from air with its views cut by a budget: not drawn, so that
+            // what lies behind it shows through, unbent, instead of black (SCENES.md keeps
+            // black for the depth limit alone). Inside a volume a cut face stays black: seen
+            // through unbent from inside glass, the world beyond lands far from where its
+            // refraction shows it (the cylinder's mean geometric error rose from 0.8 to 1.8 px).
+            const bool budgetCut =
+                draw.stop == StopReason::Budget || draw.stop == StopReason::PixelBudget;
+            if (portal.kind == PortalKind::Glass && !images.contains({d, 0}) &&
+                !images.contains({d, 1}) &&
+                (draw.stop == StopReason::OutOfRange || (budgetCut && view.volume < 0)))
                 continue;
             if ((opacity[d] < 1.0f) != fadingGlass || opacity[d] <= 0.0f)
                 continue;

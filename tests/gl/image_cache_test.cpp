@@ -208,5 +208,30 @@ TEST(ImageCache, GlassLeavingAndEnteringItsRangeCrossFadesWithTransparency) {
     EXPECT_NO_GL_ERROR();
 }
 
+// SCENES.md gives black to a path past the depth limit alone: glass seen from air whose views
+// a budget cuts shows what lies behind it, unbent, as glass out of range does under the
+// transparent fallback.
+TEST(CutFallback, GlassCutByTheViewBudgetIsSeenThroughUnbent) {
+    const Scene scene = glassBoxAndStripes();
+    const Camera camera = lookingAt({0.3f, 0.2f, 0}, {0, 0, -3}, 90.0f);
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    ASSERT_TRUE(renderer);
+    RenderSettings s = test::sized(kSize, kSize);
+    s.maxViews = 0;
+    Result<FrameStats> cut = (*renderer)->renderFrame(camera, s);
+    ASSERT_TRUE(cut);
+    EXPECT_EQ(cut->views, 1u);
+    const LinearImage seenThrough = (*renderer)->readFrame();
+    s.maxViews = RenderSettings{}.maxViews;
+    s.portalRange = 1.0f;
+    s.rangeFallback = RenderSettings::RangeFallback::Transparent;
+    ASSERT_TRUE((*renderer)->renderFrame(camera, s));
+    EXPECT_EQ(seenThrough.rgba, (*renderer)->readFrame().rgba);
+    // Through the box's middle: a stripe, red or blue, not black.
+    const float* centre = &seenThrough.rgba[(kSize / 2 * kSize + kSize / 2) * 4];
+    EXPECT_GT(std::max(centre[0], centre[2]), 0.5f);
+    EXPECT_NO_GL_ERROR();
+}
+
 } // namespace
 } // namespace vitrum
