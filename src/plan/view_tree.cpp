@@ -67,11 +67,11 @@ void appendOwnPlane(WarpInterfaces& w, const Plane& plane) {
 
 constexpr float kFaintWeight = 1.0f / 255.0f;
 
-// Metres from `p` to the nearest point of a convex polygon lying in `plane`.
-float distanceToPolygon(const glm::vec3& p, const std::vector<glm::vec3>& polygon,
-                        const Plane& plane) {
-    const float height = plane.signedDistance(p);
-    const glm::vec3 foot = p - height * plane.normal;
+// The point of a convex polygon lying in `plane` nearest to `p`: p's foot on the plane where
+// that lies inside, else the nearest point of an edge. The polygon has a point.
+glm::vec3 nearestPointOfPolygon(const glm::vec3& p, const std::vector<glm::vec3>& polygon,
+                                const Plane& plane) {
+    const glm::vec3 foot = p - plane.signedDistance(p) * plane.normal;
     bool inside = polygon.size() >= 3;
     // The foot is inside when it lies on the inner side of every edge, for either winding.
     const float winding =
@@ -79,6 +79,7 @@ float distanceToPolygon(const glm::vec3& p, const std::vector<glm::vec3>& polygo
             ? glm::dot(glm::cross(polygon[1] - polygon[0], polygon[2] - polygon[0]), plane.normal)
             : 0.0f;
     float nearest = std::numeric_limits<float>::max();
+    glm::vec3 best = polygon.front();
     for (size_t i = 0; i < polygon.size(); ++i) {
         const glm::vec3& a = polygon[i];
         const glm::vec3& b = polygon[(i + 1) % polygon.size()];
@@ -87,9 +88,20 @@ float distanceToPolygon(const glm::vec3& p, const std::vector<glm::vec3>& polygo
         const glm::vec3 ab = b - a;
         const float t =
             glm::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-30f), 0.0f, 1.0f);
-        nearest = std::min(nearest, glm::distance(p, a + t * ab));
+        if (glm::distance(p, a + t * ab) < nearest) {
+            nearest = glm::distance(p, a + t * ab);
+            best = a + t * ab;
+        }
     }
-    return inside ? std::abs(height) : nearest;
+    return inside ? foot : best;
+}
+
+// Metres from `p` to the nearest point of a convex polygon lying in `plane` (none: infinitely
+// far).
+float distanceToPolygon(const glm::vec3& p, const std::vector<glm::vec3>& polygon,
+                        const Plane& plane) {
+    return polygon.empty() ? std::numeric_limits<float>::max()
+                           : glm::distance(p, nearestPointOfPolygon(p, polygon, plane));
 }
 
 float maxComponent(const glm::vec3& v) { return std::max({v.x, v.y, v.z}); }
@@ -333,13 +345,17 @@ private:
         }
 
         // Glass: the Fresnel range over the visible polygon (as the view draws it) decides
-        // which layers are worth rendering.
+        // which layers are worth rendering. Unwarped, the incidence is largest at a corner and
+        // smallest at the polygon's point nearest the eye, which may lie inside an edge or the
+        // polygon (Snell's window seen from one side).
         float fMin = 1.0f, fMax = 0.0f;
         std::vector<glm::vec3> samples = shown;
         glm::vec3 middle(0.0f);
         for (const glm::vec3& x : shown)
             middle += x / static_cast<float>(shown.size());
         samples.push_back(middle);
+        if (view.warp.count == 0)
+            samples.push_back(nearestPointOfPolygon(view.eye, shown, facing));
         for (const glm::vec3& x : samples) {
             const float cosine = std::abs(glm::dot(bentDirection(view, x), facing.normal));
             const float f = fresnel(cosine, draw.nNear, draw.nFar);
@@ -378,7 +394,7 @@ private:
         // The `axis` motion from the approximate camera: the fallback's camera, and a warped
         // child's approxView.
         const RefractionMotion refraction =
-            refractionMotion(view.approxView, view.approxEye, portal, facing, draw,
+            refractionMotion(view.approxView, view.approxEye, portal, visible, facing, draw,
                              mode == RefractionMode::Vertex ? RefractionMode::Axis : mode);
         const Slot slot{parent, drawIndex, ViewKind::Refraction};
         std::optional<Candidate> candidate;
@@ -465,11 +481,13 @@ private:
     }
 
     // The world transform W of a refraction view (child view = parent view × W) in `mode`,
-    // from the camera (viewMatrix, eye); empty under total internal reflection at the mode's
-    // point.
+    // from the camera (viewMatrix, eye) through the part of the portal it sees (`visible`, on
+    // the plane); empty under total internal reflection at the mode's point and at the point
+    // of `visible` where the incidence is smallest.
     RefractionMotion refractionMotion(const glm::mat4& viewMatrix, const glm::vec3& eye,
-                                      const Portal& portal, const Plane& facing,
-                                      const PortalDraw& draw, RefractionMode mode) const {
+                                      const Portal& portal, const std::vector<glm::vec3>& visible,
+                                      const Plane& facing, const PortalDraw& draw,
+                                      RefractionMode mode) const {
         const float eta = draw.nNear / draw.nFar;
         switch (mode) {
         case RefractionMode::None: return {mode, glm::mat4(1.0f)};
@@ -500,6 +518,12 @@ private:
         std::optional<glm::mat4> t = refractionTransform(eye, p, facing.normal, eta, distanceScale);
         if (!t && p != portal.centroid)
             t = refractionTransform(eye, portal.centroid, facing.normal, eta, distanceScale);
+        // Totally reflected there, the face may still refract where the eye sees it most
+        // nearly head-on, its point nearest the eye (the eye's foot, inside Snell's window):
+        // the motion of that ray, rather than none and a face drawn black where it refracts.
+        if (!t && !visible.empty())
+            t = refractionTransform(eye, nearestPointOfPolygon(eye, visible, facing), facing.normal,
+                                    eta, distanceScale);
         if (!t)
             return {mode, std::nullopt};
         return {mode, glm::inverse(*t)};

@@ -168,18 +168,24 @@ Scene underWater() {
     return scene;
 }
 
-// Looking up at the surface at 45°: it straddles the critical angle, and each pixel takes the
-// path its own ray calls for, colour and point.
-TEST(FrameOutputs, AFaceStraddlingTheCriticalAngleRefractsAndReflectsPixelByPixel) {
+// Each pixel of `camera`'s frame of underWater() whose ray meets the surface takes the path
+// its own ray calls for, colour and point: the ceiling through Snell's window, the floor under
+// total internal reflection (where the reflected ray meets it). Counts of both are returned
+// (refracted, reflected).
+std::pair<int, int> expectEachPixelFollowsItsRay(const Camera& camera, RefractionMode mode) {
     const Scene scene = underWater();
     std::unique_ptr<Renderer> renderer = makeRenderer(scene);
-    ASSERT_TRUE(renderer);
+    EXPECT_TRUE(renderer);
+    if (!renderer)
+        return {0, 0};
     RenderSettings settings = test::sized(kSize, kSize);
     settings.writePoints = true;
-    const Camera camera = lookingAt({0, 0, 0}, {0, 1, -1}, 60.0f);
-    ASSERT_TRUE(renderer->renderFrame(camera, settings));
+    settings.refraction = mode;
+    EXPECT_TRUE(renderer->renderFrame(camera, settings));
     Result<FramePoints> frame = renderer->readPoints();
-    ASSERT_TRUE(frame) << frame.error().message;
+    EXPECT_TRUE(frame) << frame.error().message;
+    if (!frame)
+        return {0, 0};
     const LinearImage colour = renderer->readFrame();
     EXPECT_NO_GL_ERROR();
 
@@ -197,6 +203,12 @@ TEST(FrameOutputs, AFaceStraddlingTheCriticalAngleRefractsAndReflectsPixelByPixe
             if (ray.y <= 0.0f || std::abs(ray.y - cosCritical) < 0.04f)
                 continue;
             const bool total = ray.y < cosCritical;
+            // A reflected ray meets the floor (its half-size 19 m) where it has come down 1 m to
+            // the surface (y = 1) and 1.5 m back to the floor; beyond it, nothing is there.
+            const glm::vec3 onFloor =
+                glm::vec3(camera.world[3]) + ray * ((1.0f - camera.world[3].y + 1.5f) / ray.y);
+            if (total && (std::abs(onFloor.x) > 18.5f || std::abs(onFloor.z) > 18.5f))
+                continue;
             const float* point = frame->points.pixel(x, y);
             const float* rgb = &colour.rgba[(static_cast<size_t>(y) * kSize + x) * 4];
             EXPECT_EQ(frame->mask.pixel(x, y)[0], 255) << x << "," << y;
@@ -211,8 +223,33 @@ TEST(FrameOutputs, AFaceStraddlingTheCriticalAngleRefractsAndReflectsPixelByPixe
                 EXPECT_GT(rgb[0], 0.3f) << x << "," << y; // red, with some reflection
             }
         }
+    return {refracted, reflected};
+}
+
+// Looking up at the surface at 45°: it straddles the critical angle, and each pixel takes the
+// path its own ray calls for, colour and point.
+TEST(FrameOutputs, AFaceStraddlingTheCriticalAngleRefractsAndReflectsPixelByPixel) {
+    const auto [refracted, reflected] = expectEachPixelFollowsItsRay(
+        lookingAt({0, 0, 0}, {0, 1, -1}, 60.0f), RefractionMode::Vertex);
     EXPECT_GT(reflected, 200);
     EXPECT_GT(refracted, 200);
+}
+
+// 5 m from the surface's centre, looking 72° from its normal with a 70° field of view: the
+// view's middle ray and the ray to the centre are totally reflected, the frustum's upper rows
+// (37° to the critical 48.6°) refract. The face is not taken as totally reflecting as a whole
+// (its corners and middle are): its point nearest the eye decides, in every mode.
+TEST(FrameOutputs, AFaceTotallyReflectedAtItsCentreRefractsWhereItsRaysDo) {
+    const glm::vec3 eye(5.0f, 0.8f, 0.0f);
+    const glm::vec3 target =
+        eye + glm::vec3(std::sin(glm::radians(72.0f)), std::cos(glm::radians(72.0f)), 0.0f);
+    for (const RefractionMode mode : {RefractionMode::Vertex, RefractionMode::Axis}) {
+        SCOPED_TRACE(toString(mode));
+        const auto [refracted, reflected] =
+            expectEachPixelFollowsItsRay(lookingAt(eye, target, 70.0f), mode);
+        EXPECT_GT(reflected, 200);
+        EXPECT_GT(refracted, 200);
+    }
 }
 
 // Straight up from under water, the surface shows the sky only within Snell's window, a disc

@@ -293,6 +293,36 @@ TEST(ViewTree, GrazingViewFromUnderWaterIsTotallyReflected) {
     EXPECT_EQ(tree.views[surface->reflection].kind, ViewKind::Reflection);
 }
 
+TEST(ViewTree, AFaceTotallyReflectedAtItsCentreStillRefractsWhereSeenNearlyHeadOn) {
+    // Under a water surface (y = 0), 5 m from its centre, looking 75° from its normal with a
+    // 60° field of view: the view's middle ray (75°) and the ray to the surface's centre (88°)
+    // lie beyond the critical 48.6°, the frustum's upper rays (45°) inside Snell's window.
+    Scene scene;
+    scene.source = "water";
+    place(scene, "water", makeBox({20.0f, 4.0f, 20.0f}, 0), test::glassVolume(1.333f),
+          translation({0, -2, 0}));
+    (void)finalizeScene(scene);
+    for (const RefractionMode mode : {RefractionMode::Axis, RefractionMode::Paper}) {
+        RenderSettings s = settings(1);
+        s.fresnel = FresnelMode::None;
+        s.refraction = mode;
+        const glm::vec3 eye(5.0f, -0.2f, 0.0f);
+        const glm::vec3 target =
+            eye + glm::vec3(std::sin(glm::radians(75.0f)), std::cos(glm::radians(75.0f)), 0.0f);
+        const ViewTree tree = planViews(scene, lookingAt(eye, target, 60.0f), s);
+        const PortalDraw* surface = nullptr;
+        for (const PortalDraw& draw : tree.views[0].portals)
+            if (scene.portals[draw.portal].plane.normal.y > 0.99f)
+                surface = &draw;
+        ASSERT_NE(surface, nullptr);
+        // Both behaviours, each pixel taking the one its own ray calls for (surface.frag's
+        // Fresnel term is 1 under total internal reflection).
+        EXPECT_EQ(surface->stop, StopReason::None) << toString(mode);
+        EXPECT_GE(surface->refraction, 0) << toString(mode);
+        EXPECT_GE(surface->reflection, 0) << toString(mode);
+    }
+}
+
 TEST(ViewTree, PerPortalRefractionModeOverridesTheGlobalOne) {
     Scene scene = glassCube();
     scene.instances[0].portalSettings.refraction = RefractionMode::Axis;
@@ -722,7 +752,7 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
         s.height = 720;
         s.maxDepth = 2;
         s.refraction = RefractionMode::Vertex;
-        s.vertexMinWorth = 0.0f;  // every refraction view warped
+        s.vertexMinWorth = 0.0f; // every refraction view warped
         s.portalResolution = 256;
         const ViewTree tree = planViews(scene, *scene.findCamera(name), s);
         double worst = 0.0, sum = 0.0;
