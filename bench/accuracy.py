@@ -133,17 +133,23 @@ above and below are regenerated.
 **Since then** (the run of 2026-12-16, adaptive portal images, 23 views): the nine views added
 for glass (the cube from above, low and grazing, the slab at 75 deg, the cylinder from above
 and close, the hexagonal prism from the front, from above and in a mirror) and the *black
-holes* column. Black holes stay at or under 1 % of the mask on 22 of the 23 views; the one over
-is **cylinder-above** (1.2 %): black wedges along the top rim and black slivers on the side
-faces where the reference shows the top face and the floor through them. They are paths cut
-by the view budget (`--max-views 128`; 109 candidates cut): with `--max-views 400` the same
-view has no black hole at all, so here the budget, not a whole-face decision, leaves them
-black. The default mode's mean geometric error is within 1 px on 14 of the 23
-views, with a median over views of 0.82 px; the worst are cube-corner (4.0 px),
-cylinder-above (3.3 px) and cube-above (2.1 px), all through internal reflections drawn from
-the `axis` camera. The paragraphs below keep the first run's reading of the original views;
-some of their figures have moved since (pool-0 from 1.75 to 1.27 px, default-mirror from 0.39
-to 0.47 px): where they differ, the tables are right.
+holes* column. Black holes stay at or under 1 % of the mask on all 23 views (the most:
+pool-under, 0.98 %). cylinder-above had 1.2 %, black slivers on its edge faces, whose views
+the view budget (`--max-views 128`) cuts: glass seen from air with its views cut is now seen
+through, unbent, instead of black. Inside the cylinder a cut face stays black: near-black
+wedges (11 of 255 at the darkest, just above the count's 8) remain at its top rim, and with
+`--max-views 1000` they go. pool-under gained its refraction view: the surface's middle and
+corners are totally reflected from there, its part nearest the eye is not, and the planner now
+looks there (11.7 dB and 1.07 px before, 24.1 dB and 0.67 px now). The default mode's mean
+geometric error is within 1 px on 15 of the 23 views, with a median over views of 0.74 px;
+the worst are cube-corner (4.0 px), cylinder-above (3.3 px) and cube-above (2.1 px), all
+through internal reflections drawn from the `axis` camera. `--warp-reflections` draws those
+exactly (cube-corner 0.92 px, cube-above 1.16 px, default-cube 0.26 px) but leaves the thin
+reflections of side faces, whose vertices have no path, showing the background (cube-front's
+masked PSNR falls from 26.7 to 16.8 dB), so it stays off by default. The paragraphs below keep
+the first run's reading of the original views; some of their figures have moved since (pool-0
+from 1.75 to 1.27 px, default-mirror from 0.39 to 0.48 px): where they differ, the tables are
+right.
 
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's
