@@ -185,6 +185,39 @@ The default scene's median frame: **31.8 ms after against 34.4 ms before** (0.92
 run's own median of 60 frames, the median of 6 runs), the whole process 0.98. At 1280x720 the
 rasterizer's time dwarfs it. The peer room against three.js was not re-timed for this change.
 
+## A/B: vertex mode tessellated in final-image pixels, and what did not pay (2026-12-16)
+
+Vertex mode's tessellation now measures its edges in the final-image pixels a portal image's
+texels stand for (at the default 2 texels a pixel, half its own), not in the image's texels
+(3400987). Measured once, interleaved, the binary before against after, 6 runs each:
+
+    OLD/vitrum bench scene --camera overview --frames 15 --warmup 3   # then NEW, in turn
+
+The default scene at 1280x720: **63.9 ms after against 68.3 ms before** (0.94, the median of
+each run's median). Against the tracer (bench/accuracy.py's 23 views) no view moved by more
+than 0.15 dB or 0.06 px.
+
+Tried the same way and dropped, so that the next attempt starts from the figures:
+
+- **Drawing level by level** (every view of a depth before its parent level) instead of depth
+  first: no change. llvmpipe rasterizes a scene before a change of framebuffer returns, so no
+  view's vertex work overlaps another's shading either way; the portal views took as long with
+  `LP_NUM_THREADS=0`, 1 or 2 (55 to 57 ms), the root alone 29, 24 and 15 ms.
+- **One atlas per level** (each level's portal images in one texture, two alternating): axis
+  mode only 0.87 (35.3 against 40.4 ms), the default scene 0.98, the peer room with 12 mirrors
+  1.08 (clearing the power-of-two atlas whole costs more than 12 clears of 256²). Clearing each
+  view's rectangle with a scissor instead made it slower than before (80 against 64 ms):
+  Mesa draws a scissored clear as a quad.
+- **Culling patches by the side planes** (drawList's warpCullingPlanes, per triangle in the
+  control stage, before any path is solved): pictures identical, time within noise (1.04).
+- **Coarser tessellation** (16-pixel segments): 0.89, but cylinder-above's geometric error
+  rose by 0.11 px and cube-above lost 0.26 dB; with a quarter-point bend test and 32-pixel
+  segments, 0.84 dB and 0.16 px. The segment length does work the midpoint test does not.
+- **Render-target formats**: RGBA8 colour and 24-bit depth moved nothing beyond noise. The
+  peer room's unlit frame scales with its pixels (13.6 ms at 1280x720, 4.3 at 640x360, 1.7 at
+  320x180): 68 Mpx/s of fragments on two threads, llvmpipe's rate for the shader, as three.js
+  (14.0 ms) finds too.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
