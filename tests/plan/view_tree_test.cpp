@@ -268,24 +268,37 @@ TEST(ViewTree, ObserverInsideAVolumeSeesFromItsMedium) {
     EXPECT_EQ(tree.views[0].medium, 1.5f);
 }
 
-TEST(ViewTree, GrazingViewFromUnderWaterIsTotallyReflected) {
-    // Under a water surface (y = 0) looking at it 70° from its normal: beyond 48.6°.
+// Water 4 m deep under its surface (y = 0), 20 m wide.
+Scene deepWater() {
     Scene scene;
     scene.source = "water";
     place(scene, "water", makeBox({20.0f, 4.0f, 20.0f}, 0), test::glassVolume(1.333f),
           translation({0, -2, 0}));
     (void)finalizeScene(scene);
-    RenderSettings s = settings(1);
-    s.fresnel = FresnelMode::None;
-    const glm::vec3 eye(0.0f, -1.0f, 0.0f);
+    return scene;
+}
+
+// The root's draw of deepWater()'s surface, seen from `eye` under it `degrees` from its normal
+// with a field of view of `fov` degrees, planned with `s`; null when it has none.
+const PortalDraw* surfaceFromBelow(const Scene& scene, ViewTree& tree, const glm::vec3& eye,
+                                   float degrees, float fov, const RenderSettings& s) {
     const glm::vec3 target =
-        eye + glm::vec3(std::sin(glm::radians(70.0f)), std::cos(glm::radians(70.0f)), 0.0f);
-    const ViewTree tree = planViews(scene, lookingAt(eye, target, 20.0f), s);
-    ASSERT_EQ(tree.views[0].volume, 0);
-    const PortalDraw* surface = nullptr;
+        eye + glm::vec3(std::sin(glm::radians(degrees)), std::cos(glm::radians(degrees)), 0.0f);
+    tree = planViews(scene, lookingAt(eye, target, fov), s);
     for (const PortalDraw& draw : tree.views[0].portals)
         if (scene.portals[draw.portal].plane.normal.y > 0.99f)
-            surface = &draw;
+            return &draw;
+    return nullptr;
+}
+
+TEST(ViewTree, GrazingViewFromUnderWaterIsTotallyReflected) {
+    // Under a water surface (y = 0) looking at it 70° from its normal: beyond 48.6°.
+    const Scene scene = deepWater();
+    RenderSettings s = settings(1);
+    s.fresnel = FresnelMode::None;
+    ViewTree tree;
+    const PortalDraw* surface = surfaceFromBelow(scene, tree, {0.0f, -1.0f, 0.0f}, 70.0f, 20.0f, s);
+    ASSERT_EQ(tree.views[0].volume, 0);
     ASSERT_NE(surface, nullptr);
     EXPECT_EQ(surface->stop, StopReason::TotalInternalReflection);
     EXPECT_EQ(surface->refraction, -1);
@@ -297,23 +310,14 @@ TEST(ViewTree, AFaceTotallyReflectedAtItsCentreStillRefractsWhereSeenNearlyHeadO
     // Under a water surface (y = 0), 5 m from its centre, looking 75° from its normal with a
     // 60° field of view: the view's middle ray (75°) and the ray to the surface's centre (88°)
     // lie beyond the critical 48.6°, the frustum's upper rays (45°) inside Snell's window.
-    Scene scene;
-    scene.source = "water";
-    place(scene, "water", makeBox({20.0f, 4.0f, 20.0f}, 0), test::glassVolume(1.333f),
-          translation({0, -2, 0}));
-    (void)finalizeScene(scene);
+    const Scene scene = deepWater();
     for (const RefractionMode mode : {RefractionMode::Axis, RefractionMode::Paper}) {
         RenderSettings s = settings(1);
         s.fresnel = FresnelMode::None;
         s.refraction = mode;
-        const glm::vec3 eye(5.0f, -0.2f, 0.0f);
-        const glm::vec3 target =
-            eye + glm::vec3(std::sin(glm::radians(75.0f)), std::cos(glm::radians(75.0f)), 0.0f);
-        const ViewTree tree = planViews(scene, lookingAt(eye, target, 60.0f), s);
-        const PortalDraw* surface = nullptr;
-        for (const PortalDraw& draw : tree.views[0].portals)
-            if (scene.portals[draw.portal].plane.normal.y > 0.99f)
-                surface = &draw;
+        ViewTree tree;
+        const PortalDraw* surface =
+            surfaceFromBelow(scene, tree, {5.0f, -0.2f, 0.0f}, 75.0f, 60.0f, s);
         ASSERT_NE(surface, nullptr);
         // Both behaviours, each pixel taking the one its own ray calls for (surface.frag's
         // Fresnel term is 1 under total internal reflection).
