@@ -88,9 +88,10 @@ glm::vec3 nearestPointOfPolygon(const glm::vec3& p, const std::vector<glm::vec3>
         const glm::vec3 ab = b - a;
         const float t =
             glm::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-30f), 0.0f, 1.0f);
-        if (glm::distance(p, a + t * ab) < nearest) {
-            nearest = glm::distance(p, a + t * ab);
-            best = a + t * ab;
+        const glm::vec3 onEdge = a + t * ab;
+        if (glm::distance(p, onEdge) < nearest) {
+            nearest = glm::distance(p, onEdge);
+            best = onEdge;
         }
     }
     return inside ? foot : best;
