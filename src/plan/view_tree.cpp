@@ -89,8 +89,8 @@ glm::vec3 nearestPointOfPolygon(const glm::vec3& p, const std::vector<glm::vec3>
         const float t =
             glm::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-30f), 0.0f, 1.0f);
         const glm::vec3 onEdge = a + t * ab;
-        if (glm::distance(p, onEdge) < nearest) {
-            nearest = glm::distance(p, onEdge);
+        if (const float distance = glm::distance(p, onEdge); distance < nearest) {
+            nearest = distance;
             best = onEdge;
         }
     }

@@ -2,8 +2,7 @@
 // src/math/portal_math.cpp (one segment per TESSELLATION_SEGMENT_PIXELS of the warped edge,
 // and enough that the warped curve strays under TESSELLATION_DEVIATION_PIXELS from its
 // chords, both in final-image pixels), and no patch where the triangle is clipped or off
-// screen. Follows
-// refracted_path.glsl.
+// screen. Follows refracted_path.glsl.
 layout(vertices = 3) out;
 in vec3 vsPosition[];
 in vec3 vsNormal[];
