@@ -30,8 +30,8 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
         ->capture_default_str();
     command
         ->add_option("--max-portal-pixels", options.maxPortalPixels,
-                     "Pixels of all portal images of a frame together, at most (the most "
-                     "valuable views first)")
+                     "Pixels of all portal images of a frame together, at most (adaptive "
+                     "images are all scaled down to fit)")
         ->capture_default_str();
     command->add_option("--max-depth", options.maxDepth, "Portal views along one path, at most")
         ->capture_default_str();

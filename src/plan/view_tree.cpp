@@ -156,6 +156,7 @@ public:
             candidates_.pop();
             accept(std::move(candidate));
         }
+        fitImagesToThePixelBudget();
         return std::move(tree_);
     }
 
@@ -660,20 +661,38 @@ private:
         return candidate;
     }
 
-    // The candidate's image size: fixed, or adaptive (RenderSettings::portalResolution empty):
-    // as many texels as the portal covers pixels of the final image, times
-    // portalTexelsPerPixel along each axis, in the shape of its frustum, in multiples of
-    // kAdaptiveStep texels (so that sizes repeat from frame to frame and pooled targets are
-    // reused), kMinAdaptiveSide to maxImageSide_ a side.
-    glm::ivec2 sizeOf(const Candidate& c) const {
-        if (c.fixedSide > 0)
-            return glm::ivec2(std::min(c.fixedSide, maxImageSide_));
+    // A view's image size, before the pixel budget scales it: fixed (per portal or settings),
+    // or adaptive (RenderSettings::portalResolution empty): as many texels as the portal
+    // covers pixels of the final image, times portalTexelsPerPixel along each axis, in the
+    // shape of its frustum.
+    struct Sizing {
+        int fixedSide = 0;     // texels a side when fixed, else 0
+        glm::dvec2 adaptive{}; // texels, not yet stepped
+        float portalPixels = 0.0f;
+        float imageFraction = 1.0f;
+    };
+
+    Sizing sizingOf(const Candidate& c) const {
+        Sizing sizing;
+        sizing.fixedSide = c.fixedSide > 0 ? std::min(c.fixedSide, maxImageSide_) : 0;
+        sizing.portalPixels = c.portalPixels;
+        sizing.imageFraction = c.imageFraction;
         const double texels = static_cast<double>(c.portalPixels) /
                               std::max(static_cast<double>(c.imageFraction), 1e-6) *
                               settings_.portalTexelsPerPixel * settings_.portalTexelsPerPixel;
         const double aspect = std::clamp(static_cast<double>(c.aspect), 1e-3, 1e3);
-        return glm::ivec2(adaptiveSide(std::sqrt(texels * aspect)),
-                          adaptiveSide(std::sqrt(texels / aspect)));
+        sizing.adaptive = glm::dvec2(std::sqrt(texels * aspect), std::sqrt(texels / aspect));
+        return sizing;
+    }
+
+    // The image size with adaptive sides scaled by `scale` (0 to 1), in multiples of
+    // kAdaptiveStep texels (so that sizes repeat from frame to frame and pooled targets are
+    // reused), kMinAdaptiveSide to maxImageSide_ a side. At scale 0, the least the view takes.
+    glm::ivec2 sizeAt(const Sizing& sizing, double scale) const {
+        if (sizing.fixedSide > 0)
+            return glm::ivec2(sizing.fixedSide);
+        return glm::ivec2(adaptiveSide(sizing.adaptive.x * scale),
+                          adaptiveSide(sizing.adaptive.y * scale));
     }
 
     int adaptiveSide(double side) const {
@@ -683,36 +702,25 @@ private:
                                            static_cast<double>(maxImageSide_)));
     }
 
-    // The next most valuable candidate: made a view of the tree if the budgets allow, sized
-    // down (adaptive sizes only) to what is left of the pixel budget, then expanded.
+    static std::int64_t area(const glm::ivec2& size) {
+        return static_cast<std::int64_t>(size.x) * size.y;
+    }
+
+    // The next most valuable candidate: made a view of the tree if the budgets allow, then
+    // expanded. The pixel budget takes a view if its smallest image still fits beside the
+    // smallest images of the views made before it; fitImagesToThePixelBudget then sizes them
+    // all. Until then a view has its unscaled size: nothing expand() plans depends on it (a
+    // view's pixelScale times its area in texels is its area in final-image pixels).
     void accept(Candidate c) {
         PortalDraw& draw = tree_.views[c.slot.parent].portals[c.slot.draw];
         PlanBudget& budget = tree_.budget;
         const int made = static_cast<int>(tree_.views.size()) - 1;
-        glm::ivec2 size = sizeOf(c);
-        const std::int64_t left = settings_.maxPortalPixels - budget.portalPixels;
+        const Sizing sizing = sizingOf(c);
         StopReason cut = StopReason::None;
-        if (made >= settings_.maxViews) {
+        if (made >= settings_.maxViews)
             cut = StopReason::Budget;
-        } else if (static_cast<std::int64_t>(size.x) * size.y > left) {
-            const double scale =
-                std::sqrt(static_cast<double>(left) / (static_cast<double>(size.x) * size.y));
-            glm::ivec2 shrunk(static_cast<int>(size.x * scale / kAdaptiveStep) * kAdaptiveStep,
-                              static_cast<int>(size.y * scale / kAdaptiveStep) * kAdaptiveStep);
-            // A long, thin image keeps its short side at the minimum and gives up more of its
-            // long one, so that what is left goes to it and not to a less valuable square.
-            const int shortAxis = shrunk.x < shrunk.y ? 0 : 1;
-            if (shrunk[shortAxis] < kMinAdaptiveSide) {
-                shrunk[shortAxis] = kMinAdaptiveSide;
-                shrunk[1 - shortAxis] = std::min(
-                    size[1 - shortAxis],
-                    static_cast<int>(left / kMinAdaptiveSide / kAdaptiveStep) * kAdaptiveStep);
-            }
-            if (c.fixedSide > 0 || shrunk.x < kMinAdaptiveSide || shrunk.y < kMinAdaptiveSide)
-                cut = StopReason::PixelBudget;
-            else
-                size = shrunk;
-        }
+        else if (leastPortalPixels_ + area(sizeAt(sizing, 0.0)) > settings_.maxPortalPixels)
+            cut = StopReason::PixelBudget;
         if (cut != StopReason::None) {
             if (draw.stop == StopReason::None)
                 draw.stop = cut;
@@ -720,17 +728,64 @@ private:
             budget.highestCutWorth = std::max(budget.highestCutWorth, c.view.worth);
             return;
         }
+        leastPortalPixels_ += area(sizeAt(sizing, 0.0));
         View& child = c.view;
-        child.width = size.x;
-        child.height = size.y;
-        child.pixelScale = c.portalPixels / std::max(c.imageFraction * size.x * size.y, 1.0f);
-        budget.portalPixels += static_cast<std::int64_t>(size.x) * size.y;
+        setSize(child, sizing, 1.0);
         budget.lowestWorth = made == 0 ? child.worth : std::min(budget.lowestWorth, child.worth);
         const int index = static_cast<int>(tree_.views.size());
         (c.slot.kind == ViewKind::Reflection ? draw.reflection : draw.refraction) = index;
         tree_.views[c.slot.parent].children.push_back(index);
         tree_.views.push_back(std::move(child)); // `draw` is invalid from here on
+        sizings_.push_back(sizing);
         expand(index);
+    }
+
+    void setSize(View& view, const Sizing& sizing, double scale) const {
+        const glm::ivec2 size = sizeAt(sizing, scale);
+        view.width = size.x;
+        view.height = size.y;
+        view.pixelScale = sizing.portalPixels /
+                          std::max(sizing.imageFraction * static_cast<float>(area(size)), 1.0f);
+    }
+
+    // Where the views' unscaled images overflow the pixel budget, every adaptive image's sides
+    // are scaled by one factor, the largest that fits: each portal loses the same share of its
+    // texels per final-image pixel (none is left at the smallest size while another keeps its
+    // full one). The views' smallest images fit (accept() saw to it), so such a factor exists.
+    // What the sizes' steps leave over then goes to the most valuable views first.
+    void fitImagesToThePixelBudget() {
+        const std::int64_t budget = settings_.maxPortalPixels;
+        auto totalAt = [&](double scale) {
+            std::int64_t pixels = 0;
+            for (size_t i = 1; i < tree_.views.size(); ++i)
+                pixels += area(sizeAt(sizings_[i], scale));
+            return pixels;
+        };
+        // The largest scale in [fits, 1] for which `fitsAt` holds, given that it holds at
+        // `fits`: sizes move in steps of kAdaptiveStep texels, and 24 halvings resolve the
+        // scale well past a step of a side of maxImageSide_.
+        auto largestScale = [](double fits, const auto& fitsAt) {
+            if (fitsAt(1.0))
+                return 1.0;
+            double overflows = 1.0;
+            for (int i = 0; i < 24; ++i) {
+                const double middle = 0.5 * (fits + overflows);
+                (fitsAt(middle) ? fits : overflows) = middle;
+            }
+            return fits;
+        };
+        const double scale = largestScale(0.0, [&](double s) { return totalAt(s) <= budget; });
+        std::int64_t total = totalAt(scale);
+        // Views are in order of worth, the most valuable first.
+        for (size_t i = 1; i < tree_.views.size(); ++i) {
+            const std::int64_t others = total - area(sizeAt(sizings_[i], scale));
+            const double own = largestScale(
+                scale, [&](double s) { return others + area(sizeAt(sizings_[i], s)) <= budget; });
+            setSize(tree_.views[i], sizings_[i], own);
+            total = others + area(sizeAt(sizings_[i], own));
+        }
+        tree_.budget.portalPixels = total;
+        tree_.budget.imageScale = static_cast<float>(scale);
     }
 
     const Scene& scene_;
@@ -739,6 +794,8 @@ private:
     const float clipOffset_; // m; the clip plane sits this far off the portal (no z-fighting)
     const int maxImageSide_; // texels; the GL's largest texture
     ViewTree tree_;
+    std::vector<Sizing> sizings_{Sizing{}}; // of each view of tree_ (the root's unused)
+    std::int64_t leastPortalPixels_ = 0;    // the views' smallest images, all together
     StopReason stopOfLastAttempt_ = StopReason::None;
     // Waiting for the budgets, the most valuable on top (the earliest made among equals, so
     // that plans do not depend on the queue's ordering).
@@ -804,6 +861,12 @@ std::string describe(const ViewTree& tree, const Scene& scene) {
                   "made is worth %.2f px\n",
                   tree.views.size() - 1, static_cast<double>(b.portalPixels) * 1e-6, b.lowestWorth);
     out += line;
+    if (b.imageScale < 1.0f) {
+        std::snprintf(line, sizeof line,
+                      "pixel budget: every adaptive image scaled to %.1f %% of its sides to fit\n",
+                      100.0 * b.imageScale);
+        out += line;
+    }
     if (b.cutByViews + b.cutByPixels > 0) {
         std::snprintf(line, sizeof line,
                       "cut: %d candidates by the view budget, %d by the pixel budget; the most "

@@ -102,10 +102,11 @@ struct View {
 // How the budgets were spent, and where they cut.
 struct PlanBudget {
     std::int64_t portalPixels = 0; // over every portal view's image
-    int cutByViews = 0;            // candidates cut by RenderSettings::maxViews
-    int cutByPixels = 0;           // by RenderSettings::maxPortalPixels
-    float lowestWorth = 0.0f;      // of the views made (0 with none)
-    float highestCutWorth = 0.0f;  // of the candidates cut (0 with none)
+    float imageScale = 1.0f;      // adaptive images' sides over their size without the pixel budget
+    int cutByViews = 0;           // candidates cut by RenderSettings::maxViews
+    int cutByPixels = 0;          // by RenderSettings::maxPortalPixels
+    float lowestWorth = 0.0f;     // of the views made (0 with none)
+    float highestCutWorth = 0.0f; // of the candidates cut (0 with none)
 };
 
 struct ViewTree {

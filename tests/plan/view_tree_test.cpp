@@ -205,9 +205,10 @@ TEST(ViewTree, PortalsInsidePortalsInsidePortalsStayWithinTheBudgets) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     expectWithinTheBudget(tree, s);
-    // Mirror images the size of the screen: the pixel budget (8.3 Mpx) binds before the views'.
-    EXPECT_GT(tree.budget.cutByPixels, 0);
-    EXPECT_GE(tree.budget.portalPixels, s.maxPortalPixels * 9 / 10); // and it is spent
+    // Mirror images the size of the screen: the pixel budget (8.3 Mpx) scales them all down,
+    // and it is spent.
+    EXPECT_LT(tree.budget.imageScale, 1.0f);
+    EXPECT_GE(tree.budget.portalPixels, s.maxPortalPixels * 9 / 10);
     // With images of a quarter texel a pixel (not 2), the view budget binds instead.
     RenderSettings small = s;
     small.portalTexelsPerPixel = 0.25f;
@@ -216,6 +217,7 @@ TEST(ViewTree, PortalsInsidePortalsInsidePortalsStayWithinTheBudgets) {
     expectWithinTheBudget(views, small);
     EXPECT_EQ(views.views.size(), static_cast<size_t>(small.maxViews) + 1);
     EXPECT_GT(views.budget.cutByViews, 0);
+    EXPECT_EQ(views.budget.imageScale, 1.0f);
     // Not a timing assertion: a bound a hundred times what it takes, against a planner whose
     // candidates would grow as 10^depth without the budget.
     EXPECT_LT(seconds, 5.0);
@@ -663,29 +665,64 @@ TEST(ViewTree, AdaptiveImagesHaveTwoTexelsAPixelInThePortalsShape) {
     EXPECT_EQ(fixed.views[2].height, 100);
 }
 
-TEST(ViewTree, ThePixelBudgetShrinksOrCutsTheLeastValuableImage) {
+TEST(ViewTree, ThePixelBudgetScalesEveryAdaptiveImageByOneFactor) {
     const Scene scene = twoMirrors();
     RenderSettings s = settings(1);
-    // The wide mirror's 64 x 32 fits; the small one's 32 x 32 must shrink to the 256 pixels
-    // left: by half a side, to 16 x 16.
+    // 16 texels a pixel: the wide mirror wants 480 x 240, the small one 240 x 240, 172,800 in
+    // all; a third of that fits.
+    s.portalTexelsPerPixel = 16.0f;
+    s.maxPortalPixels = 57600;
+    const ViewTree tree = planViews(scene, kTowardsTheMirrors, s);
+    ASSERT_EQ(tree.views.size(), 3u);
+    EXPECT_EQ(tree.budget.cutByPixels, 0);
+    EXPECT_LE(tree.budget.portalPixels, s.maxPortalPixels);
+    EXPECT_GE(tree.budget.portalPixels, s.maxPortalPixels * 9 / 10); // and it is spent
+    // Both keep their shape, scaled by about the same factor (a third of the area: 0.58 a
+    // side), to within a step of 16 texels; the more valuable, wide one first gets what the
+    // steps leave over.
+    const float scale = tree.budget.imageScale;
+    EXPECT_NEAR(scale, std::sqrt(1.0f / 3.0f), 0.05f);
+    const View& wide = tree.views[1];
+    const View& small = tree.views[2];
+    EXPECT_EQ(wide.portal, portalOf(scene, "wide"));
+    EXPECT_NEAR(wide.width, 480.0f * scale, 16.0f);
+    EXPECT_NEAR(wide.height, 240.0f * scale, 16.0f);
+    EXPECT_NEAR(small.width, 240.0f * scale, 16.0f);
+    EXPECT_EQ(small.width, small.height);
+    EXPECT_GE(static_cast<float>(wide.width) / 480.0f, static_cast<float>(small.width) / 240.0f);
+    // A texel still stands for the final-image pixels it covers: 30 x 15 and 15 x 15.
+    EXPECT_NEAR(finalImageSize(wide).x * finalImageSize(wide).y, 30.0f * 15.0f, 0.02f * 450.0f);
+    EXPECT_NEAR(finalImageSize(small).x * finalImageSize(small).y, 15.0f * 15.0f, 0.02f * 225.0f);
+    // The scale is said where the tree is described.
+    EXPECT_NE(describe(tree, scene).find("every adaptive image scaled to"), std::string::npos);
+}
+
+TEST(ViewTree, ThePixelBudgetCutsOnlyWhatDoesNotFitAtTheSmallestSize) {
+    const Scene scene = twoMirrors();
+    RenderSettings s = settings(1);
+    // Unscaled, 64 x 32 and 32 x 32. Scaled until both fit, the wide one takes what is left.
     s.maxPortalPixels = 64 * 32 + 256;
     ViewTree tree = planViews(scene, kTowardsTheMirrors, s);
     ASSERT_EQ(tree.views.size(), 3u);
+    EXPECT_EQ(tree.views[1].width, 64);
+    EXPECT_EQ(tree.views[1].height, 32);
     EXPECT_EQ(tree.views[2].width, 16);
     EXPECT_EQ(tree.views[2].height, 16);
     EXPECT_EQ(tree.budget.portalPixels, s.maxPortalPixels);
-    // One pixel less and it would be smaller than 16 a side: cut.
-    s.maxPortalPixels = 64 * 32 + 255;
+    // Two smallest images (16 x 16) need 512 pixels: with one less the small one is cut.
+    s.maxPortalPixels = 511;
     tree = planViews(scene, kTowardsTheMirrors, s);
     ASSERT_EQ(tree.views.size(), 2u);
+    EXPECT_EQ(tree.views[1].width * tree.views[1].height, 256);
     EXPECT_EQ(drawOf(tree.views[0], portalOf(scene, "small"))->stop, StopReason::PixelBudget);
     EXPECT_EQ(tree.budget.cutByPixels, 1);
-    // Fixed images are never shrunk: the second 100 x 100 does not fit.
+    // Fixed images are never scaled: the second 100 x 100 does not fit.
     s.portalResolution = 100;
     s.maxPortalPixels = 15000;
     tree = planViews(scene, kTowardsTheMirrors, s);
     ASSERT_EQ(tree.views.size(), 2u);
     EXPECT_EQ(tree.views[1].portal, portalOf(scene, "wide"));
+    EXPECT_EQ(tree.views[1].width, 100);
     EXPECT_EQ(tree.budget.cutByPixels, 1);
 }
 
