@@ -218,6 +218,36 @@ Tried the same way and dropped, so that the next attempt starts from the figures
   320x180): 68 Mpx/s of fragments on two threads, llvmpipe's rate for the shader, as three.js
   (14.0 ms) finds too.
 
+## A/B: the pixel budget scales every image, and what it costs the pool (2026-12-16)
+
+The pixel budget was spent greedily: the most valuable views took their full adaptive size
+and later ones got what was left or were cut. It now makes a view while its smallest image
+fits and then scales every adaptive image's sides by one factor until the frame fits (the
+steps' remainder to the most valuable first; 13cbc39). Measured once, interleaved, the binary
+before against after, 3 runs each:
+
+    OLD/vitrum bench scene scenes/water_pool.glb --camera CAMERA --frames 4 --warmup 1   # then NEW
+
+| scene, camera (1280x720) | views before → after | black before → after | ms before | ms after | after ÷ before, median of pairs |
+|---|---|---|---|---|---|
+| water_pool, under_water | 8 → 128 | 24.8 % → 2.1 % | 244 | 1029 | 4.33 |
+| water_pool, grazing | 13 → 128 | 0 % → 0 % | 517 | 962 | 1.88 |
+| water_pool, above | 18 → 128 | 0 % → 0 % | 473 | 633 | 1.42 |
+| the default scene | 128 → 128 | (plan unchanged: 0.53 Mpx) | 73.3 | 65.3 | 0.97 (noise) |
+
+The pool is where the budget bound: before, four views from under the water took all of its
+8.3 Mpx, and the cut views inside the volume stayed black; seen grazing, its cut refraction
+views let the room show through the pool's walls unbent. Now the view budget (128) binds
+there, and the frame pays for 128 views, 61 of them vertex-mode refractions of about 13 ms
+each (their tessellated vertices, on the calling thread). The accuracy report's views
+(480x270) never reach the budget and are unchanged to the last digit.
+
+Tried with it and dropped: drawing vertex mode's patches one per draw call (llvmpipe's draw
+module resets every vertex of a draw each time its vertex buffer fills, 15 % of the pool's
+profile; per patch it falls to 1.5 %) gave 0.84 to 0.99 on the pool and nothing on the
+default scene; and clipping the warp programs in the fragment stage instead of by
+`gl_ClipDistance`, no change.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
