@@ -104,7 +104,8 @@ def main():
         sys.exit("before_after: --views: unknown view %s (bench/accuracy.py's VIEWS)"
                  % ", ".join(unknown))
     views = [by_name[n] for n in args.views.split(",")]
-    after_label = args.after_label or accuracy.run(["git", "describe", "--always", "--dirty"])[1].strip()
+    after_label = (args.after_label or
+                   accuracy.run(["git", "describe", "--always", "--dirty"])[1].strip())
     work, out = os.path.abspath(args.work), os.path.abspath(args.out)
     os.makedirs(work, exist_ok=True)
     os.makedirs(out, exist_ok=True)

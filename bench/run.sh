@@ -248,6 +248,18 @@ profile; per patch it falls to 1.5 %) gave 0.84 to 0.99 on the pool and nothing 
 default scene; and clipping the warp programs in the fragment stage instead of by
 `gl_ClipDistance`, no change.
 
+Where the pool's time goes: its 61 vertex-mode views tessellate 3.7 million triangles a frame
+(`GL_PRIMITIVES_GENERATED`), 60,000 a view even for an image of 96 x 192. The pool's floor,
+basin and walls are a few triangles metres wide, seen from under water near Snell's window's
+rim, where the warp bends hardest; their patches get the largest level, 64. Capping the level
+at 16 (316,000 triangles) made the frame 247 ms instead of about 1,030: the tessellated
+vertices are the cost. Splitting the scene's triangles into patches of at most an eighth to a
+thirty-second of the scene's extent, so that the control stage culls what is out of view, did
+not pay: the pool's views then asked for more triangles (12 million: each small patch near the
+rim needs as fine a level), and the default scene's 3 vertex-mode views fell from 80,000 to
+3,900 triangles but its frame took twice as long (110-130 against 57-67 ms: thousands of
+patches through the control stage in every warped view).
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
