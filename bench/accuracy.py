@@ -46,6 +46,10 @@ AIM_HOLES = 0.01
 AIM_BLACK_HOLES = 0.01
 BLACK_CODE = 8
 LIT_CODE = 24
+# Shown beside them, not an aim: the same count with drawn pixels up to this code. Glass drawn
+# over a black portal image keeps its tint and highlight, 9 to 12 of 255, which BLACK_CODE
+# lets through; to the eye those pixels are holes as well.
+NEAR_BLACK_CODE = 16
 
 # The eye of the pool views: DISTANCE metres from the middle of the water's surface, tilted
 # from the vertical towards +Z. Straight down is 0.2 degrees off, since the CLI keeps +Y up.
@@ -138,7 +142,12 @@ pool-under, 0.98 %). cylinder-above had 1.2 %, black slivers on its edge faces, 
 the view budget (`--max-views 128`) cuts: glass seen from air with its views cut is now seen
 through, unbent, instead of black. Inside the cylinder a cut face stays black: near-black
 wedges (11 of 255 at the darkest, just above the count's 8) remain at its top rim, and with
-`--max-views 1000` they go. pool-under gained its refraction view: the surface's middle and
+`--max-views 1000` they go. The *near black* column (drawn up to 16 of 255) shows what the
+count's 8 lets through: the cylinder 1.9 %, cylinder-close 0.8 %, cylinder-above 0.7 %. On the
+cylinder from the front they are a line three pixels high along the top rim, where the side
+faces' views inside the glass meet the top cap edge-on (too small for a view of its own: it
+stays 1.0 % at `--max-views 400`), and, under the view budget, spots near its foot.
+pool-under gained its refraction view: the surface's middle and
 corners are totally reflected from there, its part nearest the eye is not, and the planner now
 looks there (11.7 dB and 1.07 px before, 24.1 dB and 0.67 px now). The default mode's mean
 geometric error is within 1 px on 15 of the 23 views, with a median over views of 0.74 px;
@@ -380,11 +389,11 @@ def lit_in_mask(reference, mask):
     return lit, inside
 
 
-def black_holes(lit, inside, drawn):
-    """The share of the mask drawn black where the reference is lit (issue 10's black holes),
-    from lit_in_mask's pixels and count."""
+def black_holes(lit, inside, drawn, code=BLACK_CODE):
+    """The share of the mask drawn black (largest channel <= code) where the reference is lit
+    (issue 10's black holes), from lit_in_mask's pixels and count."""
     _, _, dc, out = read_png(drawn)
-    holes = sum(1 for x, y in lit if max(out[y][x * dc:x * dc + 3]) <= BLACK_CODE)
+    holes = sum(1 for x, y in lit if max(out[y][x * dc:x * dc + 3]) <= code)
     return holes / inside if inside else 0.0
 
 
@@ -491,6 +500,7 @@ def main():
         result["points"]["truthPixels"] = len(truth_points[name])
         result["views"] = int(views_line[0]) if views_line else None
         result["blackHoles"] = black_holes(*truth_lit[name], stem + ".png")
+        result["nearBlack"] = black_holes(*truth_lit[name], stem + ".png", NEAR_BLACK_CODE)
         return job, result
 
     # Last, the default mode with larger portal images, to tell the method's error from the
@@ -610,9 +620,11 @@ def main():
       "and the rasterizer drew none: a path it stopped, black) plus *unmatched* points exceed "
       "%.0f%% of the reference's masked points fails on \"holes\"; a row with more than "
       "%.0f%% of the mask in *black holes* (drawn black, largest channel <= %d of 255, where "
-      "the reference is not, largest channel > %d) fails on \"black\"."
+      "the reference is not, largest channel > %d) fails on \"black\". *Near black* counts "
+      "the same with drawn pixels up to %d of 255 (glass drawn over a black portal image keeps "
+      "its tint); it is shown, not held to the aim."
       % (AIM_GEOMETRY, AIM_PSNR, AIM_PSNR_MIRROR, 100 * AIM_HOLES, 100 * AIM_BLACK_HOLES,
-         BLACK_CODE, LIT_CODE))
+         BLACK_CODE, LIT_CODE, NEAR_BLACK_CODE))
     w("")
 
     # The summary.
@@ -654,17 +666,19 @@ def main():
     s("Per view, projective mapping: the default mode against the aims, and the mode nearest "
       "the truth (least mean geometric error):")
     s("")
-    s("| view | %s PSNR | %s geometry px | %s black holes | %s meets aim | best mode | "
-      "its PSNR | its geometry px |" % (default_mode, default_mode, default_mode, default_mode))
-    s("|---|---|---|---|---|---|---|---|")
+    s("| view | %s PSNR | %s geometry px | %s black holes | near black | %s meets aim | "
+      "best mode | its PSNR | its geometry px |"
+      % (default_mode, default_mode, default_mode, default_mode))
+    s("|---|---|---|---|---|---|---|---|---|")
     for name, _, _, kind, _ in views:
         r = results[(name, default_mode, "projective")]
         best = best_mode(name, modes) if has_glass[name] else "(no glass: all equal)"
         b = results[(name, best if has_glass[name] else default_mode, "projective")]
         miss = failures(r, kind)
-        s("| %s | %s | %s | %s %% | %s | %s | %s | %s |" % (
+        s("| %s | %s | %s | %s %% | %s %% | %s | %s | %s | %s |" % (
             name, fmt(psnr_of(r)), fmt(r["points"]["mean"]), fmt(100 * r["blackHoles"]),
-            "yes" if not miss else "**no** (%s)" % miss, best, fmt(psnr_of(b)),
+            fmt(100 * r["nearBlack"]), "yes" if not miss else "**no** (%s)" % miss, best,
+            fmt(psnr_of(b)),
             fmt(b["points"]["mean"])))
     s("")
     if res_results:

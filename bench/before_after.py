@@ -29,9 +29,6 @@ import accuracy  # noqa: E402  (the views, the metrics and the PNG reader)
 DEFAULT_VIEWS = ["cube-above", "cube-corner", "default-cube", "prism-above", "prism-front",
                  "cylinder-above", "pool-under"]
 GAP = 4  # pixels of magenta between the panels
-# A second, looser count of black holes: glass drawn over a black portal image keeps its
-# specular and tint, 9 to 12 of 255, which the accuracy report's 8 lets through.
-NEAR_BLACK_CODE = 16
 
 
 def write_png(path, width, height, rows):
@@ -67,14 +64,6 @@ def side_by_side(path, images):
                 row += bytes([255, 0, 255]) * GAP
         rows.append(row)
     write_png(path, len(rows[0]) // 3, height, rows)
-
-
-def near_black(lit, inside, drawn):
-    """accuracy.black_holes with NEAR_BLACK_CODE for the drawn pixels."""
-    _, _, channels, out = accuracy.read_png(drawn)
-    holes = sum(1 for x, y in lit
-                if max(out[y][x * channels:x * channels + 3]) <= NEAR_BLACK_CODE)
-    return holes / inside if inside else 0.0
 
 
 def main():
@@ -129,7 +118,8 @@ def main():
                 [after, "compare", trace + ".png", stem + ".png", "--mask", trace + "-mask.png",
                  "--json", "--points", stem + ".pfm", trace + ".pfm", "--search", "16"])[1])
             compared["blackHoles"] = accuracy.black_holes(*lit, stem + ".png")
-            compared["nearBlack"] = near_black(*lit, stem + ".png")
+            compared["nearBlack"] = accuracy.black_holes(*lit, stem + ".png",
+                                                         accuracy.NEAR_BLACK_CODE)
             figures[tag] = compared
         side_by_side(os.path.join(out, name + ".png"),
                      [os.path.join(work, name + "-before.png"),
@@ -156,7 +146,7 @@ def main():
         "black, largest channel ≤ %d of 255, where the trace is not, largest channel > %d; aim"
         % (accuracy.BLACK_CODE, accuracy.LIT_CODE),
         "≤ 1 %%), the same with drawn pixels up to %d of 255 (**near black**: glass drawn over a"
-        % NEAR_BLACK_CODE,
+        % accuracy.NEAR_BLACK_CODE,
         "black portal image keeps its tint and highlight, a few codes over 8), PSNR over the",
         "mask, and the **mean geometric error** (pixels from each drawn",
         "point to where the trace shows it, over the points measured; aim ≤ 1 px). Before, a",
