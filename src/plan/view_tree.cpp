@@ -716,10 +716,11 @@ private:
         PlanBudget& budget = tree_.budget;
         const int made = static_cast<int>(tree_.views.size()) - 1;
         const Sizing sizing = sizingOf(c);
+        const std::int64_t least = area(sizeAt(sizing, 0.0));
         StopReason cut = StopReason::None;
         if (made >= settings_.maxViews)
             cut = StopReason::Budget;
-        else if (leastPortalPixels_ + area(sizeAt(sizing, 0.0)) > settings_.maxPortalPixels)
+        else if (leastPortalPixels_ + least > settings_.maxPortalPixels)
             cut = StopReason::PixelBudget;
         if (cut != StopReason::None) {
             if (draw.stop == StopReason::None)
@@ -728,7 +729,7 @@ private:
             budget.highestCutWorth = std::max(budget.highestCutWorth, c.view.worth);
             return;
         }
-        leastPortalPixels_ += area(sizeAt(sizing, 0.0));
+        leastPortalPixels_ += least;
         View& child = c.view;
         setSize(child, sizing, 1.0);
         budget.lowestWorth = made == 0 ? child.worth : std::min(budget.lowestWorth, child.worth);
@@ -774,8 +775,12 @@ private:
             }
             return fits;
         };
+        std::int64_t total = totalAt(1.0);
+        tree_.budget.portalPixels = total;
+        if (total <= budget)
+            return; // accept() gave every view its unscaled size
         const double scale = largestScale(0.0, [&](double s) { return totalAt(s) <= budget; });
-        std::int64_t total = totalAt(scale);
+        total = totalAt(scale);
         // Views are in order of worth, the most valuable first.
         for (size_t i = 1; i < tree_.views.size(); ++i) {
             const std::int64_t others = total - area(sizeAt(sizings_[i], scale));
