@@ -61,7 +61,7 @@ chrome://tracing. The CPU track shows planning, each view's submission, the wait
 ## Real time: the default scene, a walk through it, and three.js
 
 The built-in scene with the default settings at 1280x720 (views by worth, adaptive portal
-images, vertex mode for the views worth 0.001 of the frame; README "Real time"), from its
+images, vertex mode for the views worth 0.002 of the frame; README "Real time"), from its
 `overview` camera; then the same still camera with the image cache, where every portal image
 of the first frame stands in for the later ones:
 EOF
@@ -271,6 +271,43 @@ error; `ctest -R soak_short` runs 120 small frames of it in the test suite. Its 
 
 ![resident memory and GL objects over the soak](docs/bench/soak.png)
 
+
+## A/B: vertex mode from two thousandths of the frame (2026-12-16)
+
+Vertex mode went to refraction views worth at least 0.001 of the frame's pixels; now 0.002
+(`--vertex-min-worth`). In the default room the change moves one view to `axis`: view 5, the
+refraction out through glass_cube#5 seen in the cube's inner reflection off glass_cube#1, a
+48x160 image worth 1075 px (0.0012 of the frame). A profiled frame gave it 13.5 ms of the
+GPU's 70 ms (its warp is solved from a mirrored eye, and the room's wall triangles, many times
+its frustum, all take the largest tessellation level). Measured once, interleaved, 5 runs each
+(`vitrum bench scene --camera overview --frames 10 --warmup 2`, then the same with
+`--vertex-min-worth 0.002`): **65.3 ms against 77.9 ms** (0.84, the median of the pairs'
+ratios; the shared machine ran slow that hour: the same binary gave 57-67 ms before and after).
+The three vertex views cost 20 ms together (45.0 ms with `--vertex-min-worth 1`, every view
+`axis`, against 65.4 ms in another interleaved run).
+
+Against the tracer (bench/accuracy.py's 23 views at 480x270, the same binary with each
+threshold), 0.002 moves no view by more than 0.21 dB or 0.05 px for the worse, and some for the
+better; 0.005 costs the cylinder 2.1 dB and 0.54 px, whose narrow faces it would all warp no
+longer:
+
+| view | 0.001: dB, px | 0.002: dB, px | 0.005: dB, px |
+|---|---|---|---|
+| slab-30 | 23.97, 0.36 | 23.97, 0.36 | 32.45, 0.24 |
+| slab-60 | 19.92, 0.53 | 20.71, 0.31 | 20.71, 0.31 |
+| slab-75 | 24.57, 0.72 | 24.36, 0.73 | 24.36, 0.73 |
+| cube-low | 26.01, 0.74 | 26.69, 0.66 | 26.64, 0.67 |
+| default-cube | 28.21, 1.07 | 28.23, 1.06 | 28.52, 0.91 |
+| cylinder | 19.36, 0.82 | 19.60, 0.87 | 17.24, 1.36 |
+| cylinder-above | 20.32, 3.32 | 20.69, 3.30 | 20.26, 3.99 |
+| default-mirror | 26.58, 0.48 | 26.55, 0.49 | 26.20, 0.52 |
+| every other view | | within 0.02 dB and 0.02 px of 0.001 | (not listed) |
+
+Where small vertex views lost to `axis` (slab-60's top and bottom faces, seen nearly edge-on;
+slab-30's side face at 0.005, which showed the wall's tiles where the tracer shows the slab's
+inner reflection), I did not find out why. A likely cause: a warped view's inner reflections
+are drawn from the `axis` camera (`--warp-reflections` is off), so its own picture and its
+children's disagree along their seams.
 EOF
 sed 's/^/> /; s/^> $/>/' "$results/soak.md" >>"$out"
 cat >>"$out" <<'EOF'

@@ -21,8 +21,12 @@ struct Mapping {
 // RenderSettings::maxPortalPixels by default: four 1920 × 1080 frames.
 constexpr std::int64_t kDefaultMaxPortalPixels = 4 * 1920 * 1080;
 
-// RenderSettings::vertexMinWorth by default: a thousandth of the frame.
-constexpr float kDefaultVertexMinWorth = 1e-3f;
+// RenderSettings::vertexMinWorth by default: two thousandths of the frame. Against the
+// tracer, the views worth less were no better warped than in `axis` mode (bench/accuracy.py:
+// no view worse by more than 0.21 dB or 0.05 px, slab-60 0.79 dB and 0.22 px better), and the
+// default room's chain view seen in the cube's inner reflection, worth 0.0012, cost 13 ms of
+// its 65 ms frame (BENCHMARKS.md, "vertex mode from two thousandths").
+constexpr float kDefaultVertexMinWorth = 2e-3f;
 
 struct RenderSettings {
     int width = 1280;
