@@ -308,6 +308,51 @@ slab-30's side face at 0.005, which showed the wall's tiles where the tracer sho
 inner reflection), I did not find out why. A likely cause: a warped view's inner reflections
 are drawn from the `axis` camera (`--warp-reflections` is off), so its own picture and its
 children's disagree along their seams.
+
+## A/B: a level's small images in one atlas (2026-12-16)
+
+On llvmpipe every change of framebuffer rasterizes the queued work and waits for the
+rasterizer's two threads: 1,850 futex calls a frame for the default room's 129 views
+(`strace -f -c -e trace=futex`, 100 frames at 320x180), and at 320x180 in `axis` mode
+(`--vertex-min-worth 1`) a frame took 7.2 ms with `LP_NUM_THREADS=0` against 16.6 ms with two
+threads. Frames that keep no images now draw level by level, the deepest first, each level's
+images under 128² texels side by side in one atlas (README, "A level's small images in one
+atlas"). Measured once, interleaved, the binary before (with `--vertex-min-worth 0.002`, the
+new default) against after, each run's median of 30 frames after 3 warm-up frames:
+
+    vitrum bench scene --camera overview --frames 30 --warmup 3
+
+| scene | runs | ms before (median of runs) | ms after | after ÷ before |
+|---|---|---|---|---|
+| default room, 1280x720 | 8 | 56.44 | 49.89 | 0.88 |
+| pool, `under_water` (`--frames 4 --warmup 1`) | 3 | 1185.66 | 1087.38 | 0.92 |
+| peer room, 12 mirrors at 256² (`--portal-res 256 --max-depth 1 --frames 60`; no image in an atlas) | 4 | 29.14 | 29.51 | 1.01 |
+
+Against the tracer the 23 views of bench/accuracy.py are unchanged to the last digit (the
+binary before with `--vertex-min-worth 0.002` against after), and the default room at 1280x720
+differs from before by at most one 8-bit code. The test
+`Render.LevelsDrawnInAtlasesShowWhatViewsWithTargetsOfTheirOwnShow` holds the atlas path to
+the path with a target a view.
+
+What decided the threshold (builds that put the images up to a size in atlases, against the
+binary before, the same runs; the machine's noise is large, one binary's runs spread over
+20 %):
+
+| images in an atlas | default room, after ÷ before (sets of interleaved runs) | peer room, 12 mirrors |
+|---|---|---|
+| every image | 0.88 (8 runs of 60 frames), 0.89 (6 of 30) | 1.07 at 256², 1.07 at 128², 0.99 at 64² |
+| up to 4096 texels | 0.88 (6 runs) | |
+| up to 8192 texels | 0.94 (6 runs) | |
+| up to 16384 (128²) | 0.78, 0.91 (two sets of 6 runs) | as every image at 128² |
+| up to 32768 (the two vertex-mode images in atlases too) | 1.01 (6 runs) | |
+| under 16384 (kept) | 0.88 (8 runs) | 1.01 at 256² |
+
+Larger images are slower in an atlas than alone, single-threaded too (`LP_NUM_THREADS=0`: 0.95
+at 256²). Neither the clamp of the lookups, nor the scissor, nor aligning every image to the
+64-pixel tiles explained it; we did not find out why. Tried for the root view while measuring:
+base colour textures stored as linear half floats instead of sRGB (no decoding at each fetch)
+made the room without portals 5 % faster (15.1 against 16.1 ms), not kept for twice the
+texture memory; RGBA8 without decoding (wrong colours) 9 %.
 EOF
 sed 's/^/> /; s/^> $/>/' "$results/soak.md" >>"$out"
 cat >>"$out" <<'EOF'

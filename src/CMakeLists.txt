@@ -16,7 +16,7 @@ target_include_directories(vitrum_scene PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_IN
 
 vitrum_room(plan
     SOURCES plan/view_tree.cpp plan/settings.cpp plan/draw_list.cpp plan/portal_grid.cpp
-            plan/frame_plan.cpp
+            plan/frame_plan.cpp plan/atlas.cpp
     DEPS vitrum::scene vitrum::math)
 
 vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp gl/object_counts.cpp

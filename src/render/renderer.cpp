@@ -5,6 +5,7 @@
 
 #include "gl/shader.h"
 #include "math/portal_math.h"
+#include "plan/atlas.h"
 #include "plan/draw_list.h"
 #include "plan/portal_grid.h"
 #include "plan/view_tree.h"
@@ -24,6 +25,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 
 namespace vitrum {
 namespace {
@@ -41,6 +43,9 @@ struct ChildImage {
     const PortalTarget* previous = nullptr;
     glm::mat4 previousViewProjection{1.0f};
     float previousWeight = 0.0f;
+    // Where the image lies in its target, as (origin, size) in texture coordinates: all of it,
+    // or its rectangle in an atlas.
+    glm::vec4 rect{0.0f, 0.0f, 1.0f, 1.0f};
 };
 // A view's child images by (portal draw, layer: 0 reflection, 1 refraction).
 using ChildImages = std::map<std::pair<size_t, int>, ChildImage>;
@@ -78,10 +83,12 @@ void flipRows(LinearImage& image) {
                          image.rgba.begin() + (image.height - 1 - y) * row);
 }
 
-LinearImage readTexture(const gl::Texture& texture, int width, int height) {
+// The width × height texels of `texture` from `origin` (an image in an atlas, or all of one).
+LinearImage readTexture(const gl::Texture& texture, glm::ivec2 origin, int width, int height) {
     LinearImage image{width, height, std::vector<float>(static_cast<size_t>(width) * height * 4)};
-    glGetTextureImage(texture.id(), 0, GL_RGBA, GL_FLOAT,
-                      static_cast<GLsizei>(image.rgba.size() * sizeof(float)), image.rgba.data());
+    glGetTextureSubImage(texture.id(), 0, origin.x, origin.y, 0, width, height, 1, GL_RGBA,
+                         GL_FLOAT, static_cast<GLsizei>(image.rgba.size() * sizeof(float)),
+                         image.rgba.data());
     flipRows(image);
     return image;
 }
@@ -186,12 +193,13 @@ struct Renderer::Impl {
                                  grids.bytes.data(), 0);
     }
 
-    // Starts drawing `v`: the state every draw of the view shares; each program gets the
-    // view's uniforms when it first draws in it.
-    void setView(const View& v) {
+    // Starts drawing `v` with its image's lower-left texel at `origin` (in an atlas, else 0):
+    // the state every draw of the view shares; each program gets the view's uniforms when it
+    // first draws in it.
+    void setView(const View& v, glm::ivec2 origin) {
         view = &v;
         ++viewSerial;
-        glViewport(0, 0, v.width, v.height);
+        glViewport(origin.x, origin.y, v.width, v.height);
         geometry = geometryOf(v);
         warped = geometry != ProgramKey::kForward;
         primitives = warped ? GL_PATCHES : GL_TRIANGLES;
@@ -315,6 +323,8 @@ struct Renderer::Impl {
                 // Glass is two-sided; a mirror's back is drawn too (black: it reflects nothing).
                 glDisable(GL_CULL_FACE);
                 glm::mat4 matrices[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};
+                glm::vec4 rects[2] = {glm::vec4(0.0f, 0.0f, 1.0f, 1.0f),
+                                      glm::vec4(0.0f, 0.0f, 1.0f, 1.0f)};
                 int warpedLookup = 0;
                 for (int layer = 0; layer < 2; ++layer) {
                     const auto image = layers[layer];
@@ -324,6 +334,7 @@ struct Renderer::Impl {
                     if (!present)
                         continue;
                     matrices[layer] = image->second.viewProjection;
+                    rects[layer] = image->second.rect;
                     if (image->second.warped)
                         warpedLookup |= 1 << layer;
                     glBindTextureUnit(shader::kReflectionImageUnit + layer,
@@ -338,6 +349,8 @@ struct Renderer::Impl {
                                           image->second.target->points.id());
                 }
                 glUniform1i(shader::kWarpedLookup, warpedLookup);
+                glUniform4fv(shader::kReflectionRect, 1, glm::value_ptr(rects[0]));
+                glUniform4fv(shader::kRefractionRect, 1, glm::value_ptr(rects[1]));
                 glUniformMatrix4fv(shader::kReflectionMatrix, 1, GL_FALSE,
                                    glm::value_ptr(matrices[0]));
                 glUniformMatrix4fv(shader::kRefractionMatrix, 1, GL_FALSE,
@@ -476,18 +489,10 @@ struct Renderer::Impl {
             glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     }
 
-    // One view into `framebuffer`: cleared, its portals with the images in `images`, its
-    // geometry, then glass that fades (`opacity` below 1, by portal draw) over it; timed when
-    // profiling.
-    void drawOneView(const ViewTree& tree, int index, GLuint framebuffer,
-                     const RenderSettings& settings, const ChildImages& images,
-                     const std::vector<float>& opacity, FrameStats& stats) {
-        const View& view = tree.views[index];
-        if (settings.profile)
-            profiler.beginView({index, view.parent,
-                                index == 0 ? std::string("root") : viewName(tree, index),
-                                view.width, view.height});
-        glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    // Clears all of a target: the scene's background, no points, the far depth (the scissor
+    // test off: clears keep to it).
+    void clearTarget(GLuint framebuffer, const RenderSettings& settings) {
+        glDisable(GL_SCISSOR_TEST);
         const glm::vec4 background(scene.settings.background, 1.0f);
         glClearNamedFramebufferfv(framebuffer, GL_COLOR, 0, glm::value_ptr(background));
         if (settings.writePoints) {
@@ -496,7 +501,28 @@ struct Renderer::Impl {
         }
         const float farDepth = 1.0f;
         glClearNamedFramebufferfv(framebuffer, GL_DEPTH, 0, &farDepth);
-        setView(view);
+    }
+
+    // One view into `framebuffer`: cleared (or, in an atlas cleared before, its rectangle from
+    // `atlasOrigin` alone), its portals with the images in `images`, its geometry, then glass
+    // that fades (`opacity` below 1, by portal draw) over it; timed when profiling.
+    void drawOneView(const ViewTree& tree, int index, GLuint framebuffer,
+                     std::optional<glm::ivec2> atlasOrigin, const RenderSettings& settings,
+                     const ChildImages& images, const std::vector<float>& opacity,
+                     FrameStats& stats) {
+        const View& view = tree.views[index];
+        if (settings.profile)
+            profiler.beginView({index, view.parent,
+                                index == 0 ? std::string("root") : viewName(tree, index),
+                                view.width, view.height});
+        glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+        if (atlasOrigin) {
+            glEnable(GL_SCISSOR_TEST);
+            glScissor(atlasOrigin->x, atlasOrigin->y, view.width, view.height);
+        } else {
+            clearTarget(framebuffer, settings);
+        }
+        setView(view, atlasOrigin.value_or(glm::ivec2(0)));
         profiler.mark(FrameProfiler::kCleared);
         // Portals first: a portal's pixels show only its images, so whatever lies behind it
         // is then rejected by the depth test instead of being shaded and covered.
@@ -601,8 +627,7 @@ struct Renderer::Impl {
         PortalTarget* own = nullptr;
         GLuint framebuffer = target.framebuffer.id();
         // A portal image that its parent's material blurs gets a mip chain.
-        const bool mipmapped = index != 0 && programs.blurs(scene.portals[view.portal].material,
-                                                            view.kind != ViewKind::Reflection);
+        const bool mipmapped = index != 0 && hasMipChain(tree, index);
         if (index != 0) {
             Result<PortalTarget*> acquired =
                 pool.acquire(view.width, view.height, settings.writePoints, mipmapped);
@@ -611,7 +636,7 @@ struct Renderer::Impl {
             own = *acquired;
             framebuffer = own->framebuffer.id();
         }
-        drawOneView(tree, index, framebuffer, settings, images, opacity, stats);
+        drawOneView(tree, index, framebuffer, std::nullopt, settings, images, opacity, stats);
         if (mipmapped)
             glGenerateTextureMipmap(own->colour.id());
         // Children drawn fresh: kept for later frames, or back to the pool.
@@ -630,8 +655,143 @@ struct Renderer::Impl {
         }
         if (own && settings.keepViewImages)
             viewImages.push_back(
-                {viewName(tree, index), readTexture(own->colour, view.width, view.height)});
+                {viewName(tree, index), readTexture(own->colour, {0, 0}, view.width, view.height)});
         return own;
+    }
+
+    // Whether view `index` (not the root) gets a mip chain: its parent's material blurs it.
+    bool hasMipChain(const ViewTree& tree, int index) const {
+        const View& view = tree.views[static_cast<size_t>(index)];
+        return programs.blurs(scene.portals[view.portal].material,
+                              view.kind != ViewKind::Reflection);
+    }
+
+    // Where a view of the frame was drawn by drawByLevels: its target and its image's
+    // lower-left texel there.
+    struct Placed {
+        PortalTarget* target = nullptr;
+        glm::ivec2 origin{0};
+    };
+
+    // The images of view `index`'s children, drawn by drawByLevels (a child cut by a limit has
+    // none: its path sees black).
+    ChildImages placedChildren(const ViewTree& tree, int index,
+                               const std::vector<Placed>& placed) const {
+        ChildImages images;
+        const View& view = tree.views[static_cast<size_t>(index)];
+        for (size_t d = 0; d < view.portals.size(); ++d)
+            for (int layer = 0; layer < 2; ++layer) {
+                const int child =
+                    layer == 0 ? view.portals[d].reflection : view.portals[d].refraction;
+                if (child < 0)
+                    continue;
+                const View& c = tree.views[static_cast<size_t>(child)];
+                const Placed& p = placed[static_cast<size_t>(child)];
+                const glm::vec2 size(p.target->width, p.target->height);
+                ChildImage image{p.target, c.projection * c.view, c.warp.count > 0};
+                image.rect =
+                    glm::vec4(glm::vec2(p.origin) / size, glm::vec2(c.width, c.height) / size);
+                images[{d, layer}] = image;
+            }
+        return images;
+    }
+
+    // Draws the frame's views level by level, the deepest first, for frames that keep no
+    // images (the image cache keeps targets whole): a level's small images side by side in
+    // one atlas (plan/atlas.h), so that they are one framebuffer's work. Images of
+    // kAtlasMaxImageTexels or more, those with a mip chain, and a level too large for one
+    // texture get targets of their own. A level's targets go back to the pool once the level
+    // above has sampled them.
+    Status drawByLevels(const ViewTree& tree, const RenderSettings& settings, FrameStats& stats) {
+        int deepest = 0;
+        for (const View& v : tree.views)
+            deepest = std::max(deepest, v.depth);
+        const int portalLimit = std::min(maxTextureSize, maxSize);
+        std::vector<Placed> placed(tree.views.size());
+        // The targets of the level drawn last, and of the level being drawn.
+        std::vector<PortalTarget*> below, level;
+        const auto giveBack = [&](std::vector<PortalTarget*>& targets) {
+            for (PortalTarget* t : targets)
+                pool.release(t);
+            targets.clear();
+        };
+        const auto fail = [&](Error error) -> Status {
+            giveBack(below);
+            giveBack(level);
+            return error;
+        };
+        for (int depth = deepest; depth >= 1; --depth) {
+            std::vector<int> inAtlas, alone;
+            std::vector<glm::ivec2> sizes;
+            for (size_t i = 1; i < tree.views.size(); ++i) {
+                const View& v = tree.views[i];
+                if (v.depth != depth)
+                    continue;
+                if (hasMipChain(tree, static_cast<int>(i)) ||
+                    v.width * v.height >= kAtlasMaxImageTexels) {
+                    alone.push_back(static_cast<int>(i));
+                } else {
+                    inAtlas.push_back(static_cast<int>(i));
+                    sizes.emplace_back(v.width, v.height);
+                }
+            }
+            const AtlasLayout layout = packAtlas(sizes, portalLimit);
+            if (layout.width == 0) {
+                alone.insert(alone.end(), inAtlas.begin(), inAtlas.end());
+                inAtlas.clear();
+            }
+            if (!inAtlas.empty()) {
+                Result<PortalTarget*> atlas =
+                    pool.acquire(layout.width, layout.height, settings.writePoints, false);
+                if (!atlas)
+                    return fail(atlas.error());
+                level.push_back(*atlas);
+                clearTarget((*atlas)->framebuffer.id(), settings);
+                for (size_t k = 0; k < inAtlas.size(); ++k) {
+                    const int i = inAtlas[k];
+                    placed[static_cast<size_t>(i)] = {*atlas, layout.origins[k]};
+                    drawPlaced(tree, i, placed, (*atlas)->framebuffer.id(), layout.origins[k],
+                               settings, stats);
+                }
+            }
+            for (const int i : alone) {
+                const View& v = tree.views[static_cast<size_t>(i)];
+                const bool chain = hasMipChain(tree, i);
+                Result<PortalTarget*> own =
+                    pool.acquire(v.width, v.height, settings.writePoints, chain);
+                if (!own)
+                    return fail(own.error());
+                level.push_back(*own);
+                placed[static_cast<size_t>(i)] = {*own, {0, 0}};
+                drawPlaced(tree, i, placed, (*own)->framebuffer.id(), std::nullopt, settings,
+                           stats);
+                if (chain)
+                    glGenerateTextureMipmap((*own)->colour.id());
+            }
+            if (settings.keepViewImages)
+                for (size_t i = 1; i < tree.views.size(); ++i)
+                    if (tree.views[i].depth == depth)
+                        viewImages.push_back(
+                            {viewName(tree, static_cast<int>(i)),
+                             readTexture(placed[i].target->colour, placed[i].origin,
+                                         tree.views[i].width, tree.views[i].height)});
+            giveBack(below);
+            std::swap(below, level);
+        }
+        drawPlaced(tree, 0, placed, target.framebuffer.id(), std::nullopt, settings, stats);
+        giveBack(below);
+        return {};
+    }
+
+    // View `index` of drawByLevels, its children drawn: into `framebuffer`, at `atlasOrigin`
+    // in an atlas.
+    void drawPlaced(const ViewTree& tree, int index, const std::vector<Placed>& placed,
+                    GLuint framebuffer, std::optional<glm::ivec2> atlasOrigin,
+                    const RenderSettings& settings, FrameStats& stats) {
+        const std::vector<float> opaque(tree.views[static_cast<size_t>(index)].portals.size(),
+                                        1.0f);
+        drawOneView(tree, index, framebuffer, atlasOrigin, settings,
+                    placedChildren(tree, index, placed), opaque, stats);
     }
 
     // The image cache: kept images and what decides their use this frame. Images are kept
@@ -894,8 +1054,12 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
         return tree.error();
     r.prepareCache(*tree, settings);
     const CacheStatistics before = r.imageCache.statistics();
-    if (Result<PortalTarget*> drawn = r.drawSubtree(*tree, 0, settings, stats); !drawn)
+    if (r.keepImages) {
+        if (Result<PortalTarget*> drawn = r.drawSubtree(*tree, 0, settings, stats); !drawn)
+            return drawn.error();
+    } else if (Status drawn = r.drawByLevels(*tree, settings, stats); !drawn) {
         return drawn.error();
+    }
     const CacheStatistics& after = r.imageCache.statistics();
     stats.cacheHits = after.hits - before.hits;
     stats.cacheMisses = after.misses - before.misses;
@@ -927,14 +1091,16 @@ Status Renderer::drawViewAlone(const Camera& camera, const RenderSettings& setti
                      std::to_string(tree->views.size() - 1)};
     const std::vector<float> opaque(tree->views[static_cast<size_t>(index)].portals.size(), 1.0f);
     if (index == 0) {
-        r.drawOneView(*tree, 0, r.target.framebuffer.id(), settings, {}, opaque, stats);
+        r.drawOneView(*tree, 0, r.target.framebuffer.id(), std::nullopt, settings, {}, opaque,
+                      stats);
     } else {
         const View& view = tree->views[index];
         Result<PortalTarget*> own =
             r.pool.acquire(view.width, view.height, settings.writePoints, false);
         if (!own)
             return own.error();
-        r.drawOneView(*tree, index, (*own)->framebuffer.id(), settings, {}, opaque, stats);
+        r.drawOneView(*tree, index, (*own)->framebuffer.id(), std::nullopt, settings, {}, opaque,
+                      stats);
         r.pool.release(*own);
     }
     if (std::string error = gl::takeGlErrors(); !error.empty())

@@ -57,7 +57,9 @@ namespace vitrum::shader {
     X(kPreviousReflectionMatrix, previousReflectionMatrix, 74)                                     \
     X(kPreviousRefractionMatrix, previousRefractionMatrix, 75)                                     \
     X(kPreviousWeights, previousWeights, 76)                                                       \
-    X(kLayerTime, layerTime, 77)
+    X(kLayerTime, layerTime, 77)                                                                   \
+    X(kReflectionRect, reflectionRect, 78)                                                         \
+    X(kRefractionRect, refractionRect, 79)
 
 // Units 0 to 9 are vitrum's own (8 and 9: the portal images again, through a mipmapping
 // sampler, for blur()); a layer expression's pass samples its glTF textures (its texture(i)

@@ -153,6 +153,20 @@ vec2 portalCoord(mat4 toClip, int gridSet) {
 #endif
 }
 
+// Where each layer's image lies in its texture, as (origin, size) in texture coordinates: all
+// of it, or its rectangle in an atlas, where one level of the view tree keeps its images side
+// by side (src/plan/atlas.h).
+layout(location = REFLECTION_RECT_LOCATION) uniform vec4 reflectionRect;
+layout(location = REFRACTION_RECT_LOCATION) uniform vec4 refractionRect;
+
+// A lookup at `uv` of a layer's image (0 to 1 over it) in its rectangle of `image`, clamped to
+// the rectangle's outer texel centres: bilinear filtering then reads what an image of its own
+// clamped to its edge would, never a neighbour in the atlas.
+vec2 inImage(sampler2D image, vec4 rect, vec2 uv) {
+    vec2 halfTexel = 0.5 / (vec2(textureSize(image, 0)) * rect.zw);
+    return rect.xy + rect.zw * clamp(uv, halfTexel, 1.0 - halfTexel);
+}
+
 // FADE: a layer whose image changed source (a kept image giving way to a fresh one) mixes in
 // the one it showed before, by weights that fall from 1 to 0 over the fade's time.
 layout(location = PREVIOUS_REFLECTION_MATRIX_LOCATION) uniform mat4 previousReflectionMatrix;
@@ -163,9 +177,10 @@ layout(binding = PREVIOUS_REFRACTION_UNIT) uniform sampler2D previousRefraction;
 
 // What a layer's view shows at this point; black where there is none (a path that stopped sees
 // black).
-vec3 portalLayer(bool present, sampler2D image, mat4 toClip, int set, sampler2D previous,
-                 mat4 previousToClip, float previousWeight) {
-    vec3 c = present ? texture(image, portalCoord(toClip, set)).rgb : vec3(0.0);
+vec3 portalLayer(bool present, sampler2D image, vec4 rect, mat4 toClip, int set,
+                 sampler2D previous, mat4 previousToClip, float previousWeight) {
+    vec3 c = present ? texture(image, inImage(image, rect, portalCoord(toClip, set))).rgb
+                     : vec3(0.0);
 #if FADE
     if (previousWeight > 0.0)
         c = mix(c, texture(previous, portalCoord(previousToClip, set)).rgb, previousWeight);
@@ -174,29 +189,30 @@ vec3 portalLayer(bool present, sampler2D image, mat4 toClip, int set, sampler2D 
 }
 
 vec3 reflection() {
-    return portalLayer(hasReflection, reflectionImage, reflectionMatrix, 0, previousReflection,
-                       previousReflectionMatrix, previousWeights.x);
+    return portalLayer(hasReflection, reflectionImage, reflectionRect, reflectionMatrix, 0,
+                       previousReflection, previousReflectionMatrix, previousWeights.x);
 }
 
 vec3 refraction() {
-    return portalLayer(hasRefraction, refractionImage, refractionMatrix, 1, previousRefraction,
-                       previousRefractionMatrix, previousWeights.y);
+    return portalLayer(hasRefraction, refractionImage, refractionRect, refractionMatrix, 1,
+                       previousRefraction, previousRefractionMatrix, previousWeights.y);
 }
 
 // offset(reflection, ...) and offset(refraction, ...): the image `offset` (texture space) away
 // from where this point lands in it; no fade (the lookup wanders anyway).
 vec3 reflectionAt(vec2 offset) {
-    return hasReflection ? texture(reflectionImage, portalCoord(reflectionMatrix, 0) + offset).rgb
-                         : vec3(0.0);
+    vec2 uv = inImage(reflectionImage, reflectionRect, portalCoord(reflectionMatrix, 0) + offset);
+    return hasReflection ? texture(reflectionImage, uv).rgb : vec3(0.0);
 }
 
 vec3 refractionAt(vec2 offset) {
-    return hasRefraction ? texture(refractionImage, portalCoord(refractionMatrix, 1) + offset).rgb
-                         : vec3(0.0);
+    vec2 uv = inImage(refractionImage, refractionRect, portalCoord(refractionMatrix, 1) + offset);
+    return hasRefraction ? texture(refractionImage, uv).rgb : vec3(0.0);
 }
 
 // blur(reflection, r) and blur(refraction, r): the image's mip level r × (its levels − 1), so
-// that r = 1 is its average; an image without a chain (a kept one made before) is sharp.
+// that r = 1 is its average; an image without a chain (a kept one made before) is sharp. An
+// image with a chain has its texture to itself (never in an atlas).
 vec3 blurred(bool present, sampler2D image, mat4 toClip, int set, float roughness) {
     if (!present)
         return vec3(0.0);
@@ -215,12 +231,13 @@ vec3 refractionBlurred(float roughness) {
 // The point a child view shows where this fragment samples it (the texel, unfiltered: a blend
 // of points across a silhouette would be a point on no surface), marked as seen through a
 // portal.
-vec4 childPoint(sampler2D points, bool present, mat4 toClip, int gridSet) {
+vec4 childPoint(sampler2D points, vec4 imageRect, bool present, mat4 toClip, int gridSet) {
     if (!present)
         return vec4(0.0, 0.0, 0.0, float(THROUGH_PORTAL_FLAG));
-    ivec2 size = textureSize(points, 0);
+    vec4 rect = imageRect * vec2(textureSize(points, 0)).xyxy; // texels
+    ivec2 origin = ivec2(rect.xy + 0.5), size = ivec2(rect.zw + 0.5);
     ivec2 texel = clamp(ivec2(portalCoord(toClip, gridSet) * vec2(size)), ivec2(0), size - 1);
-    vec4 p = texelFetch(points, texel, 0);
+    vec4 p = texelFetch(points, origin + texel, 0);
     // Its own has-point flag kept, the through-portal flag set.
     return vec4(p.xyz, mod(p.w, float(THROUGH_PORTAL_FLAG)) + float(THROUGH_PORTAL_FLAG));
 }
@@ -258,13 +275,13 @@ void main() {
 #endif
     fragColor = layerColour();
 #if WRITE_POINTS && SHADING == SHADING_MIRROR
-    fragPoint = childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
+    fragPoint = childPoint(reflectionPoints, reflectionRect, hasReflection, reflectionMatrix, 0);
 #elif WRITE_POINTS && SHADING == SHADING_GLASS
     // The path goes on through the surface, unless this pixel's own ray is totally reflected
     // (f = 1) or the face has no refraction view: then the reflection's point.
     fragPoint = hasRefraction && f < 1.0
-        ? childPoint(refractionPoints, true, refractionMatrix, 1)
-        : childPoint(reflectionPoints, hasReflection, reflectionMatrix, 0);
+        ? childPoint(refractionPoints, refractionRect, true, refractionMatrix, 1)
+        : childPoint(reflectionPoints, reflectionRect, hasReflection, reflectionMatrix, 0);
 #elif WRITE_POINTS
     fragPoint = vec4(worldPosition, float(HAS_POINT_FLAG));
 #endif
