@@ -149,8 +149,10 @@ faces' views inside the glass meet the top cap edge-on (too small for a view of 
 stays 1.0 % at `--max-views 400`), and, under the view budget, spots near its foot.
 pool-under gained its refraction view: the surface's middle and
 corners are totally reflected from there, its part nearest the eye is not, and the planner now
-looks there (11.7 dB and 1.07 px before, 24.1 dB and 0.67 px now). The default mode's mean
-geometric error is within 1 px on 15 of the 23 views, with a median over views of 0.74 px;
+looks there (11.7 dB and 1.07 px before, 24.1 dB and 0.67 px now). Vertex mode now goes to
+views worth 0.002 of the frame, not 0.001: slab-60 rose from 19.9 to 20.7 dB and 0.53 to 0.31
+px, cube-low from 26.0 to 26.7 dB, no view fell by more than 0.21 dB. The default mode's mean
+geometric error is within 1 px on 15 of the 23 views, with a median over views of 0.73 px;
 the worst are cube-corner (4.0 px), cylinder-above (3.3 px) and cube-above (2.1 px), all
 through internal reflections drawn from the `axis` camera. `--warp-reflections` draws those
 exactly (cube-corner 0.92 px, cube-above 1.16 px, default-cube 0.26 px) but leaves the thin
