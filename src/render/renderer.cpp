@@ -1,6 +1,7 @@
 // Executes a view tree (../shared/DESIGN.md): every portal view is drawn children first into a
-// pooled target, then its parent draws the portal with the layers of SCENES.md sampling the
-// children's images.
+// pooled target (level by level, a level's small images in one atlas, when the frame keeps no
+// images; depth first otherwise), then its parent draws the portal with the layers of
+// SCENES.md sampling the children's images.
 #include "vitrum/renderer.h"
 
 #include "gl/shader.h"
