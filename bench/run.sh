@@ -260,18 +260,6 @@ rim needs as fine a level), and the default scene's 3 vertex-mode views fell fro
 3,900 triangles but its frame took twice as long (110-130 against 57-67 ms: thousands of
 patches through the control stage in every warped view).
 
-## Soak: thousands of frames, scenes loaded and unloaded
-
-`bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
-draws each along an orbit for 250 frames with the image cache at 4 MiB (so it fills and
-evicts all the time) and unloads it, 3000 frames in all, sampling resident memory and
-vitrum's live GL objects every 10 frames. It fails on a GL object not given back or a GL
-error; `ctest -R soak_short` runs 120 small frames of it in the test suite. Its last result,
-`bench/results/soak.md`, and the curve (`docs/bench/soak.png`, data `bench/results/soak.dat`):
-
-![resident memory and GL objects over the soak](docs/bench/soak.png)
-
-
 ## A/B: vertex mode from two thousandths of the frame (2026-12-16)
 
 Vertex mode went to refraction views worth at least 0.001 of the frame's pixels; now 0.002
@@ -353,6 +341,17 @@ at 256²). Neither the clamp of the lookups, nor the scissor, nor aligning every
 base colour textures stored as linear half floats instead of sRGB (no decoding at each fetch)
 made the room without portals 5 % faster (15.1 against 16.1 ms), not kept for twice the
 texture memory; RGBA8 without decoding (wrong colours) 9 %.
+
+## Soak: thousands of frames, scenes loaded and unloaded
+
+`bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
+draws each along an orbit for 250 frames with the image cache at 4 MiB (so it fills and
+evicts all the time) and unloads it, 3000 frames in all, sampling resident memory and
+vitrum's live GL objects every 10 frames. It fails on a GL object not given back or a GL
+error; `ctest -R soak_short` runs 120 small frames of it in the test suite. Its last result,
+`bench/results/soak.md`, and the curve (`docs/bench/soak.png`, data `bench/results/soak.dat`):
+
+![resident memory and GL objects over the soak](docs/bench/soak.png)
 EOF
 sed 's/^/> /; s/^> $/>/' "$results/soak.md" >>"$out"
 cat >>"$out" <<'EOF'
