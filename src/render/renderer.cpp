@@ -704,9 +704,12 @@ struct Renderer::Impl {
     // texture get targets of their own. A level's targets go back to the pool once the level
     // above has sampled them.
     Status drawByLevels(const ViewTree& tree, const RenderSettings& settings, FrameStats& stats) {
-        int deepest = 0;
-        for (const View& v : tree.views)
-            deepest = std::max(deepest, v.depth);
+        std::vector<std::vector<int>> byDepth; // [depth]: the views there, in index order
+        for (size_t i = 1; i < tree.views.size(); ++i) {
+            const auto depth = static_cast<size_t>(tree.views[i].depth);
+            byDepth.resize(std::max(byDepth.size(), depth + 1));
+            byDepth[depth].push_back(static_cast<int>(i));
+        }
         const int portalLimit = std::min(maxTextureSize, maxSize);
         std::vector<Placed> placed(tree.views.size());
         // The targets of the level drawn last, and of the level being drawn.
@@ -721,18 +724,15 @@ struct Renderer::Impl {
             giveBack(level);
             return error;
         };
-        for (int depth = deepest; depth >= 1; --depth) {
+        for (size_t depth = byDepth.size(); depth-- > 1;) {
             std::vector<int> inAtlas, alone;
             std::vector<glm::ivec2> sizes;
-            for (size_t i = 1; i < tree.views.size(); ++i) {
-                const View& v = tree.views[i];
-                if (v.depth != depth)
-                    continue;
-                if (hasMipChain(tree, static_cast<int>(i)) ||
-                    v.width * v.height >= kAtlasMaxImageTexels) {
-                    alone.push_back(static_cast<int>(i));
+            for (const int i : byDepth[depth]) {
+                const View& v = tree.views[static_cast<size_t>(i)];
+                if (hasMipChain(tree, i) || v.width * v.height >= kAtlasMaxImageTexels) {
+                    alone.push_back(i);
                 } else {
-                    inAtlas.push_back(static_cast<int>(i));
+                    inAtlas.push_back(i);
                     sizes.emplace_back(v.width, v.height);
                 }
             }
@@ -770,12 +770,12 @@ struct Renderer::Impl {
                     glGenerateTextureMipmap((*own)->colour.id());
             }
             if (settings.keepViewImages)
-                for (size_t i = 1; i < tree.views.size(); ++i)
-                    if (tree.views[i].depth == depth)
-                        viewImages.push_back(
-                            {viewName(tree, static_cast<int>(i)),
-                             readTexture(placed[i].target->colour, placed[i].origin,
-                                         tree.views[i].width, tree.views[i].height)});
+                for (const int i : byDepth[depth]) {
+                    const View& v = tree.views[static_cast<size_t>(i)];
+                    const Placed& p = placed[static_cast<size_t>(i)];
+                    viewImages.push_back({viewName(tree, i), readTexture(p.target->colour, p.origin,
+                                                                         v.width, v.height)});
+                }
             giveBack(below);
             std::swap(below, level);
         }
