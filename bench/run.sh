@@ -342,6 +342,20 @@ base colour textures stored as linear half floats instead of sRGB (no decoding a
 made the room without portals 5 % faster (15.1 against 16.1 ms), not kept for twice the
 texture memory; RGBA8 without decoding (wrong colours) 9 %.
 
+Beside three.js on the peer room in one run (1280x720, 256², one bounce; each vitrum figure the
+median of 200 frames of `vitrum bench scene PEER/scenes/room_mirrors_N.gltf --camera bench
+--size 1280x720 --portal-res 256 --max-depth 1 --frames 200`; three.js by `node run.js
+--backend llvmpipe --n 0,12 --r 256 --repeat 3 --shot none`), in the order before, after,
+three.js, before, after:
+
+| mirrors | before, ms | after, ms | three.js, ms | after ÷ three.js |
+|---|---|---|---|---|
+| 0 | 15.52, 13.46 | 12.73, 14.19 | 16.80 | 0.80 |
+| 12 | 33.46, 29.97 | 37.58, 29.30 | 51.30 | 0.65 |
+
+The peer room draws no image in an atlas (its 256² images are too large), so before and after
+run the same path; they differ by the machine's noise, by up to 12 % between rounds.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
