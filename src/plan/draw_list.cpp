@@ -1,30 +1,14 @@
 #include "plan/draw_list.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 namespace vitrum {
 namespace {
-
-// True when the box's projection onto the view's first interface lies wholly outside one of
-// the planes (see warpCullingPlanes).
-bool outsideWarped(const Bounds& box, const View& view, const std::vector<glm::vec4>& sides) {
-    const glm::vec3 n = view.warp.normal;
-    for (const glm::vec4& plane : sides) {
-        bool all = true;
-        for (int corner = 0; corner < 8 && all; ++corner) {
-            const glm::vec3 c((corner & 1) ? box.max.x : box.min.x,
-                              (corner & 2) ? box.max.y : box.min.y,
-                              (corner & 4) ? box.max.z : box.min.z);
-            const glm::vec3 projected = c - n * (glm::dot(n, c) + view.warp.offsets[0]);
-            all = glm::dot(glm::vec3(plane), projected) + plane.w < 0.0f;
-        }
-        if (all)
-            return true;
-    }
-    return false;
-}
 
 // True when the boxes, each grown by `margin`, share a point.
 bool overlaps(const Bounds& a, const Bounds& b, float margin) {
@@ -59,35 +43,172 @@ std::vector<Bounds> instanceBounds(const Scene& scene) {
     return bounds;
 }
 
+namespace {
+
+// tan θ in a layer of index `n` for the invariant p = n sin θ; empty where p reaches n (no
+// such angle there: no bound).
+std::optional<double> layerTangent(double p, double n) {
+    if (p >= n)
+        return std::nullopt;
+    return p / std::sqrt(n * n - p * p);
+}
+
+// D(p) - (depth beyond the last plane) × tan θ there, and that tangent: the horizontal distance
+// of a path with invariant p as an affine function of the depth of X beyond the last plane.
+struct AffineDistance {
+    double atLastPlane = 0.0;
+    double perDepth = 0.0;
+};
+std::optional<AffineDistance> horizontalDistance(const WarpInterfaces& w, double h0, double r1) {
+    const double t0 = r1 / h0;
+    const double p = w.indices[0] * t0 / std::sqrt(1.0 + t0 * t0);
+    AffineDistance d{r1, 0.0};
+    for (int i = 1; i <= w.count; ++i) {
+        const std::optional<double> t = layerTangent(p, w.indices[i]);
+        if (!t)
+            return std::nullopt;
+        if (i < w.count)
+            d.atLastPlane += (w.offsets[i] - w.offsets[i - 1]) * *t;
+        else
+            d.perDepth = *t;
+    }
+    return d;
+}
+
+glm::dvec2 rotatedLeft(glm::dvec2 v) { return {-v.y, v.x}; }
+
+double distanceToSegment(glm::dvec2 a, glm::dvec2 b) { // from the origin
+    const glm::dvec2 ab = b - a;
+    const double t = std::clamp(-glm::dot(a, ab) / std::max(glm::dot(ab, ab), 1e-300), 0.0, 1.0);
+    return glm::length(a + t * ab);
+}
+
+} // namespace
+
 std::vector<glm::vec4> warpCullingPlanes(const View& view, const std::vector<glm::vec4>& frustum) {
-    if (!view.warp.parallel)
+    const WarpInterfaces& w = view.warp;
+    if (!w.parallel || w.count == 0)
         return {};
-    const glm::vec3 n = view.warp.normal;
-    const glm::vec3 foot = view.eye - n * (glm::dot(n, view.eye) + view.warp.offsets[0]);
-    std::vector<glm::vec4> sides;
-    for (int k = 0; k < 4; ++k)
-        if (glm::dot(glm::vec3(frustum[k]), foot) + frustum[k].w < 0.0f)
-            sides.push_back(frustum[k]);
-    return sides;
+    const glm::dvec3 n(w.normal);
+    const glm::dvec3 eye(view.eye);
+    const double h0 = glm::dot(n, eye) + w.offsets[0];
+    const glm::dvec3 foot = eye - n * h0;
+    std::vector<glm::dvec4> planes;
+    // The side planes F lies outside of, on X's projection x - n (n·x + offsets[0]).
+    for (int k = 0; k < 4; ++k) {
+        const glm::dvec4 side(frustum[static_cast<std::size_t>(k)]);
+        const glm::dvec3 m(side);
+        if (glm::dot(m, foot) + side.w >= 0.0)
+            continue;
+        const double along = glm::dot(m, n);
+        planes.emplace_back(m - along * n, side.w - along * w.offsets[0]);
+    }
+    // Q's corners, in coordinates of the first plane around F.
+    const glm::dvec3 axisU = glm::normalize(std::abs(n.x) < 0.9 ? glm::cross(n, {1.0, 0.0, 0.0})
+                                                                : glm::cross(n, {0.0, 1.0, 0.0}));
+    const glm::dvec3 axisV = glm::cross(n, axisU);
+    const glm::dmat4 toWorld = glm::inverse(glm::dmat4(view.projection * view.view));
+    const glm::dvec2 grown(1.0 + 2.0 * kRegionMarginTexels / std::max(view.width, 1),
+                           1.0 + 2.0 * kRegionMarginTexels / std::max(view.height, 1));
+    std::array<glm::dvec2, 4> q{};
+    const glm::dvec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    bool bounded = h0 > 0.0;
+    for (int c = 0; c < 4 && bounded; ++c) {
+        const glm::dvec4 near = toWorld * glm::dvec4(corners[c] * grown, -1.0, 1.0);
+        const glm::dvec3 direction = glm::dvec3(near) / near.w - eye;
+        const double towards = -glm::dot(n, direction);
+        bounded = towards > 1e-9 * glm::length(direction);
+        if (bounded) {
+            const glm::dvec3 hit = eye + direction * (h0 / towards) - foot;
+            q[static_cast<std::size_t>(c)] = {glm::dot(hit, axisU), glm::dot(hit, axisV)};
+        }
+    }
+    if (bounded) {
+        double rMax = 0.0, rMin = std::numeric_limits<double>::max();
+        int turns = 0; // corners seen counter-clockwise from F, minus those seen clockwise
+        for (std::size_t c = 0; c < 4; ++c) {
+            const glm::dvec2 a = q[c], b = q[(c + 1) % 4];
+            rMax = std::max(rMax, glm::length(a));
+            rMin = std::min(rMin, distanceToSegment(a, b));
+            turns += a.x * b.y - a.y * b.x > 0.0 ? 1 : -1;
+        }
+        const auto inPlane = [&](glm::dvec2 v) { return v.x * axisU + v.y * axisV; };
+        const double lastOffset = w.offsets[w.count - 1];
+        // u · (X - F) <= D_max, for the unit vectors u of `directions`.
+        const auto farthest = [&](const std::vector<glm::dvec2>& directions) {
+            const std::optional<AffineDistance> d = horizontalDistance(w, h0, rMax);
+            if (!d)
+                return;
+            for (const glm::dvec2& u2 : directions) {
+                const glm::dvec3 u = inPlane(u2);
+                planes.emplace_back(-(u + d->perDepth * n),
+                                    d->atLastPlane + glm::dot(u, foot) - d->perDepth * lastOffset);
+            }
+        };
+        if (std::abs(turns) == 4) {
+            // F inside Q: every direction, D below D_max alone.
+            std::vector<glm::dvec2> around;
+            for (int k = 0; k < 8; ++k) {
+                const double angle = k * std::acos(-1.0) / 4.0;
+                around.emplace_back(std::cos(angle), std::sin(angle));
+            }
+            farthest(around);
+        } else {
+            // The wedge: Q's corners at the least and the greatest angle around F, seen from
+            // the direction of its centre (Q is convex and F outside it: less than half a turn).
+            const glm::dvec2 centre = glm::normalize(q[0] + q[1] + q[2] + q[3]);
+            double least = 0.0, greatest = 0.0;
+            for (const glm::dvec2& c : q) {
+                const double angle =
+                    std::atan2(centre.x * c.y - centre.y * c.x, glm::dot(centre, c));
+                least = std::min(least, angle);
+                greatest = std::max(greatest, angle);
+            }
+            const auto turned = [&](double angle) {
+                return glm::dvec2(centre.x * std::cos(angle) - centre.y * std::sin(angle),
+                                  centre.x * std::sin(angle) + centre.y * std::cos(angle));
+            };
+            const glm::dvec2 first = turned(least), last = turned(greatest);
+            const glm::dvec2 middle = turned(0.5 * (least + greatest));
+            for (const glm::dvec3 inward :
+                 {inPlane(rotatedLeft(first)), inPlane(-rotatedLeft(last))})
+                planes.emplace_back(inward, -glm::dot(inward, foot));
+            farthest({first, middle, last});
+            // u_mid · (X - F) >= cos(half the wedge) × D_min: every direction in the wedge lies
+            // within half its angle of the middle one.
+            const double halfCos = std::cos(0.5 * (greatest - least));
+            if (const std::optional<AffineDistance> d = horizontalDistance(w, h0, rMin)) {
+                const glm::dvec3 u = inPlane(middle);
+                const glm::dvec3 m = u + halfCos * d->perDepth * n;
+                planes.emplace_back(m, -glm::dot(u, foot) - halfCos * d->atLastPlane +
+                                           halfCos * d->perDepth * lastOffset);
+            }
+        }
+    }
+    // Unit normals, each moved out by a hair of the view's scale against rounding.
+    const double slack = 1e-5 * (std::abs(h0) + glm::length(eye - foot) + 1.0);
+    std::vector<glm::vec4> unit;
+    for (const glm::dvec4& plane : planes) {
+        const double length = glm::length(glm::dvec3(plane));
+        if (length > 0.0)
+            unit.emplace_back(plane / length + glm::dvec4(0.0, 0.0, 0.0, slack));
+    }
+    return unit;
 }
 
 std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>& bounds,
                                   const View& view, float volumeTolerance) {
     // A warped view's frustum holds where things are drawn, not where they are: its clip
-    // plane culls, and the side planes by outsideWarped.
+    // plane culls, and warpCullingPlanes.
     std::vector<glm::vec4> planes = frustumPlanes(view.projection * view.view);
-    std::vector<glm::vec4> sides;
-    if (view.warp.count > 0) {
-        sides = warpCullingPlanes(view, planes);
-        planes.clear();
-    }
+    if (view.warp.count > 0)
+        planes = warpCullingPlanes(view, planes);
     planes.push_back(view.clipPlane);
     const Bounds* volume = view.volume >= 0 ? &bounds[view.volume] : nullptr;
     std::vector<std::pair<float, std::size_t>> visible; // (distance from the eye, instance)
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
         const Bounds& box = bounds[i];
-        if (outside(box, planes) || outsideWarped(box, view, sides) ||
-            (volume && !overlaps(box, *volume, volumeTolerance)))
+        if (outside(box, planes) || (volume && !overlaps(box, *volume, volumeTolerance)))
             continue;
         // An instance around the eye (a room) is the backdrop: drawn last.
         const glm::vec3 nearest = glm::clamp(view.eye, box.min, box.max);
@@ -100,6 +221,77 @@ std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>&
     for (const auto& [distance, i] : visible)
         list.push_back(i);
     return list;
+}
+
+namespace {
+
+// Sutherland-Hodgman: `polygon` cut to the kept side of `plane` into `out`.
+void clipToPlane(const std::vector<Vertex>& polygon, const glm::vec4& plane,
+                 std::vector<Vertex>& out) {
+    out.clear();
+    const auto distance = [&](const Vertex& v) {
+        return glm::dot(glm::vec3(plane), v.position) + plane.w;
+    };
+    const auto lexicographicLess = [](const glm::vec3& a, const glm::vec3& b) {
+        return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+    };
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+        const Vertex& a = polygon[i];
+        const Vertex& b = polygon[(i + 1) % polygon.size()];
+        const float da = distance(a), db = distance(b);
+        if (da >= 0.0f)
+            out.push_back(a);
+        if ((da >= 0.0f) == (db >= 0.0f))
+            continue;
+        // From the lesser end, so that the edge seen from its other triangle is cut alike.
+        const bool forward = lexicographicLess(a.position, b.position);
+        const Vertex& from = forward ? a : b;
+        const Vertex& to = forward ? b : a;
+        const float t = (forward ? da : db) / (da - db) * (forward ? 1.0f : -1.0f);
+        out.push_back({glm::mix(from.position, to.position, t), glm::mix(from.normal, to.normal, t),
+                       glm::mix(from.uv, to.uv, t), glm::mix(from.color, to.color, t)});
+    }
+}
+
+} // namespace
+
+ClippedGeometry clipGeometry(const Scene& scene, const std::vector<std::size_t>& list,
+                             const std::vector<glm::vec4>& planes) {
+    ClippedGeometry clipped;
+    std::vector<Vertex> polygon, cut;
+    for (const std::size_t i : list) {
+        const Instance& instance = scene.instances[i];
+        const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(instance.world)));
+        const Mesh& mesh = scene.meshes[instance.mesh];
+        for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const Primitive& primitive = mesh.primitives[p];
+            const MaterialKind kind = scene.materials[primitive.material].kind;
+            if (kind == MaterialKind::Mirror || kind == MaterialKind::Glass)
+                continue;
+            ClippedDraw draw{i, p, clipped.vertices.size(), 0};
+            for (std::size_t t = 0; t + 2 < primitive.indices.size(); t += 3) {
+                polygon.clear();
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const Vertex& v = primitive.vertices[primitive.indices[t + k]];
+                    polygon.push_back({glm::vec3(instance.world * glm::vec4(v.position, 1.0f)),
+                                       normalMatrix * v.normal, v.uv, v.color});
+                }
+                for (std::size_t k = 0; k < planes.size() && polygon.size() >= 3; ++k) {
+                    clipToPlane(polygon, planes[k], cut);
+                    std::swap(polygon, cut);
+                }
+                for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+                    clipped.vertices.push_back(polygon[0]);
+                    clipped.vertices.push_back(polygon[k]);
+                    clipped.vertices.push_back(polygon[k + 1]);
+                }
+            }
+            draw.count = clipped.vertices.size() - draw.first;
+            if (draw.count > 0)
+                clipped.draws.push_back(draw);
+        }
+    }
+    return clipped;
 }
 
 } // namespace vitrum

@@ -22,12 +22,40 @@ std::vector<Bounds> instanceBounds(const Scene& scene);
 std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>& bounds,
                                   const View& view, float volumeTolerance);
 
-// A warped view's culling planes: the frustum's side planes (they pass through the eye) that
-// the eye's foot on the first interface lies outside of. A point X is drawn on the ray from
-// the eye through its path's entry point P1, and P1 lies on the first plane between the eye's
-// foot and X's projection onto it: where both are outside a side plane, so is P1, and X is not
-// seen. Parallel planes only: through a chain of planes of their own, P1 need not lie there,
-// and only the clip plane culls.
+// A warped view's culling planes, in world space (keep dot(plane, (x, 1)) >= 0): a point X
+// outside one of them is not seen. Parallel planes only (through a chain of planes of their own
+// only the clip plane culls: empty). A point X beyond the view's interfaces is drawn on the ray
+// from the eye through its path's entry point P1 on the first plane, so P1 lies in Q, where
+// the view's frustum (grown by kRegionMarginTexels a side) meets that plane. In the plane of
+// incidence P1 lies on the segment from the eye's foot F to X's projection onto the plane, at
+// h0 tan θ0 from F, and X's horizontal distance D from F grows with the path's invariant p,
+// which Q bounds. So, on the plane's coordinates:
+// - X projects inside the wedge from F through Q, and outside the frustum's side planes that F
+//   lies outside of (each extruded along the normal);
+// - D ≤ D(p_max) and D ≥ D(p_min): for X beyond the last plane both are affine in X's depth
+//   there, bounded by planes through the wedge's sides and middle.
+// Valid for points beyond the last interface, the only ones a warped view draws (its clip
+// plane is the last interface's).
+constexpr float kRegionMarginTexels = 8.0f;
 std::vector<glm::vec4> warpCullingPlanes(const View& view, const std::vector<glm::vec4>& frustum);
+
+// A warped view's own geometry cut to where it can be seen, in world space: its instances'
+// triangles (`list`, mirrors and glass left out) clipped to `planes` (Sutherland-Hodgman, then
+// fans), so that vertex mode tessellates only what may reach the image, at levels set by the
+// part that does. A triangle wholly inside is kept as it is. Each cut point is computed from
+// the edge's two ends in a fixed order, so the triangles on both sides of an edge are cut at
+// the same point and their tessellations meet.
+struct ClippedDraw {
+    std::size_t instance = 0;  // Scene::instances index
+    std::size_t primitive = 0; // in its mesh
+    std::size_t first = 0;     // ClippedGeometry::vertices, three a triangle
+    std::size_t count = 0;
+};
+struct ClippedGeometry {
+    std::vector<Vertex> vertices; // world positions; normals by the instance's normal matrix
+    std::vector<ClippedDraw> draws;
+};
+ClippedGeometry clipGeometry(const Scene& scene, const std::vector<std::size_t>& list,
+                             const std::vector<glm::vec4>& planes);
 
 } // namespace vitrum

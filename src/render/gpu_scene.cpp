@@ -18,24 +18,6 @@ struct GpuLight {
     glm::vec4 cone;           // x: cos(outer), y: cos(inner)
 };
 
-void bindVertexFormat(GLuint vao, const gl::Buffer& vertices) {
-    glVertexArrayVertexBuffer(vao, 0, vertices.id(), 0, sizeof(Vertex));
-    const struct {
-        GLuint location;
-        GLint size;
-        size_t offset;
-    } attributes[] = {{shader::kPositionAttribute, 3, offsetof(Vertex, position)},
-                      {shader::kNormalAttribute, 3, offsetof(Vertex, normal)},
-                      {shader::kUvAttribute, 2, offsetof(Vertex, uv)},
-                      {shader::kColorAttribute, 4, offsetof(Vertex, color)}};
-    for (const auto& a : attributes) {
-        glEnableVertexArrayAttrib(vao, a.location);
-        glVertexArrayAttribFormat(vao, a.location, a.size, GL_FLOAT, GL_FALSE,
-                                  static_cast<GLuint>(a.offset));
-        glVertexArrayAttribBinding(vao, a.location, 0);
-    }
-}
-
 GpuPortal uploadPortal(const Scene& scene, const Portal& portal, const GpuPrimitive& primitive) {
     const Primitive& source =
         scene.meshes[scene.instances[portal.instance].mesh].primitives[portal.primitive];
@@ -84,6 +66,24 @@ GpuTexture uploadTexture(const TextureImage& image, const Sampler& sampler) {
 }
 
 } // namespace
+
+void bindVertexFormat(GLuint vao, const gl::Buffer& vertices) {
+    glVertexArrayVertexBuffer(vao, 0, vertices.id(), 0, sizeof(Vertex));
+    const struct {
+        GLuint location;
+        GLint size;
+        size_t offset;
+    } attributes[] = {{shader::kPositionAttribute, 3, offsetof(Vertex, position)},
+                      {shader::kNormalAttribute, 3, offsetof(Vertex, normal)},
+                      {shader::kUvAttribute, 2, offsetof(Vertex, uv)},
+                      {shader::kColorAttribute, 4, offsetof(Vertex, color)}};
+    for (const auto& a : attributes) {
+        glEnableVertexArrayAttrib(vao, a.location);
+        glVertexArrayAttribFormat(vao, a.location, a.size, GL_FLOAT, GL_FALSE,
+                                  static_cast<GLuint>(a.offset));
+        glVertexArrayAttribBinding(vao, a.location, 0);
+    }
+}
 
 Result<GpuScene> uploadScene(const Scene& scene) {
     GpuScene gpu;

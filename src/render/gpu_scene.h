@@ -39,4 +39,7 @@ struct GpuScene {
 
 Result<GpuScene> uploadScene(const Scene& scene);
 
+// Binds `vertices` (an array of vitrum::Vertex) to the attributes of the vertex stages.
+void bindVertexFormat(GLuint vao, const gl::Buffer& vertices);
+
 } // namespace vitrum

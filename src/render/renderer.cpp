@@ -134,6 +134,9 @@ struct Renderer::Impl {
     int maxTextureSize = 0;
     int maxTextureUnits = 0; // the fragment stage's, GL_MAX_TEXTURE_IMAGE_UNITS
     gl::Sampler blurSampler; // trilinear and clamped: blur()'s lookups of the mip chains
+    // The geometry of the parallel warped view being drawn (drawClippedGeometry).
+    gl::Buffer clippedVertices;
+    gl::VertexArray clippedArray;
 
     Impl(const Scene& s, GpuScene g)
         : scene(s), gpu(std::move(g)), programs(s, gpu.lightCount),
@@ -225,7 +228,12 @@ struct Renderer::Impl {
     // depth test rejects hidden fragments before they are shaded.
     void drawGeometry(const ViewTree& tree, int index, FrameStats& stats) {
         const View& view = tree.views[index];
-        for (const std::size_t i : drawList(scene, bounds, view, volumeTolerance)) {
+        const std::vector<std::size_t> list = drawList(scene, bounds, view, volumeTolerance);
+        if (geometry == ProgramKey::kWarp) {
+            drawClippedGeometry(view, list, stats);
+            return;
+        }
+        for (const std::size_t i : list) {
             const Instance& instance = scene.instances[i];
             const Mesh& mesh = scene.meshes[instance.mesh];
             for (size_t p = 0; p < mesh.primitives.size(); ++p) {
@@ -235,20 +243,64 @@ struct Renderer::Impl {
                 if (material.kind == MaterialKind::Mirror || material.kind == MaterialKind::Glass)
                     continue;
                 const GpuPrimitive& gpuPrimitive = gpu.meshes[instance.mesh][p];
-                const std::vector<MaterialPass>& passes = programs.passes(materialIndex);
-                for (size_t pass = 0; pass < passes.size(); ++pass) {
-                    if (!setMaterial(material, passes[pass], false))
-                        continue;
-                    beginPass(passes, pass);
-                    setInstance(static_cast<int>(i), view);
+                drawPasses(material, materialIndex, static_cast<int>(i), false, [&] {
                     glBindVertexArray(gpuPrimitive.vertexArray.id());
                     glDrawElements(primitives, gpuPrimitive.indexCount, GL_UNSIGNED_INT, nullptr);
                     stats.trianglesDrawn += static_cast<size_t>(gpuPrimitive.indexCount / 3);
                     ++stats.drawCalls;
-                }
-                endPasses(passes);
+                });
             }
         }
+    }
+
+    // A view warped through parallel planes: its geometry cut on the CPU to where it can be
+    // seen (clipGeometry), so that the tessellator gets about the part of each triangle that
+    // reaches the image, not a wall many times the image's size at the largest level. In world
+    // space: the instances' transforms are applied already. One draw a patch: llvmpipe's draw
+    // module goes over all of a draw's vertices again each time its buffer of tessellated
+    // vertices fills, which cut triangles, many to a draw, made slower than the whole ones.
+    void drawClippedGeometry(const View& view, const std::vector<std::size_t>& list,
+                             FrameStats& stats) {
+        std::vector<glm::vec4> planes =
+            warpCullingPlanes(view, frustumPlanes(view.projection * view.view));
+        // A hair in front of the clip plane too: the clip distance cuts there exactly.
+        planes.push_back(view.clipPlane + glm::vec4(0.0f, 0.0f, 0.0f, volumeTolerance));
+        const ClippedGeometry clipped = clipGeometry(scene, list, planes);
+        if (clipped.vertices.empty())
+            return;
+        // New storage for each view: draws queued from the last one keep theirs.
+        glNamedBufferData(clippedVertices.id(),
+                          static_cast<GLsizeiptr>(clipped.vertices.size() * sizeof(Vertex)),
+                          clipped.vertices.data(), GL_STREAM_DRAW);
+        glBindVertexArray(clippedArray.id());
+        for (const ClippedDraw& draw : clipped.draws) {
+            const Instance& instance = scene.instances[draw.instance];
+            const int materialIndex =
+                scene.meshes[instance.mesh].primitives[draw.primitive].material;
+            drawPasses(scene.materials[materialIndex], materialIndex,
+                       static_cast<int>(draw.instance), true, [&] {
+                           for (std::size_t k = 0; k < draw.count; k += 3)
+                               glDrawArrays(primitives, static_cast<GLint>(draw.first + k), 3);
+                           stats.trianglesDrawn += draw.count / 3;
+                           stats.drawCalls += draw.count / 3;
+                       });
+        }
+    }
+
+    // Every pass of an instance's material, each drawn by `draw`; `worldSpace`: its vertices
+    // are in world space already.
+    template <typename Draw>
+    void drawPasses(const Material& material, int materialIndex, int instance, bool worldSpace,
+                    Draw&& draw) {
+        const std::vector<MaterialPass>& passes = programs.passes(materialIndex);
+        for (size_t pass = 0; pass < passes.size(); ++pass) {
+            if (!setMaterial(material, passes[pass], false))
+                continue;
+            beginPass(passes, pass);
+            setInstance(instance, *view, worldSpace);
+            draw();
+        }
+        endPasses(passes);
     }
 
     // The view's mirrors and glass, sampling the images of the children in `images` (a child
@@ -415,11 +467,14 @@ struct Renderer::Impl {
                          glm::value_ptr(volumePlanes[0]));
     }
 
-    void setInstance(int index, const View& view) {
+    // `worldSpace`: the vertices are in world space already (drawClippedGeometry), so the
+    // model and normal matrices are the identity; the winding still follows the instance's.
+    void setInstance(int index, const View& view, bool worldSpace = false) {
         const InstanceFrame& frame = instanceFrames[index];
-        glUniformMatrix4fv(shader::kModel, 1, GL_FALSE,
-                           glm::value_ptr(scene.instances[index].world));
-        glUniformMatrix3fv(shader::kNormalMatrix, 1, GL_FALSE, glm::value_ptr(frame.normalMatrix));
+        const glm::mat4 model = worldSpace ? glm::mat4(1.0f) : scene.instances[index].world;
+        const glm::mat3 normalMatrix = worldSpace ? glm::mat3(1.0f) : frame.normalMatrix;
+        glUniformMatrix4fv(shader::kModel, 1, GL_FALSE, glm::value_ptr(model));
+        glUniformMatrix3fv(shader::kNormalMatrix, 1, GL_FALSE, glm::value_ptr(normalMatrix));
         // A mirroring transform, of the instance or of the view, turns counter-clockwise faces
         // clockwise on screen.
         glFrontFace(frame.mirrors != view.mirrored ? GL_CW : GL_CCW);
@@ -1042,6 +1097,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Scene& scene) {
         impl->instanceFrames.push_back(frame);
     }
     impl->bounds = instanceBounds(scene);
+    bindVertexFormat(impl->clippedArray.id(), impl->clippedVertices);
     impl->maxSize = std::min({renderbuffer, viewport[0], viewport[1]});
     impl->volumeTolerance = std::max(1e-5f * scene.bounds().extent(), 1e-5f);
     return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));

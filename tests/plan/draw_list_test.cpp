@@ -2,9 +2,13 @@
 
 #include "plan/portal_grid.h"
 #include "support/test_scenes.h"
+#include "vitrum/scene_io.h"
 #include "vitrum/shapes.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+
+#include <string>
 
 namespace vitrum {
 namespace {
@@ -79,6 +83,147 @@ TEST(DrawList, InstanceBoundsAreInWorldSpace) {
     EXPECT_NEAR(bounds[r.far].min.z, -6.25f, 1e-6f);
     EXPECT_NEAR(bounds[r.far].max.z, -5.75f, 1e-6f);
     EXPECT_NEAR(bounds[r.room].max.x, 10.0f, 1e-6f);
+}
+
+// Every point of the scenes' own geometry that a view warped through parallel planes shows in
+// its image (the exact path's point of arrival, projected) lies inside every culling plane;
+// and the planes cut away most of what it does not show. The pool from three sides, the
+// default room (into the cube and out through its far face), a slab at 30 and 60 degrees and a
+// cube from above.
+TEST(WarpCullingPlanes, KeepEveryPointAParallelWarpShowsAndCutMostOfTheRest) {
+    struct Case {
+        std::string scene, camera;
+        glm::vec3 eye{0.0f}, target{0.0f};
+    };
+    const std::string dir = std::string(VITRUM_SOURCE_DIR) + "/scenes/";
+    const std::vector<Case> cases = {
+        {dir + "water_pool.glb", "above"},
+        {dir + "water_pool.glb", "grazing"},
+        {dir + "water_pool.glb", "under_water"},
+        {"", "overview"},
+        {dir + "glass_slab.glb", "deg30"},
+        {dir + "glass_slab.glb", "deg60"},
+        {dir + "glass_cube.glb", "", {0, 2.651f, 1.5f}, {0, 1.151f, 0}}};
+    std::size_t views = 0, seen = 0, unseen = 0, unseenCut = 0;
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.scene + " " + c.camera);
+        Result<Scene> loaded =
+            c.scene.empty() ? Result<Scene>(makeDefaultScene()) : loadScene(c.scene);
+        ASSERT_TRUE(loaded) << loaded.error().message;
+        const Scene& scene = *loaded;
+        RenderSettings s = test::sized(640, 360);
+        s.refraction = RefractionMode::Vertex;
+        s.vertexMinWorth = 0.0f; // every refraction view warped
+        const Camera camera =
+            c.camera.empty() ? lookingAt(c.eye, c.target, 50.0f) : *scene.findCamera(c.camera);
+        const ViewTree tree = planViews(scene, camera, s);
+        for (const View& view : tree.views) {
+            if (view.warp.count == 0 || !view.warp.parallel)
+                continue;
+            ++views;
+            const glm::mat4 vp = view.projection * view.view;
+            const std::vector<glm::vec4> planes = warpCullingPlanes(view, frustumPlanes(vp));
+            for (const Instance& instance : scene.instances)
+                for (const Primitive& primitive : scene.meshes[instance.mesh].primitives) {
+                    if (scene.materials[primitive.material].kind == MaterialKind::Glass)
+                        continue;
+                    for (std::size_t t = 0; t + 2 < primitive.indices.size(); t += 3) {
+                        glm::vec3 p[3];
+                        for (std::size_t k = 0; k < 3; ++k)
+                            p[k] = glm::vec3(
+                                instance.world *
+                                glm::vec4(primitive.vertices[primitive.indices[t + k]].position,
+                                          1.0f));
+                        constexpr int kSteps = 12;
+                        for (int i = 0; i <= kSteps; ++i)
+                            for (int j = 0; i + j <= kSteps; ++j) {
+                                const glm::vec3 x = p[0] + (p[1] - p[0]) * (float(i) / kSteps) +
+                                                    (p[2] - p[0]) * (float(j) / kSteps);
+                                if (glm::dot(view.clipPlane, glm::vec4(x, 1.0f)) < 0.0f)
+                                    continue; // clipped where drawn
+                                const glm::vec4 clip =
+                                    vp *
+                                    glm::vec4(refractedPath(view.warp, view.eye, x).warped, 1.0f);
+                                const bool shown = clip.w > 0.0f && std::abs(clip.x) <= clip.w &&
+                                                   std::abs(clip.y) <= clip.w;
+                                bool kept = true;
+                                for (const glm::vec4& plane : planes)
+                                    kept = kept && glm::dot(plane, glm::vec4(x, 1.0f)) >= 0.0f;
+                                if (shown) {
+                                    ++seen;
+                                    EXPECT_TRUE(kept)
+                                        << "view " << &view - tree.views.data() << " cuts (" << x.x
+                                        << ", " << x.y << ", " << x.z << "), which it shows";
+                                } else {
+                                    ++unseen;
+                                    unseenCut += !kept;
+                                }
+                            }
+                    }
+                }
+        }
+    }
+    EXPECT_GE(views, 10u);
+    EXPECT_GT(seen, 1000u);
+    EXPECT_GT(static_cast<double>(unseenCut), 0.5 * static_cast<double>(unseen))
+        << unseenCut << " of " << unseen << " points out of view cut";
+}
+
+// A quad of two triangles (their shared diagonal crossing the plane x = 0.25) and a mirror
+// triangle, placed by a turn about Y: the quad's kept part, in world space, with its corners
+// where the plane cuts them, both triangles cut at the same point of their edge, and the
+// attributes interpolated; the mirror left out; a triangle wholly on one side kept or dropped.
+TEST(ClipGeometry, CutsTrianglesToThePlanesInWorldSpaceAndMeetsAlongSharedEdges) {
+    Scene scene;
+    Primitive quad;
+    for (const glm::vec2 c :
+         {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
+        quad.vertices.push_back(
+            {glm::vec3(c, 0.0f), {0, 0, 1}, 0.5f * (c + 1.0f), glm::vec4(1.0f)});
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    // A turn of -90 degrees about Y takes +Z to -X and +X to +Z: the quad stands in x = 0.
+    const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), glm::vec3(0, 1, 0));
+    const int opaque = place(scene, "quad", quad, test::unlitMaterial(glm::vec3(0.5f)), turn);
+    Primitive pane = quad;
+    pane.indices = {0, 1, 2};
+    const int mirror = place(scene, "pane", pane, test::mirrorMaterial(), turn);
+    ASSERT_TRUE(finalizeScene(scene));
+    const std::vector<std::size_t> list = {static_cast<std::size_t>(opaque),
+                                           static_cast<std::size_t>(mirror)};
+    // Keep z >= 0.25 in world space (x >= 0.25 on the quad).
+    const ClippedGeometry cut = clipGeometry(scene, list, {{0.0f, 0.0f, 1.0f, -0.25f}});
+    ASSERT_EQ(cut.draws.size(), 1u);
+    EXPECT_EQ(cut.draws[0].instance, static_cast<std::size_t>(opaque));
+    ASSERT_EQ(cut.draws[0].count, cut.vertices.size());
+    ASSERT_EQ(cut.vertices.size() % 3, 0u);
+    float area = 0.0f;
+    std::vector<glm::vec3> onDiagonal;
+    for (std::size_t k = 0; k < cut.vertices.size(); k += 3) {
+        const glm::vec3 a = cut.vertices[k].position, b = cut.vertices[k + 1].position,
+                        c = cut.vertices[k + 2].position;
+        area += 0.5f * glm::length(glm::cross(b - a, c - a));
+    }
+    for (const Vertex& v : cut.vertices) {
+        EXPECT_NEAR(v.position.x, 0.0f, 1e-6f);
+        EXPECT_GE(v.position.z, 0.25f - 1e-6f);
+        EXPECT_NEAR(v.normal.x, -1.0f, 1e-6f); // +Z turned to -X
+        // The quad's own x is the world's z; its uv follows it.
+        EXPECT_NEAR(v.uv.x, 0.5f * (v.position.z + 1.0f), 1e-6f);
+        EXPECT_NEAR(v.uv.y, 0.5f * (v.position.y + 1.0f), 1e-6f);
+        if (std::abs(v.position.z - 0.25f) < 1e-6f && std::abs(v.position.y - 0.25f) < 1e-6f)
+            onDiagonal.push_back(v.position);
+    }
+    EXPECT_NEAR(area, 0.75f * 2.0f, 1e-5f);
+    // Both triangles are cut where the plane crosses their shared diagonal, at the same point.
+    ASSERT_EQ(onDiagonal.size() >= 2, true);
+    for (const glm::vec3& v : onDiagonal)
+        EXPECT_EQ(v, onDiagonal.front());
+    // Wholly inside: as it was, in world space; wholly outside: nothing.
+    const ClippedGeometry all = clipGeometry(scene, list, {{0.0f, 0.0f, 1.0f, 2.0f}});
+    ASSERT_EQ(all.vertices.size(), 6u);
+    EXPECT_NEAR(glm::distance(all.vertices[1].position, glm::vec3(turn * glm::vec4(1, -1, 0, 1))),
+                0.0f, 1e-6f);
+    EXPECT_TRUE(clipGeometry(scene, list, {{0.0f, 0.0f, 1.0f, -2.0f}}).draws.empty());
 }
 
 // The grid data of facing mirrors two views deep: every draw's data aligned and in the order
