@@ -356,6 +356,66 @@ three.js, before, after:
 The peer room draws no image in an atlas (its 256² images are too large), so before and after
 run the same path; they differ by the machine's noise, by up to 12 % between rounds.
 
+## A/B: vertex mode through parallel planes tessellates only what it can show (2026-12-17)
+
+A view warped through parallel planes (into a slab, a cube or the pool's water and out of its
+far face) used to tessellate every triangle of its draw list whole: a wall or a floor many times
+the image's size took the largest level, 64, though the image saw a few percent of it. With
+`--max-views 3` on the default room (the root, the mirror, the refraction into the cube and the
+one out through its far face), the third view cost 8.3 ms; capping the level at 8 made it 0.7 ms:
+the tessellated vertices were the cost. Now `warpCullingPlanes` (src/plan/draw_list.h) bounds
+where such a view's points can lie, in world space, and `clipGeometry` cuts the view's
+triangles to those planes on the CPU before they are drawn, one patch a draw (README, "Vertex
+mode through parallel planes"). The third view of the room then cost 2.9 ms (5 interleaved
+runs each, `vitrum bench scene --camera overview --frames 15 --warmup 3 --max-views N`, N = 2
+and 3: 24.50 → 32.80 ms before, 24.35 → 27.26 ms after), and the pool from above tessellated
+540,000 triangles instead of 924,000 (`GL_PRIMITIVES_GENERATED` around each warped view's
+geometry, a build for the measurement).
+
+Measured once, interleaved, the binary before (5a0c0cf) against after, each run's median
+(`vitrum bench scene SCENE [--camera C] --frames F --warmup W`):
+
+| scene | runs | ms before | ms after | after ÷ before |
+|---|---|---|---|---|
+| default room, `overview` (`--frames 30 --warmup 3`) | 8 | 45.23 | 44.18 | 0.98 |
+| pool, `above` (`--frames 4 --warmup 1`) | 3 | 494.08 | 393.39 | 0.80 |
+| pool, `grazing` | 3 | 761.26 | 552.16 | 0.73 |
+| pool, `under_water` | 3 | 983.54 | 699.31 | 0.71 |
+| glass cube (`--frames 8 --warmup 2`) | 3 | 100.15 | 64.33 | 0.64 |
+| glass prism | 3 | 261.74 | 251.98 | 0.96 |
+| glass cylinder (`--frames 4 --warmup 1`) | 3 | 1144.26 | 1144.89 | 1.00 |
+| glass slab, `deg0` | 3 | 183.87 | 176.01 | 0.96 |
+| glass slab, `deg30` | 3 | 169.96 | 178.43 | 1.05 |
+| glass slab, `deg60` | 3 | 181.29 | 187.52 | 1.03 |
+| blender room | 5 | 69.21 | 61.45 | 0.89 |
+
+The default room in whole processes (`farm-bench -n 6 -- vitrum render --camera overview
+--frames 100`, after against before): wall 0.94, CPU time 0.97. Other sets of runs the same
+hour gave the slab at `deg30` 0.85 to 0.87 and the blender room 0.82 to 0.93 after ÷ before:
+these two lose, by up to 15 %. A probable cause, measured on the slab at `deg30`: its view out
+through the far face shaded 1.90 million fragments instead of 1.09 million
+(`GL_FRAGMENT_SHADER_INVOCATIONS`, the same build), though its cut geometry covers 5.3 m²
+instead of 64.9. The cut polygons are thin there, and a triangle patch's inner level is the
+largest of its edges' (so that the interior follows the warp along the long edge), which
+tessellates a thin patch into many thin triangles; llvmpipe shades each 4x4 block a triangle
+touches. Setting the inner level from the patch's width instead made that slab 0.70 of before
+but cost pool-under 1.03 dB and 0.25 px and cylinder-close 0.45 dB and 0.20 px against the
+tracer: not kept. Tried and dropped too: cut triangles drawn all in one draw (llvmpipe's draw
+module goes over a draw's vertices again each time its buffer of tessellated vertices fills:
+the pool from above took 648 ms against 439 one patch a draw, and 582 before), one draw a
+patch for chains of planes of their own as well (the pool 0.96 to 1.11), clipping only views
+under 256² texels (it kept half the pool's gain and did not remove the slab's loss), and
+adaptive images in steps of 8 texels instead of 16 (no faster: CPU time 1.00).
+
+Against the tracer (bench/accuracy.py's 23 views, the binary before against after), no view
+moves by more than 0.11 dB or 0.01 px, but cube-above: 28.45 → 27.67 dB (2.14 → 2.15 px). That
+is one row of 77 pixels: where the view out through the cube's bottom face reaches Snell's rim,
+whose last row shows what the warp packs in from the whole room beyond, and which the glass's
+per-pixel Fresnel weights into a pixel the tracer sees by total internal reflection. Cut or
+whole, that row is wrong by 37 (before) or 72 (after) codes there. Two golden images changed
+and were re-approved against the tracer: default-mirror 25.69 → 25.67 dB over its mirror,
+glass-cube 16.49 → 16.50 dB.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
