@@ -30,8 +30,8 @@ std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>&
 // incidence P1 lies on the segment from the eye's foot F to X's projection onto the plane, at
 // h0 tan θ0 from F, and X's horizontal distance D from F grows with the path's invariant p,
 // which Q bounds. So, on the plane's coordinates:
-// - X projects inside the wedge from F through Q, and outside the frustum's side planes that F
-//   lies outside of (each extruded along the normal);
+// - X projects inside the wedge from F through Q, and on the kept side of each frustum side
+//   plane that F lies outside of (each extruded along the normal);
 // - D ≤ D(p_max) and D ≥ D(p_min): for X beyond the last plane both are affine in X's depth
 //   there, bounded by planes through the wedge's sides and middle.
 // Valid for points beyond the last interface, the only ones a warped view draws (its clip
