@@ -196,13 +196,19 @@ std::vector<glm::vec4> warpCullingPlanes(const View& view, const std::vector<glm
     return unit;
 }
 
+std::vector<glm::vec4> cullingPlanes(const View& view) {
+    std::vector<glm::vec4> planes = frustumPlanes(view.projection * view.view);
+    return view.warp.count > 0 ? warpCullingPlanes(view, planes) : planes;
+}
+
 std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>& bounds,
                                   const View& view, float volumeTolerance) {
-    // A warped view's frustum holds where things are drawn, not where they are: its clip
-    // plane culls, and warpCullingPlanes.
-    std::vector<glm::vec4> planes = frustumPlanes(view.projection * view.view);
-    if (view.warp.count > 0)
-        planes = warpCullingPlanes(view, planes);
+    return drawList(scene, bounds, view, cullingPlanes(view), volumeTolerance);
+}
+
+std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>& bounds,
+                                  const View& view, std::vector<glm::vec4> planes,
+                                  float volumeTolerance) {
     planes.push_back(view.clipPlane);
     const Bounds* volume = view.volume >= 0 ? &bounds[view.volume] : nullptr;
     std::vector<std::pair<float, std::size_t>> visible; // (distance from the eye, instance)

@@ -22,6 +22,17 @@ std::vector<Bounds> instanceBounds(const Scene& scene);
 std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>& bounds,
                                   const View& view, float volumeTolerance);
 
+// The planes drawList culls `view`'s instances by, besides its clip plane: its frustum's, or a
+// warped view's warpCullingPlanes (a warped view's frustum holds where things are drawn, not
+// where they are).
+std::vector<glm::vec4> cullingPlanes(const View& view);
+
+// drawList with the view's cullingPlanes made already (a warped view cuts its triangles to the
+// same planes).
+std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>& bounds,
+                                  const View& view, std::vector<glm::vec4> planes,
+                                  float volumeTolerance);
+
 // A warped view's culling planes, in world space (keep dot(plane, (x, 1)) >= 0): a point X
 // outside one of them is not seen. Parallel planes only (through a chain of planes of their own
 // only the clip plane culls: empty). A point X beyond the view's interfaces is drawn on the ray

@@ -228,9 +228,11 @@ struct Renderer::Impl {
     // depth test rejects hidden fragments before they are shaded.
     void drawGeometry(const ViewTree& tree, int index, FrameStats& stats) {
         const View& view = tree.views[index];
-        const std::vector<std::size_t> list = drawList(scene, bounds, view, volumeTolerance);
+        std::vector<glm::vec4> planes = cullingPlanes(view);
+        const std::vector<std::size_t> list =
+            drawList(scene, bounds, view, planes, volumeTolerance);
         if (geometry == ProgramKey::kWarp) {
-            drawClippedGeometry(view, list, stats);
+            drawClippedGeometry(view, list, std::move(planes), stats);
             return;
         }
         for (const std::size_t i : list) {
@@ -259,10 +261,9 @@ struct Renderer::Impl {
     // space: the instances' transforms are applied already. One draw a patch: llvmpipe's draw
     // module goes over all of a draw's vertices again each time its buffer of tessellated
     // vertices fills, which cut triangles, many to a draw, made slower than the whole ones.
+    // `planes`: the view's cullingPlanes.
     void drawClippedGeometry(const View& view, const std::vector<std::size_t>& list,
-                             FrameStats& stats) {
-        std::vector<glm::vec4> planes =
-            warpCullingPlanes(view, frustumPlanes(view.projection * view.view));
+                             std::vector<glm::vec4> planes, FrameStats& stats) {
         // A hair in front of the clip plane too: the clip distance cuts there exactly.
         planes.push_back(view.clipPlane + glm::vec4(0.0f, 0.0f, 0.0f, volumeTolerance));
         const ClippedGeometry clipped = clipGeometry(scene, list, planes);
