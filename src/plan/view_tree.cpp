@@ -128,6 +128,17 @@ struct Candidate {
 constexpr int kAdaptiveStep = 16;
 constexpr int kMinAdaptiveSide = 16;
 
+// A view's image is blended into the final pixels at its path's weight, so its resampling
+// error reaches them that many times smaller: below kFullDensityWeight an adaptive image's
+// texels per pixel fall with the weight (along each axis), to kLeastDensity of
+// portalTexelsPerPixel at the least.
+constexpr float kFullDensityWeight = 0.5f;
+constexpr float kLeastDensity = 0.25f;
+
+float densityForWeight(float weight) {
+    return std::clamp(weight / kFullDensityWeight, kLeastDensity, 1.0f);
+}
+
 class Planner {
 public:
     Planner(const Scene& scene, const RenderSettings& settings, int maxImageSide)
@@ -677,9 +688,11 @@ private:
         sizing.fixedSide = c.fixedSide > 0 ? std::min(c.fixedSide, maxImageSide_) : 0;
         sizing.portalPixels = c.portalPixels;
         sizing.imageFraction = c.imageFraction;
+        const double density =
+            static_cast<double>(settings_.portalTexelsPerPixel * densityForWeight(c.view.weight));
         const double texels = static_cast<double>(c.portalPixels) /
-                              std::max(static_cast<double>(c.imageFraction), 1e-6) *
-                              settings_.portalTexelsPerPixel * settings_.portalTexelsPerPixel;
+                              std::max(static_cast<double>(c.imageFraction), 1e-6) * density *
+                              density;
         const double aspect = std::clamp(static_cast<double>(c.aspect), 1e-3, 1e3);
         sizing.adaptive = glm::dvec2(std::sqrt(texels * aspect), std::sqrt(texels / aspect));
         return sizing;

@@ -665,6 +665,28 @@ TEST(ViewTree, AdaptiveImagesHaveTwoTexelsAPixelInThePortalsShape) {
     EXPECT_EQ(fixed.views[2].height, 100);
 }
 
+// A view is blended in at its weight: under half, its image has fewer texels a pixel, along
+// each axis in proportion down to a quarter.
+TEST(ViewTree, AFaintViewsImageHasFewerTexelsAPixel) {
+    RenderSettings s = settings(1);
+    s.portalTexelsPerPixel = 8.0f; // the wide mirror's 30 x 15 pixels: 240 x 120 at full weight
+    const auto imageAtTint = [&](float tint) {
+        Scene scene;
+        place(scene, "wide", makeQuad(0.5f, 0.25f, 0), test::mirrorMaterial(tint),
+              translation({-0.5f, 0.0f, -2.0f}));
+        (void)finalizeScene(scene);
+        const ViewTree tree = planViews(scene, kTowardsTheMirrors, s);
+        EXPECT_EQ(tree.views.size(), 2u);
+        EXPECT_NEAR(tree.views.back().weight, tint, 1e-6f);
+        return glm::ivec2(tree.views.back().width, tree.views.back().height);
+    };
+    EXPECT_EQ(imageAtTint(1.0f), glm::ivec2(240, 128));
+    EXPECT_EQ(imageAtTint(0.5f), glm::ivec2(240, 128));
+    EXPECT_EQ(imageAtTint(0.25f), glm::ivec2(128, 64)); // 4 texels a pixel: 120 x 60
+    EXPECT_EQ(imageAtTint(0.1f), glm::ivec2(64, 32));   // the least, 2: 60 x 30
+    EXPECT_EQ(imageAtTint(0.02f), glm::ivec2(64, 32));
+}
+
 TEST(ViewTree, ThePixelBudgetScalesEveryAdaptiveImageByOneFactor) {
     const Scene scene = twoMirrors();
     RenderSettings s = settings(1);
