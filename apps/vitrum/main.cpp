@@ -1,6 +1,8 @@
 #include "bench.h"
 #include "commands.h"
 
+#include "vitrum/context.h"
+
 #include <CLI/CLI.hpp>
 
 namespace {
@@ -101,6 +103,7 @@ void addCameraOptions(CLI::App* command, vitrum::app::CameraOptions& options) {
 
 int main(int argc, char** argv) {
     using namespace vitrum::app;
+    vitrum::keepFreedMemory();
     CLI::App app{"vitrum: real-time reflection and refraction on flat surfaces through portals"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "vitrum 0.1.0");

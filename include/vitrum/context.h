@@ -47,4 +47,11 @@ private:
 // to Mesa's surfaceless platform (llvmpipe). VITRUM_EGL_PLATFORM=device|surfaceless forces one.
 Result<std::unique_ptr<Context>> createHeadlessContext(const ContextOptions& options = {});
 
+// For programs that render on llvmpipe (Mesa's software GL): call once, first. llvmpipe takes
+// each scene's bins from malloc and frees them once the scene is drawn, many scenes a frame, and
+// glibc gives freed memory above 128 KiB back to the kernel, so the next scene faults fresh
+// zeroed pages in again. This keeps up to 256 MiB of freed memory in the heap instead (glibc's
+// mallopt; it changes the process's allocator, nothing else, and does nothing elsewhere).
+void keepFreedMemory();
+
 } // namespace vitrum

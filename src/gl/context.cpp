@@ -6,6 +6,10 @@
 
 #include <string>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace vitrum {
 namespace {
 
@@ -34,6 +38,15 @@ int glInteger(GLenum name) {
 }
 
 } // namespace
+
+void keepFreedMemory() {
+#if defined(__GLIBC__)
+    // Free memory at the heap's top is kept up to this; blocks below the mmap threshold (its
+    // largest, 32 MiB) come from the heap, so they are kept too instead of unmapped.
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+#endif
+}
 
 Status Context::initialise(std::string platform, const ContextOptions& options) {
     if (epoxy_gl_version() < 45 || epoxy_is_desktop_gl() == 0)
