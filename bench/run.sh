@@ -416,6 +416,67 @@ whole, that row is wrong by 37 (before) or 72 (after) codes there. Two golden im
 and were re-approved against the tracer: default-mirror 25.69 → 25.67 dB over its mirror,
 glass-cube 16.49 → 16.50 dB.
 
+## A/B: faint views' images, and the heap llvmpipe frees (2026-12-17)
+
+Two changes, measured together (the binary of b517061 before, 869b166 after):
+
+- **Faint views get fewer texels a pixel** (d6cdb69). A view is blended into the final pixels
+  at its path's weight, so its resampling error reaches them that many times smaller. Below a
+  weight of 0.5 an adaptive image's texels per pixel now fall with the weight, each axis, to a
+  quarter at the least. On the default room the 22 views under a tenth (the glass cube's
+  Fresnel reflections, worth 1,041 final-image pixels together) had taken 0.14 of the frame's
+  0.53 Mpx of portal images; the frame now takes 0.38 Mpx (`vitrum info --views`).
+- **The heap is kept** (869b166). Per-thread CPU samples (`perf record -F 1000`, 100 frames of
+  `vitrum render`) showed the 64 least valuable views of the default room costing the main
+  thread 7.7 ms of CPU a frame and the rasterizer's threads nothing: page faults under
+  `memcpy` in the draw calls, 108 a frame (`perf stat -e page-faults`). llvmpipe takes each
+  scene's bins from malloc and frees them once the scene is drawn, and glibc gave the heap's
+  top back to the kernel each time. The `vitrum` program now keeps up to 256 MiB of freed
+  memory (`vitrum::keepFreedMemory`, glibc's `mallopt`): no page faults a frame, and those 64
+  views cost the main thread about 3.5 ms.
+
+Measured once, interleaved, each run's median (`vitrum bench scene SCENE [--camera C]
+--frames F --warmup W`, the table's settings as in the section above; the walk-through
+`vitrum bench path`, its median and p95):
+
+| scene | runs | ms before | ms after | after ÷ before, median of pairs (range) |
+|---|---|---|---|---|
+| default room, `overview` (`--frames 30 --warmup 3`) | 8 | 43.22 | 33.97 | 0.79 (0.61-1.09) |
+| walk-through, median frame | 3 | 93.00 | 70.39 | 0.76 (0.67-0.84) |
+| walk-through, p95 frame | 3 | 176.22 | 129.63 | 0.73 (0.69-0.77) |
+| pool, `above` (`--frames 4 --warmup 1`) | 3 | 413.83 | 437.82 | 1.09 (0.86-1.10) |
+| pool, `grazing` | 3 | 510.23 | 527.75 | 1.03 (1.02-1.05) |
+| pool, `under_water` | 3 | 575.20 | 592.81 | 0.87 (0.75-1.08) |
+| glass cube (`--frames 8 --warmup 2`) | 3 | 59.02 | 52.51 | 0.89 (0.86-0.91) |
+| glass prism | 3 | 262.63 | 227.59 | 0.84 (0.83-0.87) |
+| glass cylinder (`--frames 4 --warmup 1`) | 3 | 1201.37 | 1106.79 | 0.94 (0.90-1.05) |
+| glass slab, `deg30` (`--frames 8 --warmup 2`) | 3 | 162.33 | 123.74 | 0.75 (0.74-0.82) |
+| blender room (`--frames 8 --warmup 2`) | 5 | 62.28 | 46.20 | 0.73 (0.69-0.81) |
+
+Whole processes (`farm-bench -n 8 -- vitrum render --frames 60`, the default room, after
+against before): wall 0.84, CPU time 0.86; each change alone, the same way: the images CPU
+0.93, the heap on top of them 0.945 (glibc's tunables, before the code). The pool seen
+grazing is the one scene that does not gain: its three pairs lost 2 to 5 %, while whole
+processes of it (`farm-bench -n 4`, `bench scene` with its ideal) took 0.96 of before with the
+images alone and 1.01 with the heap on top: within this machine's noise, and left as measured.
+
+Against the tracer (bench/accuracy.py's 23 views, the binary before against after the images'
+change), no view moves by more than 0.05 dB or 0.01 px; the heap changes no pixel. Seven
+golden images changed by a few pixels at glass edges and were re-approved against the tracer,
+each within 0.08 dB of before (tests/golden/APPROVED.md).
+
+Tried and dropped, each measured the same way:
+
+- A weight of 1 for full density instead of 0.5 (the portal images 0.28 Mpx): the views
+  reached through total internal reflection are then coarser too, and pool-0, pool-80 and
+  slab-75 lose 0.11 to 0.13 px of geometric error.
+- Drawing the root's geometry first, so that the rasterizer shades it while the portal views
+  are submitted: the same picture, CPU time 0.99 — both cores are busy either way.
+- Base colour textures decoded to linear half floats instead of sRGB (no decoding when
+  sampling): CPU time 0.97, at most one 8-bit code changed, twice the textures' memory: not
+  kept.
+- `LP_NUM_THREADS` 1 or 3 instead of 2: 1.49 and 1.01 of the time.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
