@@ -154,7 +154,8 @@ views worth 0.002 of the frame, not 0.001: slab-60 rose from 19.9 to 20.7 dB and
 px, cube-low from 26.0 to 26.7 dB, no view fell by more than 0.21 dB. Views warped through
 parallel planes now tessellate only what they can show (BENCHMARKS.md): no view moved by more
 than 0.11 dB or 0.01 px but cube-above, 28.45 to 27.67 dB, one row at Snell's rim of the
-cube's bottom face. The default mode's mean
+cube's bottom face. Faint views (a path's weight under 0.5) now get fewer texels a
+pixel: no view moved by more than 0.05 dB or 0.01 px. The default mode's mean
 geometric error is within 1 px on 15 of the 23 views, with a median over views of 0.72 px;
 the worst are cube-corner (4.0 px), cylinder-above (3.3 px) and cube-above (2.1 px), all
 through internal reflections drawn from the `axis` camera. `--warp-reflections` draws those
