@@ -21,7 +21,7 @@ constexpr const char* kModeNames[] = {"vertex (exact)", "axis",           "paper
                                       "paper-center",   "apparent-depth", "none"};
 constexpr const char* kFresnelNames[] = {"the scene's", "schlick", "exact", "none"};
 constexpr const char* kRangeFallbacks[] = {"latest image", "transparent"};
-constexpr const char* kCutFallbacks[] = {"black", "latest image"};
+constexpr const char* kCutFallbacks[] = {"black", "latest image", "nearest view"};
 
 // The largest portal image side the panel offers, texels (the GL may allow more).
 constexpr int kMaxPanelResolution = 4096;
@@ -167,7 +167,7 @@ void Panel::settingsSection(RenderSettings& settings) {
     if (ImGui::Combo("out of range", &rangeFallback, kRangeFallbacks, 2))
         settings.rangeFallback = static_cast<RenderSettings::RangeFallback>(rangeFallback);
     int cutFallback = static_cast<int>(settings.cutFallback);
-    if (ImGui::Combo("cut paths", &cutFallback, kCutFallbacks, 2))
+    if (ImGui::Combo("cut paths", &cutFallback, kCutFallbacks, 3))
         settings.cutFallback = static_cast<RenderSettings::CutFallback>(cutFallback);
     ImGui::Checkbox("image cache", &settings.cache);
     if (settings.cache) {

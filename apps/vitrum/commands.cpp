@@ -196,8 +196,11 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         settings.cutFallback = RenderSettings::CutFallback::Black;
     else if (options.cutFallback == "latest")
         settings.cutFallback = RenderSettings::CutFallback::LatestImage;
+    else if (options.cutFallback == "nearest")
+        settings.cutFallback = RenderSettings::CutFallback::Nearest;
     else
-        return Error{"--cut-fallback '" + options.cutFallback + "': expected black or latest"};
+        return Error{"--cut-fallback '" + options.cutFallback +
+                     "': expected nearest, black or latest"};
     if (options.range != 0.0) // 0: no range
         settings.portalRange = toFloat(options.range);
     settings.fadeSeconds = toFloat(options.fadeSeconds);

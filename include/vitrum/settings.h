@@ -64,12 +64,15 @@ struct RenderSettings {
     bool cache = false;
     float cacheMaxErrorPixels = 0.5f;
     double cacheMemoryMiB = 64.0;
-    // What a path cut by a limit (depth, view or pixel budget) shows: black, as SCENES.md says
-    // of the depth limit and comparisons with the tracer need, or that portal's latest image
-    // from the cache (kept whether or not `cache` reuses images), as three.js's Reflector
-    // does. Under Black, glass seen from air whose views a budget cuts is not drawn: what
-    // lies behind it shows through, unbent (SCENES.md gives black to the depth limit alone).
-    enum class CutFallback { Black, LatestImage } cutFallback = CutFallback::Black;
+    // What a path cut by a limit (depth, view or pixel budget) shows. Black, as SCENES.md says
+    // of the depth limit and comparisons with the tracer need: glass seen from air whose views
+    // a budget cuts is not drawn, so what lies behind it shows through, unbent (SCENES.md gives
+    // black to the depth limit alone), and other cut paths see black. Nearest, the same but a
+    // face inside a glass volume whose view a budget cuts shows another view of the same face
+    // and kind drawn that frame at the same depth, from the nearest eye, where there is one
+    // (frames that keep no images: not with `cache`). LatestImage: that portal's latest image
+    // from the cache (kept whether or not `cache` reuses images), as three.js's Reflector does.
+    enum class CutFallback { Black, LatestImage, Nearest } cutFallback = CutFallback::Nearest;
     // Section 5's maximum range: a portal farther than this (metres, from the eye of the view
     // that sees it; a portal's own extras.vitrum.range wins) gets no view of its own and shows
     // that portal's latest kept image, or is not drawn at all, so that what lies behind glass

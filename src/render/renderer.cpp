@@ -323,9 +323,11 @@ struct Renderer::Impl {
             // Glass out of range with no image to show (the transparent fallback, or no image
             // kept yet), or seen from air with its views cut by a budget: not drawn, so that
             // what lies behind it shows through, unbent, instead of black (SCENES.md keeps
-            // black for the depth limit alone). Inside a volume a cut face stays black: seen
-            // through unbent from inside glass, the world beyond lands far from where its
-            // refraction shows it (the cylinder's mean geometric error rose from 0.8 to 1.8 px).
+            // black for the depth limit alone). Inside a volume a cut face is not seen through:
+            // unbent from inside glass, the world beyond lands far from where its refraction
+            // shows it (the cylinder's mean geometric error rose from 0.8 to 1.8 px). Under
+            // CutFallback::Nearest it takes a stand-in's image where there is one
+            // (placedChildren), else stays black.
             const bool budgetCut =
                 draw.stop == StopReason::Budget || draw.stop == StopReason::PixelBudget;
             if (portal.kind == PortalKind::Glass && !images.contains({d, 0}) &&
@@ -730,16 +732,50 @@ struct Renderer::Impl {
         glm::ivec2 origin{0};
     };
 
-    // The images of view `index`'s children, drawn by drawByLevels (a child cut by a limit has
-    // none: its path sees black).
-    ChildImages placedChildren(const ViewTree& tree, int index,
-                               const std::vector<Placed>& placed) const {
+    // A view drawn this frame that stands for a child of view `index` that a budget cut, at a
+    // face inside a glass volume (where the path would otherwise see black): a view through the
+    // same face, of the same kind, at the same depth, whose parent is in the same volume, and
+    // unwarped (its image is sampled where each point is); of those, the one whose parent's eye
+    // is nearest this view's. Its image shows what lies beyond that face from a nearby eye.
+    // -1 if there is none, and for every other child without a view.
+    int standIn(const ViewTree& tree, int index, size_t draw, int layer,
+                const std::vector<Placed>& placed, const RenderSettings& settings) const {
+        const View& view = tree.views[static_cast<size_t>(index)];
+        const PortalDraw& cut = view.portals[draw];
+        if (settings.cutFallback != RenderSettings::CutFallback::Nearest || view.volume < 0 ||
+            (cut.stop != StopReason::Budget && cut.stop != StopReason::PixelBudget))
+            return -1;
+        const ViewKind kind = layer == 0 ? ViewKind::Reflection : ViewKind::Refraction;
+        int best = -1;
+        float bestDistance = std::numeric_limits<float>::infinity();
+        for (size_t i = 1; i < tree.views.size(); ++i) {
+            const View& v = tree.views[i];
+            if (v.portal != cut.portal || v.kind != kind || v.depth != view.depth + 1 ||
+                v.warp.count > 0 || !placed[i].target ||
+                tree.views[static_cast<size_t>(v.parent)].volume != view.volume)
+                continue;
+            const float distance =
+                glm::distance(tree.views[static_cast<size_t>(v.parent)].eye, view.eye);
+            if (distance < bestDistance) {
+                best = static_cast<int>(i);
+                bestDistance = distance;
+            }
+        }
+        return best;
+    }
+
+    // The images of view `index`'s children, drawn by drawByLevels: a child cut by a limit has
+    // none (its path sees black), but under CutFallback::Nearest a budget's cut child at a face
+    // inside a glass volume takes its standIn's.
+    ChildImages placedChildren(const ViewTree& tree, int index, const std::vector<Placed>& placed,
+                               const RenderSettings& settings) const {
         ChildImages images;
         const View& view = tree.views[static_cast<size_t>(index)];
         for (size_t d = 0; d < view.portals.size(); ++d)
             for (int layer = 0; layer < 2; ++layer) {
-                const int child =
-                    layer == 0 ? view.portals[d].reflection : view.portals[d].refraction;
+                int child = layer == 0 ? view.portals[d].reflection : view.portals[d].refraction;
+                if (child < 0)
+                    child = standIn(tree, index, d, layer, placed, settings);
                 if (child < 0)
                     continue;
                 const View& c = tree.views[static_cast<size_t>(child)];
@@ -848,7 +884,7 @@ struct Renderer::Impl {
         const std::vector<float> opaque(tree.views[static_cast<size_t>(index)].portals.size(),
                                         1.0f);
         drawOneView(tree, index, framebuffer, atlasOrigin, settings,
-                    placedChildren(tree, index, placed), opaque, stats);
+                    placedChildren(tree, index, placed, settings), opaque, stats);
     }
 
     // The image cache: kept images and what decides their use this frame. Images are kept

@@ -2,8 +2,10 @@
 // and what it shows stays within that error of what a fresh image shows.
 #include "gl/gl_environment.h"
 #include "support/test_scenes.h"
+#include "vitrum/frame_plan.h"
 #include "vitrum/metrics.h"
 #include "vitrum/renderer.h"
+#include "vitrum/scene_io.h"
 
 namespace vitrum {
 namespace {
@@ -230,6 +232,43 @@ TEST(CutFallback, GlassCutByTheViewBudgetIsSeenThroughUnbent) {
     // Through the box's middle: a stripe, red or blue, not black.
     const float* centre = &seenThrough.rgba[(kSize / 2 * kSize + kSize / 2) * 4];
     EXPECT_GT(std::max(centre[0], centre[2]), 0.5f);
+    EXPECT_NO_GL_ERROR();
+}
+
+// Under CutFallback::Nearest a face inside a glass volume whose view a budget cuts shows
+// another view of the same face and kind drawn that frame, where Black leaves it black: from
+// under the pool's water, where the view budget cuts many paths inside the water, it only
+// fills pixels black under Black, and leaves fewer black.
+TEST(CutFallback, NearestGivesAFaceInsideGlassCutByABudgetAViewOfTheSameFace) {
+    Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/water_pool.glb");
+    ASSERT_TRUE(scene);
+    const Camera* camera = scene->findCamera("under_water");
+    ASSERT_NE(camera, nullptr);
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
+    ASSERT_TRUE(renderer);
+    RenderSettings s = test::sized(320, 180);
+    s.maxViews = 64;
+    ASSERT_NE(planFrame(*scene, *camera, s).description.find("view budget"), std::string::npos);
+    const auto frameWith = [&](RenderSettings::CutFallback fallback) {
+        s.cutFallback = fallback;
+        EXPECT_TRUE((*renderer)->renderFrame(*camera, s));
+        return (*renderer)->readFrame();
+    };
+    const LinearImage black = frameWith(RenderSettings::CutFallback::Black);
+    const LinearImage nearest = frameWith(RenderSettings::CutFallback::Nearest);
+    const auto isBlack = [](const LinearImage& image, size_t pixel) {
+        const float* c = &image.rgba[pixel * 4];
+        return std::max({c[0], c[1], c[2]}) < 1e-3f;
+    };
+    size_t blackUnderBlack = 0, blackUnderNearest = 0, blackOnlyUnderNearest = 0;
+    for (size_t p = 0; p < static_cast<size_t>(320 * 180); ++p) {
+        blackUnderBlack += isBlack(black, p);
+        blackUnderNearest += isBlack(nearest, p);
+        blackOnlyUnderNearest += isBlack(nearest, p) && !isBlack(black, p);
+    }
+    EXPECT_EQ(blackOnlyUnderNearest, 0u);
+    EXPECT_LT(blackUnderNearest, blackUnderBlack * 9 / 10);
+    EXPECT_GT(blackUnderNearest, 0u); // the depth limit's black stays (SCENES.md)
     EXPECT_NO_GL_ERROR();
 }
 

@@ -269,6 +269,8 @@ TEST(Render, LevelsDrawnInAtlasesShowWhatViewsWithTargetsOfTheirOwnShow) {
     const Scene scene = makeDefaultScene();
     RenderSettings settings = test::sized(640, 360);
     settings.writePoints = true;
+    // Stand-ins for cut faces inside the cube come only to frames drawn level by level.
+    settings.cutFallback = RenderSettings::CutFallback::Black;
     RenderSettings own = settings;
     own.cache = true;
     Result<std::unique_ptr<Renderer>> atlas = Renderer::create(scene);
