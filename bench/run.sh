@@ -491,12 +491,14 @@ EOF
 sed 's/^/> /; s/^> $/>/' "$results/soak.md" >>"$out"
 cat >>"$out" <<'EOF'
 
-Memory climbs to 170-177 MiB over the first four visits and jumps once, to 347 MiB, when
+Memory climbs to 156-166 MiB over the first four visits and jumps once, to 330 MiB, when
 rippled_pool is first loaded (frame 1000: its 512² textures and their mip chains, its
-caustic and ripple programs), then stays between 332 and 349 MiB for the remaining 2000
+caustic and ripple programs), then stays between 327 and 333 MiB for the remaining 2000
 frames, in which every scene is loaded twice more: a plateau, not a leak (the highest of the
-second half is 10 MiB below that of the first). vitrum's GL objects (up to 2,258 while the
-glass cube is drawn) return to 0 after every visit, and the driver reported no error.
+second half is 1.3 MiB above that of the first; since 869b166 the program keeps freed memory
+in its heap, README "Lean frames"). vitrum's GL objects (up to 3,022 while the glass cube is
+drawn, 2,348 before 869b166: its faint views' images are smaller now, so the 4 MiB cache
+probably holds more of them) return to 0 after every visit, and the driver reported no error.
 
 ## CPU side: planning, portal math, loading (micro-benchmarks)
 
