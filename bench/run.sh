@@ -418,7 +418,8 @@ glass-cube 16.49 → 16.50 dB.
 
 ## A/B: faint views' images, and the heap llvmpipe frees (2026-12-17)
 
-Two changes, measured together (the binary of b517061 before, 869b166 after):
+Two changes, measured together (the binary of b517061 before, built with a counter of
+fragment shader invocations that an environment variable turns on, off here; 869b166 after):
 
 - **Faint views get fewer texels a pixel** (d6cdb69). A view is blended into the final pixels
   at its path's weight, so its resampling error reaches them that many times smaller. Below a
