@@ -200,7 +200,7 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
         settings.cutFallback = RenderSettings::CutFallback::Nearest;
     else
         return Error{"--cut-fallback '" + options.cutFallback +
-                     "': expected nearest, black or latest"};
+                     "': expected black, nearest or latest"};
     if (options.range != 0.0) // 0: no range
         settings.portalRange = toFloat(options.range);
     settings.fadeSeconds = toFloat(options.fadeSeconds);

@@ -35,7 +35,7 @@ struct PortalOptions {
     bool cache = false;
     double cacheErrorPixels = 0.5;
     double cacheMiB = 64.0;
-    std::string cutFallback = "nearest";
+    std::string cutFallback = "black";
     double range = 0.0; // metres; 0: none
     double fadeSeconds = 0.25;
     std::string rangeFallback = "latest";

@@ -59,10 +59,10 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
         ->capture_default_str();
     command
         ->add_option("--cut-fallback", options.cutFallback,
-                     "What a path cut by a limit shows: nearest (as black, but a face inside "
+                     "What a path cut by a limit shows: black (glass seen from air cut by a "
+                     "budget: unbent, seen through), nearest (as black, but a face inside "
                      "glass cut by a budget shows a view of the same face drawn this frame), "
-                     "black (glass seen from air cut by a budget: unbent, seen through), or "
-                     "latest (that portal's latest kept image)")
+                     "or latest (that portal's latest kept image)")
         ->capture_default_str();
     command
         ->add_option("--fade", options.fadeSeconds,

@@ -70,9 +70,10 @@ struct RenderSettings {
     // black to the depth limit alone), and other cut paths see black. Nearest, the same but a
     // face inside a glass volume whose view a budget cuts shows another view of the same face
     // and kind drawn that frame at the same depth, from the nearest eye, where there is one
-    // (frames that keep no images: not with `cache`). LatestImage: that portal's latest image
-    // from the cache (kept whether or not `cache` reuses images), as three.js's Reflector does.
-    enum class CutFallback { Black, LatestImage, Nearest } cutFallback = CutFallback::Nearest;
+    // (frames that keep no images: not with `cache`); less black, but the stand-in's points
+    // are not the path's (README "Recursion"). LatestImage: that portal's latest image from
+    // the cache (kept whether or not `cache` reuses images), as three.js's Reflector does.
+    enum class CutFallback { Black, LatestImage, Nearest } cutFallback = CutFallback::Black;
     // Section 5's maximum range: a portal farther than this (metres, from the eye of the view
     // that sees it; a portal's own extras.vitrum.range wins) gets no view of its own and shows
     // that portal's latest kept image, or is not drawn at all, so that what lies behind glass

@@ -117,7 +117,7 @@ expect_refusal "texels per pixel NaN" "^vitrum: error: --texels-per-pixel nan: m
 expect_refusal "texels per pixel 0" "^vitrum: error: --texels-per-pixel 0: must be 0.0625 to 16" render --texels-per-pixel 0 "${out[@]}"
 expect_refusal "a negative range is refused" "^vitrum: error: --range -2: must be above 0 metres \(0: no range\)" render --range -2 "${out[@]}"
 expect_refusal "unknown range fallback" "^vitrum: error: --range-fallback 'grey': expected latest or transparent" render --range-fallback grey "${out[@]}"
-expect_refusal "unknown cut fallback" "^vitrum: error: --cut-fallback 'white': expected nearest, black or latest" render --cut-fallback white "${out[@]}"
+expect_refusal "unknown cut fallback" "^vitrum: error: --cut-fallback 'white': expected black, nearest or latest" render --cut-fallback white "${out[@]}"
 # The parser's own errors: one line in vitrum's form, exit 1, like every other refusal.
 expect_refusal "unknown option" "^vitrum: error: The following argument was not expected: --nonsense \(vitrum --help" render --nonsense "${out[@]}"
 expect_refusal "option without its value" "^vitrum: error: .*--size.*\(vitrum --help" render --size
