@@ -51,11 +51,15 @@ struct ChildImage {
 // A view's child images by (portal draw, layer: 0 reflection, 1 refraction).
 using ChildImages = std::map<std::pair<size_t, int>, ChildImage>;
 
+// Whether a path stopped for `stop` was cut by the view or the pixel budget.
+bool cutByBudget(StopReason stop) {
+    return stop == StopReason::Budget || stop == StopReason::PixelBudget;
+}
+
 // Whether a portal drawn with no view for `stop` shows its latest kept image: a path cut by a
 // limit (instead of SCENES.md's black) or a portal out of range, as the settings say.
 bool showsLatestImage(StopReason stop, const RenderSettings& settings) {
-    const bool cut = stop == StopReason::DepthLimit || stop == StopReason::Budget ||
-                     stop == StopReason::PixelBudget;
+    const bool cut = stop == StopReason::DepthLimit || cutByBudget(stop);
     return (cut && settings.cutFallback == RenderSettings::CutFallback::LatestImage) ||
            (stop == StopReason::OutOfRange &&
             settings.rangeFallback == RenderSettings::RangeFallback::LatestImage);
@@ -328,8 +332,7 @@ struct Renderer::Impl {
             // shows it (the cylinder's mean geometric error rose from 0.8 to 1.8 px). Under
             // CutFallback::Nearest it takes a stand-in's image where there is one
             // (placedChildren), else stays black.
-            const bool budgetCut =
-                draw.stop == StopReason::Budget || draw.stop == StopReason::PixelBudget;
+            const bool budgetCut = cutByBudget(draw.stop);
             if (portal.kind == PortalKind::Glass && !images.contains({d, 0}) &&
                 !images.contains({d, 1}) &&
                 (draw.stop == StopReason::OutOfRange || (budgetCut && view.volume < 0)))
@@ -743,7 +746,7 @@ struct Renderer::Impl {
         const View& view = tree.views[static_cast<size_t>(index)];
         const PortalDraw& cut = view.portals[draw];
         if (settings.cutFallback != RenderSettings::CutFallback::Nearest || view.volume < 0 ||
-            (cut.stop != StopReason::Budget && cut.stop != StopReason::PixelBudget))
+            !cutByBudget(cut.stop))
             return -1;
         const ViewKind kind = layer == 0 ? ViewKind::Reflection : ViewKind::Refraction;
         int best = -1;
