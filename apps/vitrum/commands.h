@@ -31,7 +31,7 @@ struct PortalOptions {
     int textureUnits = 0; // 0: all this GL has
     std::int64_t maxPortalPixels = kDefaultMaxPortalPixels;
     std::string fresnel; // empty: the scene's
-    bool warpReflections = false;
+    bool warpReflections = vitrum::RenderSettings{}.warpReflections;
     bool cache = false;
     double cacheErrorPixels = 0.5;
     double cacheMiB = 64.0;

@@ -78,8 +78,10 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
                      "What a portal out of range shows: latest (its latest kept image) or "
                      "transparent (glass not drawn)")
         ->capture_default_str();
-    command->add_flag("--warp-reflections", options.warpReflections,
-                      "Vertex mode: warp reflections inside warped views exactly too (not axis)");
+    command->add_flag("--warp-reflections,!--no-warp-reflections", options.warpReflections,
+                      "Vertex mode: reflections inside warped views warped exactly too, the axis "
+                      "one filling where the chain has no path (the default); "
+                      "--no-warp-reflections: axis alone");
 }
 
 void addPathOptions(CLI::App* command, vitrum::app::PathOptions& options) {

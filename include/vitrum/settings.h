@@ -52,11 +52,11 @@ struct RenderSettings {
     std::int64_t maxPortalPixels = kDefaultMaxPortalPixels;
     std::optional<FresnelMode> fresnel; // overrides the scene's extras.vitrum.fresnel
     // Vertex mode: reflections seen inside a warped view (total internal reflection at a
-    // volume's face, a mirror) warped exactly too, as one more (reflecting) plane of the view's
-    // chain, instead of `axis` from the approximate camera. Off by default: exact where the
-    // chain has a path, but a face the reflection shows only a sliver of loses that sliver
-    // (its vertices have no path and are clipped; see README "Portals").
-    bool warpReflections = false;
+    // volume's face, a mirror) and worth vertexMinWorth warped exactly too, as one more
+    // (reflecting) plane of the view's chain, with the `axis` reflection from the approximate
+    // camera beside it as a fallback for the pixels the chain has no path to (see README
+    // "Portals"). False: the `axis` reflection alone.
+    bool warpReflections = true;
     // Section 5's image cache: portal images are kept with the camera they were drawn with, and
     // a view whose fresh image would differ from a kept one by at most cacheMaxErrorPixels on
     // the final image (see README "Image cache") is not drawn again: the kept one, and all it

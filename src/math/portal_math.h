@@ -59,6 +59,11 @@ struct WarpInterfaces {
     bool parallel = true;
     glm::vec3 normals[kMaxWarpInterfaces] = {}; // used where !parallel
     int reflections = 0;                        // bit k: plane k reflects (never `parallel`)
+    // A chain's second guess at where a path meets the first plane (chainPath), where the
+    // first has no path: the ray through the middle of the view's image, which has one. Unset
+    // (the eye's foot, `hasStart` false) where there is no view.
+    glm::vec3 start{0.0f};
+    bool hasStart = false;
     glm::vec3 planeNormal(int i) const { return parallel ? normal : normals[i]; }
     bool reflects(int i) const { return ((reflections >> i) & 1) != 0; }
 };

@@ -196,9 +196,81 @@ std::vector<glm::vec4> warpCullingPlanes(const View& view, const std::vector<glm
     return unit;
 }
 
+std::vector<glm::vec4> chainCullingPlanes(const View& view) {
+    const WarpInterfaces& w = view.warp;
+    if (w.parallel || w.count == 0)
+        return {};
+    const glm::dvec3 eye(view.eye);
+    const glm::dvec3 n0(w.planeNormal(0));
+    const double h0 = glm::dot(n0, eye) + w.offsets[0];
+    if (h0 <= 0.0)
+        return {};
+    const glm::dmat4 projection(view.projection);
+    const glm::dmat4 toWorld = glm::inverse(projection * glm::dmat4(view.view));
+    // glm::frustum's far distance: how far beyond the chain a traced ray is followed.
+    const double reach = projection[3][2] / (projection[2][2] + 1.0);
+    const glm::dvec2 grown(1.0 + 2.0 * kRegionMarginTexels / std::max(view.width, 1),
+                           1.0 + 2.0 * kRegionMarginTexels / std::max(view.height, 1));
+    // The ray through `ndc` (grown) as a segment beyond the last plane, if it has a path.
+    const auto traced = [&](glm::dvec2 ndc) -> std::optional<std::array<glm::dvec3, 2>> {
+        const glm::dvec4 near = toWorld * glm::dvec4(grown * ndc, -1.0, 1.0);
+        const glm::dvec3 direction = glm::dvec3(near) / near.w - eye;
+        const double towards = -glm::dot(n0, direction);
+        if (!(towards > 1e-9 * glm::length(direction)))
+            return std::nullopt;
+        glm::dvec3 exit, bent;
+        double length = 0.0;
+        if (!traceChain(w, eye, eye + direction * (h0 / towards), exit, bent, length))
+            return std::nullopt;
+        return std::array<glm::dvec3, 2>{exit, exit + reach * glm::normalize(bent)};
+    };
+    // Around the image's boundary, in order; and over all of it, every ray that has a path,
+    // which each plane must keep (where paths end inside the image, the boundary's rays alone
+    // would not bound what is drawn).
+    const glm::dvec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    std::vector<std::array<glm::dvec3, 2>> boundary, all;
+    for (int side = 0; side < 4; ++side)
+        for (int k = 0; k < kChainBoundaryRays; ++k)
+            if (const auto ray = traced(glm::mix(corners[side], corners[(side + 1) % 4],
+                                                 static_cast<double>(k) / kChainBoundaryRays)))
+                boundary.push_back(*ray);
+    all = boundary;
+    for (int row = 1; row < kChainBoundaryRays; ++row)
+        for (int column = 1; column < kChainBoundaryRays; ++column)
+            if (const auto ray = traced(glm::dvec2(column, row) * (2.0 / kChainBoundaryRays) - 1.0))
+                all.push_back(*ray);
+    if (boundary.size() < 3)
+        return {};
+    glm::dvec3 inside(0.0);
+    for (const auto& ray : all)
+        inside += 0.5 * (ray[0] + ray[1]) / static_cast<double>(all.size());
+    // Between the sampled rays the bundle bends a little past the planes (up to 2 cm in 10 m
+    // on the glass cube's chains): a margin of 1 % of the reach keeps them.
+    const double slack = 1e-2 * reach;
+    std::vector<glm::vec4> planes;
+    for (size_t i = 0; i < boundary.size(); ++i) {
+        const auto& a = boundary[i];
+        const auto& b = boundary[(i + 1) % boundary.size()];
+        glm::dvec3 normal = glm::cross(b[0] - a[0], a[1] - a[0]);
+        if (!(glm::length(normal) > 1e-12 * reach * reach))
+            continue;
+        normal = glm::normalize(normal);
+        if (glm::dot(normal, inside - a[0]) < 0.0)
+            normal = -normal;
+        double offset = -glm::dot(normal, a[0]);
+        for (const auto& ray : all)
+            for (const glm::dvec3& x : ray)
+                offset = std::max(offset, -glm::dot(normal, x));
+        planes.emplace_back(glm::vec3(normal), static_cast<float>(offset + slack));
+    }
+    return planes;
+}
+
 std::vector<glm::vec4> cullingPlanes(const View& view) {
     std::vector<glm::vec4> planes = frustumPlanes(view.projection * view.view);
-    return view.warp.count > 0 ? warpCullingPlanes(view, planes) : planes;
+    if (view.warp.count == 0)
+        return planes;
+    return view.warp.parallel ? warpCullingPlanes(view, planes) : chainCullingPlanes(view);
 }
 
 std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>& bounds,
@@ -261,13 +333,57 @@ void clipToPlane(const std::vector<Vertex>& polygon, const glm::vec4& plane,
 
 } // namespace
 
+namespace {
+
+// Triangle `t` (its first index) of `primitive` of `instance`, in world space, cut to the
+// kept side of every plane and appended to `out` as triangles; `polygon` and `cut` are
+// scratch.
+void appendClippedTriangle(const Instance& instance, const glm::mat3& normalMatrix,
+                           const Primitive& primitive, std::size_t t,
+                           const std::vector<glm::vec4>& planes, std::vector<Vertex>& out,
+                           std::vector<Vertex>& polygon, std::vector<Vertex>& cut) {
+    polygon.clear();
+    for (std::size_t k = 0; k < 3; ++k) {
+        const Vertex& v = primitive.vertices[primitive.indices[t + k]];
+        polygon.push_back({glm::vec3(instance.world * glm::vec4(v.position, 1.0f)),
+                           normalMatrix * v.normal, v.uv, v.color});
+    }
+    for (std::size_t k = 0; k < planes.size() && polygon.size() >= 3; ++k) {
+        clipToPlane(polygon, planes[k], cut);
+        std::swap(polygon, cut);
+    }
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+        out.push_back(polygon[0]);
+        out.push_back(polygon[k]);
+        out.push_back(polygon[k + 1]);
+    }
+}
+
+glm::mat3 normalMatrixOf(const Instance& instance) {
+    return glm::transpose(glm::inverse(glm::mat3(instance.world)));
+}
+
+} // namespace
+
+std::vector<Vertex> clipPortal(const Scene& scene, const Portal& portal,
+                               const std::vector<glm::vec4>& planes) {
+    const Instance& instance = scene.instances[portal.instance];
+    const Primitive& primitive = scene.meshes[instance.mesh].primitives[portal.primitive];
+    const glm::mat3 normalMatrix = normalMatrixOf(instance);
+    std::vector<Vertex> out, polygon, cut;
+    for (const std::uint32_t t : portal.triangles)
+        appendClippedTriangle(instance, normalMatrix, primitive, 3 * std::size_t{t}, planes, out,
+                              polygon, cut);
+    return out;
+}
+
 ClippedGeometry clipGeometry(const Scene& scene, const std::vector<std::size_t>& list,
                              const std::vector<glm::vec4>& planes) {
     ClippedGeometry clipped;
     std::vector<Vertex> polygon, cut;
     for (const std::size_t i : list) {
         const Instance& instance = scene.instances[i];
-        const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(instance.world)));
+        const glm::mat3 normalMatrix = normalMatrixOf(instance);
         const Mesh& mesh = scene.meshes[instance.mesh];
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
             const Primitive& primitive = mesh.primitives[p];
@@ -275,23 +391,9 @@ ClippedGeometry clipGeometry(const Scene& scene, const std::vector<std::size_t>&
             if (kind == MaterialKind::Mirror || kind == MaterialKind::Glass)
                 continue;
             ClippedDraw draw{i, p, clipped.vertices.size(), 0};
-            for (std::size_t t = 0; t + 2 < primitive.indices.size(); t += 3) {
-                polygon.clear();
-                for (std::size_t k = 0; k < 3; ++k) {
-                    const Vertex& v = primitive.vertices[primitive.indices[t + k]];
-                    polygon.push_back({glm::vec3(instance.world * glm::vec4(v.position, 1.0f)),
-                                       normalMatrix * v.normal, v.uv, v.color});
-                }
-                for (std::size_t k = 0; k < planes.size() && polygon.size() >= 3; ++k) {
-                    clipToPlane(polygon, planes[k], cut);
-                    std::swap(polygon, cut);
-                }
-                for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
-                    clipped.vertices.push_back(polygon[0]);
-                    clipped.vertices.push_back(polygon[k]);
-                    clipped.vertices.push_back(polygon[k + 1]);
-                }
-            }
+            for (std::size_t t = 0; t + 2 < primitive.indices.size(); t += 3)
+                appendClippedTriangle(instance, normalMatrix, primitive, t, planes,
+                                      clipped.vertices, polygon, cut);
             draw.count = clipped.vertices.size() - draw.first;
             if (draw.count > 0)
                 clipped.draws.push_back(draw);

@@ -34,8 +34,8 @@ std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>&
                                   float volumeTolerance);
 
 // A warped view's culling planes, in world space (keep dot(plane, (x, 1)) >= 0): a point X
-// outside one of them is not seen. Parallel planes only (through a chain of planes of their own
-// only the clip plane culls: empty). A point X beyond the view's interfaces is drawn on the ray
+// outside one of them is not seen. Parallel planes only (chainCullingPlanes for a chain of
+// planes of their own). A point X beyond the view's interfaces is drawn on the ray
 // from the eye through its path's entry point P1 on the first plane, so P1 lies in Q, where
 // the view's frustum (grown by kRegionMarginTexels a side) meets that plane. In the plane of
 // incidence P1 lies on the segment from the eye's foot F to X's projection onto the plane, at
@@ -49,6 +49,18 @@ std::vector<std::size_t> drawList(const Scene& scene, const std::vector<Bounds>&
 // plane is the last interface's).
 constexpr float kRegionMarginTexels = 8.0f;
 std::vector<glm::vec4> warpCullingPlanes(const View& view, const std::vector<glm::vec4>& frustum);
+
+// The culling planes of a view warped through a chain of planes of their own: the rays from
+// the eye through kChainBoundaryRays points of each side of its image (grown by
+// kRegionMarginTexels a side), traced through the chain's planes, leave the last one as a
+// bundle of nearly concurrent lines (exactly so where the planes reflect). A point the view
+// draws lies on one of them, so inside their hull: for each two neighbouring boundary rays,
+// the plane through the first ray and the second's start, moved out until every traced ray
+// (those of the boundary and of a grid over the image) up to the view's far plane lies on its
+// kept side, and then by 1 % of that distance. Empty (only the clip plane culls) where fewer
+// than three boundary rays have a path.
+constexpr int kChainBoundaryRays = 8;
+std::vector<glm::vec4> chainCullingPlanes(const View& view);
 
 // A warped view's own geometry cut to where it can be seen, in world space: its instances'
 // triangles (`list`, mirrors and glass left out) clipped to `planes` (Sutherland-Hodgman, then
@@ -68,5 +80,9 @@ struct ClippedGeometry {
 };
 ClippedGeometry clipGeometry(const Scene& scene, const std::vector<std::size_t>& list,
                              const std::vector<glm::vec4>& planes);
+
+// The triangles of `portal` the same way (world space, three vertices a triangle).
+std::vector<Vertex> clipPortal(const Scene& scene, const Portal& portal,
+                               const std::vector<glm::vec4>& planes);
 
 } // namespace vitrum

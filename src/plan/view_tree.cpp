@@ -34,6 +34,7 @@ const char* toString(StopReason reason) {
     case StopReason::Budget: return "view budget";
     case StopReason::PixelBudget: return "pixel budget";
     case StopReason::OutOfRange: return "out of range";
+    case StopReason::LeftToFallback: return "left to the fallback";
     }
     return "?";
 }
@@ -66,6 +67,14 @@ void appendOwnPlane(WarpInterfaces& w, const Plane& plane) {
 }
 
 constexpr float kFaintWeight = 1.0f / 255.0f;
+
+// The budgets' rank of an exact reflection beside its fallback, and of the views under a
+// fallback, as shares of their worth: each shows only part of what it covers (the fallback
+// where the exact view has nothing; the exact view where its chain has paths). Against the
+// tracer (bench/accuracy.py at the default 128 views), halving both did best: the glass
+// cylinder's 24 faces no longer leave views under the fallbacks, and so pixels, black.
+constexpr float kExactPriority = 0.5f;
+constexpr float kUnderFallbackPriority = 0.5f;
 
 // The point of a convex polygon lying in `plane` nearest to `p`: p's foot on the plane where
 // that lies inside, else the nearest point of an edge. The polygon has a point.
@@ -107,11 +116,16 @@ float distanceToPolygon(const glm::vec3& p, const std::vector<glm::vec3>& polygo
 
 float maxComponent(const glm::vec3& v) { return std::max({v.x, v.y, v.z}); }
 
+// A reflection's candidate in a warped view: the only one, or one of the pair of an exact
+// (warped) reflection and the approximate one that fills where the exact one shows nothing.
+enum class SlotRole { Only, Fallback, Exact };
+
 // Where a candidate view goes: a layer of the parent's draw number `draw`.
 struct Slot {
     int parent = -1;
     size_t draw = 0;
     ViewKind kind = ViewKind::Reflection;
+    SlotRole role = SlotRole::Only;
 };
 
 // A view that could be made: complete but for its size, waiting for the budgets.
@@ -159,6 +173,7 @@ public:
         root.volume = medium.volume;
         root.medium = medium.ior;
         root.worth = static_cast<float>(root.width) * static_cast<float>(root.height);
+        root.priority = root.worth;
         tree_.views.push_back(root);
         // The most valuable candidate first, so that the budgets cut the least visible views.
         expand(0);
@@ -352,7 +367,7 @@ private:
                 return;
             }
             if (!addReflection({parent, drawIndex, ViewKind::Reflection}, view, portal, facing,
-                               approx, real, nearSide, weight))
+                               approx, real, nearSide, weight, draw.coverage))
                 draw.stop = stopOfLastAttempt_;
             return;
         }
@@ -379,10 +394,13 @@ private:
         const float reflectionWeight = view.weight * t * fMax;
         const float refractionWeight = view.weight * t * (1.0f - fMin) * maxComponent(tint);
         if (reflectionWeight >= kFaintWeight)
-            (void)addReflection({parent, drawIndex, ViewKind::Reflection}, view, portal, facing,
-                                approx, real, nearSide, reflectionWeight);
+            if (!addReflection({parent, drawIndex, ViewKind::Reflection}, view, portal, facing,
+                               approx, real, nearSide, reflectionWeight, draw.coverage) &&
+                stopOfLastAttempt_ == StopReason::LeftToFallback)
+                draw.stop = StopReason::LeftToFallback;
         if (fMin >= 1.0f) {
-            draw.stop = StopReason::TotalInternalReflection;
+            if (draw.stop == StopReason::None)
+                draw.stop = StopReason::TotalInternalReflection;
             return;
         }
         if (refractionWeight < kFaintWeight) {
@@ -395,14 +413,17 @@ private:
         const float worth = std::min(draw.coverage * refractionWeight, view.worth);
         if (mode == RefractionMode::Vertex &&
             !scene_.instances[portal.instance].portalSettings.refraction &&
-            worth < settings_.vertexMinWorth * static_cast<float>(settings_.width) *
-                        static_cast<float>(settings_.height))
+            worth < vertexMinWorthPixels())
             mode = RefractionMode::Axis;
         std::optional<WarpInterfaces> warp;
         if (mode == RefractionMode::Vertex) {
             warp = vertexWarp(view, facing, draw);
             if (!warp)
                 mode = RefractionMode::Axis; // too many planes: `axis`, see vertexWarp
+        }
+        if (view.coverage && !warp) {
+            draw.stop = StopReason::LeftToFallback;
+            return;
         }
         // The `axis` motion from the approximate camera: the fallback's camera, and a warped
         // child's approxView.
@@ -431,6 +452,7 @@ private:
         child.mode = mode;
         if (warp) {
             child.warp = *warp;
+            setChainStart(child);
             child.eye = view.eye; // exactly, not through an inverse
             child.approxView =
                 refraction.transform ? view.approxView * *refraction.transform : view.approxView;
@@ -552,43 +574,85 @@ private:
         const std::vector<glm::vec3>& onPlane;
     };
 
-    // A reflection child of `view` in `portal` (the plane `facing`, towards the eye). In a
-    // warped view, with RenderSettings::warpReflections, the reflection is one more plane of
-    // the view's chain (reflecting), seen from the real eye, as exact as the chain; elsewhere,
-    // or with the chain full, the mirrored camera (from the approximate one in a warped view,
-    // as `axis` would). Not by default: where the reflection shows only a sliver of a face
-    // (a glass cube's back face in the total internal reflection of a side face), all of that
-    // face's vertices lack a path and are clipped, and the sliver shows the background.
-    // True when the reflection became a candidate.
+    // A reflection child of `view` in `portal` (the plane `facing`, towards the eye, covering
+    // `portalPixels` of the final image): the mirrored camera (from the approximate one in a
+    // warped view, as `axis` would). In a warped view with RenderSettings::warpReflections,
+    // for views worth RenderSettings::vertexMinWorth, also the exact reflection: one more,
+    // reflecting, plane of the view's chain, seen from the real eye. Where the chain has no
+    // path to a vertex (a face the reflection shows only a sliver of, such as a glass cube's
+    // back face in the total internal reflection of a side face, has none at its corners), the
+    // exact view's image has nothing, and the approximate one fills it, pixel by pixel (View::
+    // coverage). The pair is worth the same; the approximate one, made first, goes first when a
+    // budget cuts between them. True when the reflection became a candidate.
     bool addReflection(const Slot& slot, const View& view, const Portal& portal,
                        const Plane& facing, const Base& approx, const Base& real,
-                       const glm::vec4& nearSide, float weight) {
-        std::optional<Candidate> candidate;
-        if (!settings_.warpReflections || view.warp.count == 0 ||
-            view.warp.count >= kMaxWarpInterfaces) {
-            candidate =
+                       const glm::vec4& nearSide, float weight, float portalPixels) {
+        // Under an exact reflection the approximate camera is its fallback's to use.
+        std::optional<Candidate> approximate;
+        if (!view.coverage)
+            approximate =
                 makeView(slot, view, portal, approx, mirrorMatrix(portal.plane), nearSide, weight);
-        } else {
+        std::optional<Candidate> exact;
+        const float worth = std::min(portalPixels * weight, view.worth);
+        if (settings_.warpReflections && view.warp.count > 0 &&
+            view.warp.count < kMaxWarpInterfaces && worth >= vertexMinWorthPixels()) {
             WarpInterfaces w = view.warp;
             appendOwnPlane(w, facing);
             w.indices[w.count + 1] = w.indices[w.count];
             w.reflections |= 1 << w.count;
             ++w.count;
-            candidate =
-                makeView(slot, view, portal, real, glm::mat4(1.0f), nearSide, weight, w.count);
-            if (candidate) {
-                View& child = candidate->view;
+            exact = makeView(slot, view, portal, real, glm::mat4(1.0f), nearSide, weight, w.count);
+            if (exact) {
+                View& child = exact->view;
                 child.warp = w;
                 child.eye = view.eye;
+                setChainStart(child);
                 child.mirrored = !view.mirrored; // the warp mirrors what it draws
                 child.approxView = view.approxView * mirrorMatrix(portal.plane);
                 child.approxEye = glm::vec3(glm::inverse(child.approxView)[3]);
+                if (approximate) {
+                    approximate->slot.role = SlotRole::Fallback;
+                    approximate->view.fallback = true;
+                    exact->slot.role = SlotRole::Exact;
+                    child.coverage = true;
+                    child.worth = approximate->view.worth;
+                    child.priority = approximate->view.priority * kExactPriority;
+                }
             }
         }
-        if (!candidate)
+        if (view.coverage && !exact) {
+            stopOfLastAttempt_ = StopReason::LeftToFallback;
             return false;
-        candidates_.push(std::move(*candidate));
+        }
+        if (!approximate && !exact)
+            return false;
+        for (std::optional<Candidate>* c : {&approximate, &exact})
+            if (*c)
+                candidates_.push(std::move(**c));
         return true;
+    }
+
+    // A chain view's WarpInterfaces::start: where the ray from its eye through the middle of
+    // its image meets the first plane (its frustum is fitted around rays that have a path).
+    static void setChainStart(View& view) {
+        WarpInterfaces& w = view.warp;
+        if (w.parallel || w.count == 0)
+            return;
+        const glm::vec4 middle = glm::inverse(view.projection * view.view) *
+                                 glm::vec4(0.0f, 0.0f, -1.0f, 1.0f);
+        const glm::vec3 direction = glm::vec3(middle) / middle.w - view.eye;
+        const glm::vec3 n = w.planeNormal(0);
+        const float towards = -glm::dot(n, direction);
+        const float height = glm::dot(n, view.eye) + w.offsets[0];
+        w.hasStart = towards > 1e-9f * glm::length(direction) && height > 0.0f;
+        if (w.hasStart)
+            w.start = view.eye + direction * (height / towards);
+    }
+
+    // RenderSettings::vertexMinWorth in final-image pixels: warped views are worth at least it.
+    float vertexMinWorthPixels() const {
+        return settings_.vertexMinWorth * static_cast<float>(settings_.width) *
+               static_cast<float>(settings_.height);
     }
 
     // A child view seen through `portal` in `slot`, with the frustum narrowed to the visible
@@ -611,6 +675,8 @@ private:
         child.mirrored = view.mirrored != (glm::determinant(glm::mat3(worldTransform)) < 0.0f);
         child.volume = view.volume;
         child.medium = view.medium;
+        child.coverage = view.coverage;
+        child.fallback = view.fallback;
         child.weight = weight;
         child.eye = glm::vec3(glm::inverse(child.view)[3]);
         child.approxView = child.view;
@@ -668,6 +734,8 @@ private:
         // Seen through its parent's portal, a view is never worth more than its parent (the
         // portal's estimated area is not clipped to the parent's portal).
         child.worth = std::min(candidate.portalPixels * weight, view.worth);
+        child.priority =
+            std::min(child.worth * (view.fallback ? kUnderFallbackPriority : 1.0f), view.priority);
         candidate.order = nextOrder_++;
         return candidate;
     }
@@ -735,19 +803,38 @@ private:
             cut = StopReason::Budget;
         else if (leastPortalPixels_ + least > settings_.maxPortalPixels)
             cut = StopReason::PixelBudget;
+        // An exact reflection goes only with its fallback (made first); cut, or without it,
+        // the fallback alone shows the reflection.
+        const bool exactAlone = c.slot.role == SlotRole::Exact && draw.reflectionFallback < 0;
+        if (c.slot.role == SlotRole::Exact && (cut != StopReason::None || exactAlone)) {
+            if (!exactAlone) {
+                draw.reflection = draw.reflectionFallback;
+                draw.reflectionFallback = -1;
+            }
+            if (cut != StopReason::None) {
+                if (exactAlone && draw.stop == StopReason::None)
+                    draw.stop = cut;
+                ++(cut == StopReason::Budget ? budget.cutByViews : budget.cutByPixels);
+                budget.highestCutPriority = std::max(budget.highestCutPriority, c.view.priority);
+            }
+            return;
+        }
         if (cut != StopReason::None) {
             if (draw.stop == StopReason::None)
                 draw.stop = cut;
             ++(cut == StopReason::Budget ? budget.cutByViews : budget.cutByPixels);
-            budget.highestCutWorth = std::max(budget.highestCutWorth, c.view.worth);
+            budget.highestCutPriority = std::max(budget.highestCutPriority, c.view.priority);
             return;
         }
         leastPortalPixels_ += least;
         View& child = c.view;
         setSize(child, sizing, 1.0);
-        budget.lowestWorth = made == 0 ? child.worth : std::min(budget.lowestWorth, child.worth);
+        budget.lowestPriority =
+            made == 0 ? child.priority : std::min(budget.lowestPriority, child.priority);
         const int index = static_cast<int>(tree_.views.size());
-        (c.slot.kind == ViewKind::Reflection ? draw.reflection : draw.refraction) = index;
+        (c.slot.kind == ViewKind::Refraction  ? draw.refraction
+         : c.slot.role == SlotRole::Fallback ? draw.reflectionFallback
+                                             : draw.reflection) = index;
         tree_.views[c.slot.parent].children.push_back(index);
         tree_.views.push_back(std::move(child)); // `draw` is invalid from here on
         sizings_.push_back(sizing);
@@ -819,7 +906,8 @@ private:
     // that plans do not depend on the queue's ordering).
     struct MoreValuable {
         bool operator()(const Candidate& a, const Candidate& b) const {
-            return a.view.worth != b.view.worth ? a.view.worth < b.view.worth : a.order > b.order;
+            return a.view.priority != b.view.priority ? a.view.priority < b.view.priority
+                                                      : a.order > b.order;
         }
     };
     std::priority_queue<Candidate, std::vector<Candidate>, MoreValuable> candidates_;
@@ -835,6 +923,23 @@ ViewTree planViews(const Scene& scene, const Camera& camera, const RenderSetting
 
 namespace {
 
+std::string formatPixels(float pixels) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f px", static_cast<double>(pixels));
+    return text;
+}
+
+// Whether view `i` is the fallback of an exact reflection (PortalDraw::reflectionFallback).
+bool isReflectionFallback(const ViewTree& tree, size_t i) {
+    const int parent = tree.views[i].parent;
+    if (parent < 0)
+        return false;
+    const std::vector<PortalDraw>& draws = tree.views[static_cast<size_t>(parent)].portals;
+    return std::any_of(draws.begin(), draws.end(), [&](const PortalDraw& d) {
+        return d.reflectionFallback == static_cast<int>(i);
+    });
+}
+
 void describeView(const ViewTree& tree, const Scene& scene, size_t i, std::string& out) {
     char line[512];
     {
@@ -843,17 +948,20 @@ void describeView(const ViewTree& tree, const Scene& scene, size_t i, std::strin
         std::snprintf(
             line, sizeof line,
             "%*sview %zu: %s%s%s%s eye %s looking %s, %s, %dx%d, depth %d, weight %.3f, worth "
-            "%.1f px\n",
+            "%.1f px%s\n",
             2 * v.depth, "", i, toString(v.kind),
             v.portal >= 0 ? (" of " + scene.portals[v.portal].name).c_str() : "",
             v.kind == ViewKind::Refraction ? (std::string(" (") + toString(v.mode) + ")").c_str()
+            : v.warp.count > 0             ? " (warped)"
+            : isReflectionFallback(tree, i) ? " (fallback)"
                                            : "",
             v.mirrored ? " mirrored" : "", formatVec3(v.eye).c_str(), formatVec3(forward).c_str(),
             v.volume >= 0 ? ("in " + scene.instances[v.volume].name +
                              " n=" + std::to_string(v.medium).substr(0, 5))
                                 .c_str()
                           : "in air",
-            v.width, v.height, v.depth, v.weight, v.worth);
+            v.width, v.height, v.depth, v.weight, v.worth,
+            v.priority < v.worth ? (", ranked at " + formatPixels(v.priority)).c_str() : "");
         out += line;
         for (const PortalDraw& d : v.portals)
             if (d.stop != StopReason::None) {
@@ -876,8 +984,8 @@ std::string describe(const ViewTree& tree, const Scene& scene) {
     char line[512];
     std::snprintf(line, sizeof line,
                   "budgets: %zu portal views, %.3f Mpx of portal images; the least valuable view "
-                  "made is worth %.2f px\n",
-                  tree.views.size() - 1, static_cast<double>(b.portalPixels) * 1e-6, b.lowestWorth);
+                  "made ranks at %.2f px\n",
+                  tree.views.size() - 1, static_cast<double>(b.portalPixels) * 1e-6, b.lowestPriority);
     out += line;
     if (b.imageScale < 1.0f) {
         std::snprintf(line, sizeof line,
@@ -888,8 +996,9 @@ std::string describe(const ViewTree& tree, const Scene& scene) {
     if (b.cutByViews + b.cutByPixels > 0) {
         std::snprintf(line, sizeof line,
                       "cut: %d candidates by the view budget, %d by the pixel budget; the most "
-                      "valuable of them was worth %.2f px\n",
-                      b.cutByViews, b.cutByPixels, b.highestCutWorth);
+                      "valuable of them ranked at %.2f px (a view ranks at its worth, at half of "
+                      "it for an exact reflection and under a fallback)\n",
+                      b.cutByViews, b.cutByPixels, b.highestCutPriority);
         out += line;
     }
     return out;

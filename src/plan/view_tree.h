@@ -30,6 +30,9 @@ enum class StopReason {
     Budget,                  // RenderSettings::maxViews reached by more valuable views
     PixelBudget,             // RenderSettings::maxPortalPixels spent on more valuable views
     OutOfRange,              // farther than its range (RenderSettings::portalRange)
+    // In a view under an exact reflection (View::coverage), a child that could only be made
+    // approximately: left to the fallback of that reflection, which makes it so itself.
+    LeftToFallback,
 };
 const char* toString(StopReason reason);
 
@@ -41,6 +44,10 @@ struct PortalDraw {
     int portal = -1;     // index into Scene::portals
     int reflection = -1; // index of the reflection view in ViewTree::views, or -1
     int refraction = -1; // index of the refraction view, or -1
+    // With a warped (exact) reflection view: the reflection as the approximate camera sees it
+    // (View::approxView), shown where the exact view's image has nothing (a chain with no path
+    // to what lies there, View::coverage); -1 otherwise.
+    int reflectionFallback = -1;
     float nNear = 1.0f;  // index on the viewer's side of the portal
     float nFar = 1.0f;   // index on the far side (the material's for thin glass: Fresnel only)
     StopReason stop = StopReason::None;
@@ -71,6 +78,10 @@ struct View {
     // above it) times its weight; the root's is its pixel count. The budgets go to the most
     // valuable views first.
     float worth = 0.0f;
+    // What the budgets rank it by: its worth, but less for an exact reflection beside its
+    // fallback and for what lies under a fallback (kExactPriority, kUnderFallbackPriority),
+    // never more than its parent's.
+    float priority = 0.0f;
     glm::vec3 eye{0.0f}; // the (virtual) eye in world space
     // Final-image pixels one pixel of this view's image stands for (area ratio; 1 for the
     // root), so that a deep view's portals are judged by their size on screen.
@@ -95,6 +106,13 @@ struct View {
     // Elsewhere the view's own camera.
     glm::mat4 approxView{1.0f};
     glm::vec3 approxEye{0.0f};
+    // A warped reflection with a fallback (PortalDraw::reflectionFallback), or a view under
+    // one: its image's alpha is the share of each texel that shows something (0 where a chain
+    // had no path), colour premultiplied by it, so that the fallback fills the rest.
+    bool coverage = false;
+    // The fallback of an exact reflection (PortalDraw::reflectionFallback), or a view under
+    // one: shown only where the exact view has nothing.
+    bool fallback = false;
     std::vector<int> children;
     std::vector<PortalDraw> portals; // portals drawn specially here; other glass is hidden
 };
@@ -105,8 +123,9 @@ struct PlanBudget {
     float imageScale = 1.0f;      // adaptive images' sides over their size without the pixel budget
     int cutByViews = 0;           // candidates cut by RenderSettings::maxViews
     int cutByPixels = 0;          // by RenderSettings::maxPortalPixels
-    float lowestWorth = 0.0f;     // of the views made (0 with none)
-    float highestCutWorth = 0.0f; // of the candidates cut (0 with none)
+    // View::priority (the worth, but for an exact reflection and under a fallback):
+    float lowestPriority = 0.0f;     // of the views made (0 with none)
+    float highestCutPriority = 0.0f; // of the candidates cut (0 with none)
 };
 
 struct ViewTree {

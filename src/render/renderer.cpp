@@ -38,6 +38,7 @@ struct ChildImage {
     const PortalTarget* target = nullptr;
     glm::mat4 viewProjection{1.0f};
     bool warped = false;
+    bool coverage = false; // View::coverage: its alpha is what share of a texel shows something
     std::uint64_t kept = 0; // the image cache's entry shown, 0 for an image drawn this frame
     // Fading from the image shown before (RenderSettings::fadeSeconds): it, its camera, and
     // its weight, 0 for none.
@@ -48,7 +49,8 @@ struct ChildImage {
     // or its rectangle in an atlas.
     glm::vec4 rect{0.0f, 0.0f, 1.0f, 1.0f};
 };
-// A view's child images by (portal draw, layer: 0 reflection, 1 refraction).
+// A view's child images by (portal draw, layer: 0 reflection, 1 refraction, 2 the reflection's
+// fallback, PortalDraw::reflectionFallback).
 using ChildImages = std::map<std::pair<size_t, int>, ChildImage>;
 
 // Whether a path stopped for `stop` was cut by the view or the pixel budget.
@@ -69,6 +71,18 @@ bool showsLatestImage(StopReason stop, const RenderSettings& settings) {
 // of portals and kinds from the root ("/3r/7t").
 std::string childViewKey(const std::string& parent, int portal, bool reflection) {
     return parent + "/" + std::to_string(portal) + (reflection ? "r" : "t");
+}
+
+// The key of view `v` seen from the view keyed `parent`: an exact (warped) reflection's ends
+// in "w", its fallback's as any reflection's.
+std::string childViewKey(const std::string& parent, const View& v) {
+    const bool reflection = v.kind == ViewKind::Reflection;
+    return childViewKey(parent, v.portal, reflection) + (reflection && v.warp.count > 0 ? "w" : "");
+}
+
+// The child view that layer `layer` of ChildImages shows for `draw`, or -1.
+int layerChild(const PortalDraw& draw, int layer) {
+    return layer == 0 ? draw.reflection : layer == 1 ? draw.refraction : draw.reflectionFallback;
 }
 
 // A portal's name as part of a file name: node names may hold anything, '/' and ".." too.
@@ -235,7 +249,7 @@ struct Renderer::Impl {
         std::vector<glm::vec4> planes = cullingPlanes(view);
         const std::vector<std::size_t> list =
             drawList(scene, bounds, view, planes, volumeTolerance);
-        if (geometry == ProgramKey::kWarp) {
+        if (geometry == ProgramKey::kWarp || (geometry == ProgramKey::kChain && !planes.empty())) {
             drawClippedGeometry(view, list, std::move(planes), stats);
             return;
         }
@@ -259,9 +273,11 @@ struct Renderer::Impl {
         }
     }
 
-    // A view warped through parallel planes: its geometry cut on the CPU to where it can be
-    // seen (clipGeometry), so that the tessellator gets about the part of each triangle that
-    // reaches the image, not a wall many times the image's size at the largest level. In world
+    // A warped view: its geometry cut on the CPU to where it can be seen (clipGeometry), so
+    // that the tessellator gets about the part of each triangle that reaches the image, not a
+    // wall many times the image's size at the largest level. Through a chain, a wall whose
+    // corners all lack a path would otherwise be clipped whole: the vertices with one are
+    // those the tessellation puts in the part seen. In world
     // space: the instances' transforms are applied already. One draw a patch: llvmpipe's draw
     // module goes over all of a draw's vertices again each time its buffer of tessellated
     // vertices fills, which cut triangles, many to a draw, made slower than the whole ones.
@@ -320,6 +336,15 @@ struct Renderer::Impl {
                                 : fresnel == FresnelMode::Exact ? shader::kFresnelExact
                                                                 : shader::kFresnelNone;
         const bool grid = settings.mapping.kind == Mapping::Kind::Grid;
+        // Through a chain, each portal cut to where the view can see (drawClippedGeometry):
+        // a face whose corners all lack a path would otherwise be clipped whole.
+        std::vector<glm::vec4> portalPlanes;
+        if (geometry == ProgramKey::kChain) {
+            portalPlanes = cullingPlanes(view);
+            if (!portalPlanes.empty())
+                portalPlanes.push_back(view.clipPlane +
+                                       glm::vec4(0.0f, 0.0f, 0.0f, volumeTolerance));
+        }
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];
             const Portal& portal = scene.portals[draw.portal];
@@ -339,6 +364,15 @@ struct Renderer::Impl {
                 continue;
             if ((opacity[d] < 1.0f) != fadingGlass || opacity[d] <= 0.0f)
                 continue;
+            std::vector<Vertex> cutPortal;
+            if (!portalPlanes.empty()) {
+                cutPortal = clipPortal(scene, portal, portalPlanes);
+                if (cutPortal.empty())
+                    continue;
+                glNamedBufferData(clippedVertices.id(),
+                                  static_cast<GLsizeiptr>(cutPortal.size() * sizeof(Vertex)),
+                                  cutPortal.data(), GL_STREAM_DRAW);
+            }
             if (fadingGlass)
                 glBlendColor(0.0f, 0.0f, 0.0f, opacity[d]);
             const ChildImages::const_iterator layers[2] = {images.find({d, 0}),
@@ -369,7 +403,7 @@ struct Renderer::Impl {
                                           layers[layer]->second.previous->colour.id());
                     }
                 }
-                setInstance(portal.instance, view);
+                setInstance(portal.instance, view, !cutPortal.empty());
                 glUniform1i(shader::kFresnelMode, fresnelMode);
                 if (grid)
                     glUniform1i(shader::kGridSize, settings.mapping.gridSize);
@@ -408,6 +442,7 @@ struct Renderer::Impl {
                                           image->second.target->points.id());
                 }
                 glUniform1i(shader::kWarpedLookup, warpedLookup);
+                bindReflectionFallback(images, d, layers, settings);
                 glUniform4fv(shader::kReflectionRect, 1, glm::value_ptr(rects[0]));
                 glUniform4fv(shader::kRefractionRect, 1, glm::value_ptr(rects[1]));
                 glUniformMatrix4fv(shader::kReflectionMatrix, 1, GL_FALSE,
@@ -420,15 +455,48 @@ struct Renderer::Impl {
                                       this->grid.id(),
                                       static_cast<GLintptr>(grids.offsets[index][d]),
                                       static_cast<GLsizeiptr>(grids.bytesPerDraw));
-                glBindVertexArray(gpuPortal.vertexArray.id());
-                glDrawElements(primitives, gpuPortal.indexCount, GL_UNSIGNED_INT, nullptr);
-                stats.trianglesDrawn += static_cast<size_t>(gpuPortal.indexCount / 3);
-                ++stats.drawCalls;
+                if (cutPortal.empty()) {
+                    glBindVertexArray(gpuPortal.vertexArray.id());
+                    glDrawElements(primitives, gpuPortal.indexCount, GL_UNSIGNED_INT, nullptr);
+                    stats.trianglesDrawn += static_cast<size_t>(gpuPortal.indexCount / 3);
+                    ++stats.drawCalls;
+                } else {
+                    // One draw a patch, as drawClippedGeometry does.
+                    glBindVertexArray(clippedArray.id());
+                    for (std::size_t k = 0; k < cutPortal.size(); k += 3)
+                        glDrawArrays(primitives, static_cast<GLint>(k), 3);
+                    stats.trianglesDrawn += cutPortal.size() / 3;
+                    stats.drawCalls += cutPortal.size() / 3;
+                }
             }
             if (!fadingGlass)
                 endPasses(passes);
         }
         glBindVertexArray(0);
+    }
+
+    // The uniforms and textures of draw `d`'s coverage: which of its layers' images (`layers`,
+    // found in `images`) carry it, and an exact reflection's fallback image.
+    void bindReflectionFallback(const ChildImages& images, size_t d,
+                                const ChildImages::const_iterator (&layers)[2],
+                                const RenderSettings& settings) {
+        int childCoverage = 0;
+        for (int layer = 0; layer < 2; ++layer)
+            if (layers[layer] != images.end() && layers[layer]->second.coverage)
+                childCoverage |= 1 << layer;
+        glUniform1i(shader::kChildCoverage, childCoverage);
+        const auto fallback = images.find({d, 2});
+        const bool present = fallback != images.end() && layers[0] != images.end();
+        glUniform1i(shader::kHasReflectionFallback, present ? 1 : 0);
+        if (!present)
+            return;
+        glUniformMatrix4fv(shader::kReflectionFallbackMatrix, 1, GL_FALSE,
+                           glm::value_ptr(fallback->second.viewProjection));
+        glUniform4fv(shader::kReflectionFallbackRect, 1, glm::value_ptr(fallback->second.rect));
+        glBindTextureUnit(shader::kReflectionFallbackUnit, fallback->second.target->colour.id());
+        if (settings.writePoints)
+            glBindTextureUnit(shader::kReflectionFallbackPointsUnit,
+                              fallback->second.target->points.id());
     }
 
     // Glass fading in or out (opacity between 0 and 1) over the view's geometry: its depth
@@ -456,6 +524,7 @@ struct Renderer::Impl {
         glUniform4fv(shader::kClipPlane, 1, glm::value_ptr(v.clipPlane));
         glUniform3fv(shader::kEyePosition, 1, glm::value_ptr(v.eye));
         glUniform1f(shader::kLayerTime, static_cast<float>(frameSeconds));
+        glUniform1i(shader::kCoverageOutput, v.coverage ? 1 : 0);
         if (!warped)
             return;
         const glm::vec2 finalSize = finalImageSize(v);
@@ -467,6 +536,9 @@ struct Renderer::Impl {
         glUniform1i(shader::kWarpParallel, v.warp.parallel ? 1 : 0);
         glUniform3fv(shader::kWarpNormals, kMaxWarpInterfaces, glm::value_ptr(v.warp.normals[0]));
         glUniform1i(shader::kWarpReflections, v.warp.reflections);
+        glUniform1i(shader::kCoverageView, v.coverage ? 1 : 0);
+        glUniform3fv(shader::kWarpStart, 1, glm::value_ptr(v.warp.start));
+        glUniform1i(shader::kWarpHasStart, v.warp.hasStart ? 1 : 0);
         glUniform1i(shader::kVolumePlaneCount, static_cast<GLint>(volumePlanes.size()));
         if (!volumePlanes.empty())
             glUniform4fv(shader::kVolumePlanes, static_cast<GLsizei>(volumePlanes.size()),
@@ -516,6 +588,9 @@ struct Renderer::Impl {
     // (Eq. 1's +): drawn where the first one drew (its depth, equal), blended by the pass's
     // operator, the alpha channel kept; the points output is the first pass's.
     void beginPass(const std::vector<MaterialPass>& passes, size_t i) {
+        // The first pass writes the coverage as its alpha, which the blends of the others
+        // keep; theirs is the pass's own, which the blend may use.
+        glUniform1i(shader::kCoverageOutput, view->coverage && i == 0 ? 1 : 0);
         if (i == 0)
             return;
         if (i == 1) {
@@ -584,6 +659,12 @@ struct Renderer::Impl {
         } else {
             clearTarget(framebuffer, settings);
         }
+        // A coverage view's image starts with nothing (its alpha 0), not the background: where
+        // it stays so, the fallback above shows through (View::coverage).
+        if (view.coverage) {
+            const glm::vec4 nothing(0.0f);
+            glClearNamedFramebufferfv(framebuffer, GL_COLOR, 0, glm::value_ptr(nothing));
+        }
         setView(view, atlasOrigin.value_or(glm::ivec2(0)));
         profiler.mark(FrameProfiler::kCleared);
         // Portals first: a portal's pixels show only its images, so whatever lies behind it
@@ -635,12 +716,13 @@ struct Renderer::Impl {
         if (reuseImages)
             if (const auto* kept = imageCache.find(cacheView(tree, child),
                                                    settings.cacheMaxErrorPixels, frameNumber))
-                return ChildImage{kept->image.get(), kept->view.viewProjection, warped, kept->id};
+                return ChildImage{kept->image.get(), kept->view.viewProjection, warped,
+                                  view.coverage, kept->id};
         Result<PortalTarget*> image = drawSubtree(tree, child, settings, stats);
         if (!image)
             return image.error();
         drawn.push_back({*image, child, {}});
-        return ChildImage{*image, view.projection * view.view, warped};
+        return ChildImage{*image, view.projection * view.view, warped, view.coverage};
     }
 
     // Draws the subtree under `index` children first; returns the view's own target (none for
@@ -660,13 +742,15 @@ struct Renderer::Impl {
                 opacity[d] = glassOpacity(viewKeys[static_cast<size_t>(index)] + "|" +
                                               std::to_string(draw.portal),
                                           hiddenGlass, settings);
-            for (int layer = 0; layer < 2; ++layer) {
-                const int child = layer == 0 ? draw.reflection : draw.refraction;
+            for (int layer = 0; layer < 3; ++layer) {
+                const int child = layerChild(draw, layer);
                 if (child >= 0) {
                     Result<ChildImage> image = childImage(tree, child, settings, stats, drawn);
                     if (!image)
                         return image.error();
                     images[{d, layer}] = *image;
+                } else if (layer == 2) {
+                    continue;
                 } else if (keepImages && (showsLatestImage(draw.stop, settings) ||
                                           (hiddenGlass && opacity[d] > 0.0f))) {
                     if (const auto* latest =
@@ -674,9 +758,10 @@ struct Renderer::Impl {
                                                            draw.portal, layer == 0),
                                               draw.portal, layer == 0, frameNumber))
                         images[{d, layer}] = ChildImage{
-                            latest->image.get(), latest->view.viewProjection, false, latest->id};
+                            latest->image.get(), latest->view.viewProjection, false, false,
+                            latest->id};
                 }
-                if (keepImages) {
+                if (keepImages && layer < 2) {
                     const std::string key = viewKeys[static_cast<size_t>(index)] + "|" +
                                             std::to_string(draw.portal) + (layer ? "t" : "r");
                     fade(key, images, {d, layer}, settings);
@@ -775,16 +860,16 @@ struct Renderer::Impl {
         ChildImages images;
         const View& view = tree.views[static_cast<size_t>(index)];
         for (size_t d = 0; d < view.portals.size(); ++d)
-            for (int layer = 0; layer < 2; ++layer) {
-                int child = layer == 0 ? view.portals[d].reflection : view.portals[d].refraction;
-                if (child < 0)
+            for (int layer = 0; layer < 3; ++layer) {
+                int child = layerChild(view.portals[d], layer);
+                if (child < 0 && layer < 2)
                     child = standIn(tree, index, d, layer, placed, settings);
                 if (child < 0)
                     continue;
                 const View& c = tree.views[static_cast<size_t>(child)];
                 const Placed& p = placed[static_cast<size_t>(child)];
                 const glm::vec2 size(p.target->width, p.target->height);
-                ChildImage image{p.target, c.projection * c.view, c.warp.count > 0};
+                ChildImage image{p.target, c.projection * c.view, c.warp.count > 0, c.coverage};
                 image.rect =
                     glm::vec4(glm::vec2(p.origin) / size, glm::vec2(c.width, c.height) / size);
                 images[{d, layer}] = image;
@@ -1024,8 +1109,7 @@ struct Renderer::Impl {
         viewKeys.assign(tree.views.size(), std::string());
         for (size_t i = 1; i < tree.views.size(); ++i) {
             const View& v = tree.views[i];
-            viewKeys[i] = childViewKey(viewKeys[static_cast<size_t>(v.parent)], v.portal,
-                                       v.kind == ViewKind::Reflection);
+            viewKeys[i] = childViewKey(viewKeys[static_cast<size_t>(v.parent)], v);
         }
     }
 

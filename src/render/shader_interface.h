@@ -59,11 +59,20 @@ namespace vitrum::shader {
     X(kPreviousWeights, previousWeights, 76)                                                       \
     X(kLayerTime, layerTime, 77)                                                                   \
     X(kReflectionRect, reflectionRect, 78)                                                         \
-    X(kRefractionRect, refractionRect, 79)
+    X(kRefractionRect, refractionRect, 79)                                                         \
+    X(kCoverageOutput, coverageOutput, 80)                                                         \
+    X(kChildCoverage, childCoverage, 81)                                                           \
+    X(kHasReflectionFallback, hasReflectionFallback, 82)                                           \
+    X(kReflectionFallbackMatrix, reflectionFallbackMatrix, 83)                                     \
+    X(kReflectionFallbackRect, reflectionFallbackRect, 84)                                         \
+    X(kWarpStart, warpStart, 85)                                                                   \
+    X(kWarpHasStart, warpHasStart, 86)                                                             \
+    X(kCoverageView, coverageView, 87)
 
-// Units 0 to 9 are vitrum's own (8 and 9: the portal images again, through a mipmapping
-// sampler, for blur()); a layer expression's pass samples its glTF textures (its texture(i)
-// layers) from unit 10 on, one each.
+// Units 0 to 11 are vitrum's own (8 and 9: the portal images again, through a mipmapping
+// sampler, for blur(); 10 and 11: an exact reflection's fallback, PortalDraw::
+// reflectionFallback); a layer expression's pass samples its glTF textures (its texture(i)
+// layers) from unit 12 on, one each.
 #define VITRUM_SHADER_TEXTURE_UNITS(X)                                                             \
     X(kBaseColorTextureUnit, baseColorTexture, 0)                                                  \
     X(kReflectionImageUnit, reflectionImage, 1)                                                    \
@@ -75,7 +84,9 @@ namespace vitrum::shader {
     X(kFrameImageUnit, frameImage, 7)                                                              \
     X(kReflectionBlurUnit, reflectionBlur, 8)                                                      \
     X(kRefractionBlurUnit, refractionBlur, 9)                                                      \
-    X(kLayerTexturesUnit, layerTextures, 10)
+    X(kReflectionFallbackUnit, reflectionFallback, 10)                                             \
+    X(kReflectionFallbackPointsUnit, reflectionFallbackPoints, 11)                                 \
+    X(kLayerTexturesUnit, layerTextures, 12)
 
 // Lights: a uniform block where the shader lists them, else a storage buffer (both binding 0,
 // the same buffer); the grid mapping's storage buffer.

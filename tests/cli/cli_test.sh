@@ -164,7 +164,7 @@ expect_output "split into passes of one unit" "^rendered $work/layered.gltf" ren
 expect_refusal "a misspelt layer" "^vitrum: error: $work/misspelt.gltf: materials\[0\] \"tile\": extras.vitrum.layers, column 8: unknown layer 'lightning' \(layers: base," render "$work/misspelt.gltf" "${out[@]}"
 expect_refusal "a split blending cannot form (Eq. 4)" "^vitrum: error: $work/eq4.gltf: material 'tile': extras.vitrum.layers, column 27: '\*' joins terms that each need passes of their own \(2 and 2 texture units, 1 a pass\)" render "$work/eq4.gltf" --texture-units 1 "${out[@]}"
 expect_refusal "texture units out of range" "^vitrum: error: --texture-units 300: must be 1 to 256, or 0 for all this GL has$" render --texture-units 300 "${out[@]}"
-expect_refusal "more texture units than this GL has" "^vitrum: error: texture units 250: this GL allows 1 to [0-9]+ a pass \(GL_MAX_TEXTURE_IMAGE_UNITS [0-9]+, less the 10 vitrum keeps\)$" render --texture-units 250 "${out[@]}"
+expect_refusal "more texture units than this GL has" "^vitrum: error: texture units 250: this GL allows 1 to [0-9]+ a pass \(GL_MAX_TEXTURE_IMAGE_UNITS [0-9]+, less the 12 vitrum keeps\)$" render --texture-units 250 "${out[@]}"
 expect_refusal "a negative time" "^vitrum: error: --time -1: must be 0 to 1000000 seconds$" render --time -1 "${out[@]}"
 # Outputs are checked before the scene is read: nothing is rendered, nothing left behind.
 mkdir -p "$work/a_folder"

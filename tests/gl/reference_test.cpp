@@ -41,6 +41,49 @@ Pair renderBoth(const Scene& scene, const Camera& camera, RenderSettings setting
     return out;
 }
 
+// The rasterizer's geometric error against the tracer's points (compare --points, search 16
+// pixels) from one camera at one size, frame after frame with different settings.
+class GeometricErrors {
+public:
+    GeometricErrors(const Scene& scene, const Camera& camera, int width, int height)
+        : camera_(camera), width_(width), height_(height) {
+        TraceSettings trace;
+        trace.width = width;
+        trace.height = height;
+        trace.maxDepth = 6;
+        Result<TraceResult> truth = traceFrame(scene, camera, trace);
+        EXPECT_TRUE(truth) << truth.error().message;
+        if (truth)
+            truth_ = std::move(*truth);
+        Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+        EXPECT_TRUE(renderer) << renderer.error().message;
+        if (renderer)
+            renderer_ = std::move(*renderer);
+    }
+
+    RenderSettings settings() const { return test::sized(width_, height_); }
+
+    GeometricError of(RenderSettings settings) {
+        settings.writePoints = true;
+        if (!renderer_ || !renderer_->renderFrame(camera_, settings)) {
+            ADD_FAILURE() << "no frame";
+            return {};
+        }
+        Result<FramePoints> drawn = renderer_->readPoints();
+        EXPECT_TRUE(drawn);
+        Result<GeometricError> e =
+            geometricError(drawn->points, truth_.points, &truth_.mask, 16);
+        EXPECT_TRUE(e) << e.error().message;
+        return e ? *e : GeometricError{};
+    }
+
+private:
+    Camera camera_;
+    int width_, height_;
+    TraceResult truth_;
+    std::unique_ptr<Renderer> renderer_;
+};
+
 TEST(Reference, UnlitPanelsAreIdenticalInBoth) {
     Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/unlit_panels.gltf");
     ASSERT_TRUE(scene) << scene.error().message;
@@ -193,29 +236,65 @@ TEST(Reference, VertexModeDrawsThePoolFloorWithinAPixelOfTheTruth) {
     Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/water_pool.glb");
     ASSERT_TRUE(scene) << scene.error().message;
     const Camera camera = lookingAt({0.0f, 1.8f, 2.1f}, {0.0f, -1.2f, 0.0f}, 22.0f);
-    TraceSettings trace;
-    trace.width = 160;
-    trace.height = 120;
-    trace.maxDepth = 6;
-    Result<TraceResult> truth = traceFrame(*scene, camera, trace);
-    ASSERT_TRUE(truth) << truth.error().message;
-    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(*scene);
-    ASSERT_TRUE(renderer) << renderer.error().message;
+    GeometricErrors errors(*scene, camera, 160, 120);
     auto errorOf = [&](RefractionMode mode) {
-        RenderSettings settings = test::sized(trace.width, trace.height);
+        RenderSettings settings = errors.settings();
         settings.refraction = mode;
-        settings.writePoints = true;
-        EXPECT_TRUE((*renderer)->renderFrame(camera, settings));
-        Result<FramePoints> drawn = (*renderer)->readPoints();
-        EXPECT_TRUE(drawn);
-        Result<GeometricError> e = geometricError(drawn->points, truth->points, &truth->mask, 16);
-        EXPECT_TRUE(e) << e.error().message;
-        return *e;
+        return errors.of(settings);
     };
     const GeometricError vertex = errorOf(RefractionMode::Vertex);
     EXPECT_GT(vertex.measured, 10000u); // the surface fills most of the view
     EXPECT_LT(vertex.mean, 1.0);
     EXPECT_GT(errorOf(RefractionMode::Paper).mean, 2.0);
+}
+
+// RenderSettings::warpReflections: the glass cube's total internal reflections drawn exactly,
+// each beside its `axis` fallback. Through the front face, head-on, a side face's reflection is
+// a sliver whose chain has a path to little of what it shows; before the fallback that sliver
+// showed the background (masked PSNR 26.7 dB fell to 16.8), now no masked pixel does where the
+// truth does not. Seen across its corner, the exact chains take the cube's mean geometric error
+// well below `axis`'s (at 480x270 from 4.0 to 1.0 px, docs/ACCURACY.md; here, at 240x135,
+// from 3.1 to 1.75 px).
+TEST(Reference, AnExactReflectionsFallbackFillsWhatItsChainHasNoPathTo) {
+    Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    ASSERT_TRUE(scene) << scene.error().message;
+    const Camera* front = scene->findCamera("front");
+    const Camera* corner = scene->findCamera("corner");
+    ASSERT_TRUE(front && corner);
+    const Pair pair = renderBoth(*scene, *front, test::sized(240, 135));
+    ASSERT_FALSE(pair.reference.rgba.empty());
+    const glm::vec3 background = scene->settings.background;
+    const int code[3] = {encodeSrgb8(background.r), encodeSrgb8(background.g),
+                         encodeSrgb8(background.b)};
+    auto near = [&](const std::uint8_t* p, int within) {
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(static_cast<int>(p[c]) - code[c]) > within)
+                return false;
+        return true;
+    };
+    int masked = 0, background_shown = 0;
+    for (int y = 0; y < pair.raster.height; ++y)
+        for (int x = 0; x < pair.raster.width; ++x) {
+            if (pair.mask.pixel(x, y)[0] == 0)
+                continue;
+            ++masked;
+            if (near(pair.raster.pixel(x, y), 6) && !near(pair.reference.pixel(x, y), 24))
+                ++background_shown;
+        }
+    EXPECT_GT(masked, 1000);
+    EXPECT_EQ(background_shown, 0);
+
+    GeometricErrors errors(*scene, *corner, 240, 135);
+    auto meanError = [&](bool warpReflections) {
+        RenderSettings settings = errors.settings();
+        settings.warpReflections = warpReflections;
+        const GeometricError e = errors.of(settings);
+        std::printf("  warp reflections %s: mean geometric error %.2f px over %zu points\n",
+                    warpReflections ? "on" : "off", e.mean, e.measured);
+        return e.mean;
+    };
+    const double exact = meanError(true), approximate = meanError(false);
+    EXPECT_LT(exact, 0.7 * approximate);
 }
 
 } // namespace

@@ -1,6 +1,8 @@
 #include "plan/draw_list.h"
 
 #include "plan/portal_grid.h"
+#include "plan/view_tree.h"
+#include "math/portal_math.h"
 #include "support/test_scenes.h"
 #include "vitrum/scene_io.h"
 #include "vitrum/shapes.h"
@@ -267,6 +269,121 @@ TEST(PortalGrid, HoldsEachDrawsRectanglesAndCornerCoordinatesAligned) {
     const glm::vec2 expected = 0.5f * glm::vec2(clip) / clip.w + 0.5f;
     EXPECT_NEAR(coords[1 * (n + 1) + 2].x, expected.x, 1e-6f);
     EXPECT_NEAR(coords[1 * (n + 1) + 2].y, expected.y, 1e-6f);
+}
+
+// The chain views of the glass cube seen across its corner, with exact reflections (the
+// default): each an exact reflection or what lies beyond one, through 2 to 4 planes.
+std::vector<View> cornerChainViews(const Scene& scene) {
+    RenderSettings s;
+    s.width = 480;
+    s.height = 270;
+    const ViewTree tree = planViews(scene, *scene.findCamera("corner"), s);
+    std::vector<View> chains;
+    for (const View& v : tree.views)
+        if (v.warp.count > 1 && !v.warp.parallel)
+            chains.push_back(v);
+    return chains;
+}
+
+// The ray from `view`'s eye through `ndc` of its image, traced through its chain: where it
+// leaves the last plane and its direction; false where it has no path.
+bool tracedRay(const View& view, glm::vec2 ndc, glm::dvec3& exit, glm::dvec3& direction) {
+    const glm::vec4 near = glm::inverse(view.projection * view.view) * glm::vec4(ndc, -1, 1);
+    const glm::dvec3 eye(view.eye), n(view.warp.planeNormal(0));
+    const glm::dvec3 d = glm::dvec3(glm::vec3(near) / near.w) - eye;
+    const double towards = -glm::dot(n, d);
+    if (towards <= 0.0)
+        return false;
+    double length = 0.0;
+    return traceChain(view.warp, eye, eye + d * ((glm::dot(n, eye) + view.warp.offsets[0]) / towards),
+                      exit, direction, length);
+}
+
+TEST(DrawList, AChainViewsCullingPlanesKeepEveryRayItsImageShowsAndCutTheRest) {
+    Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    ASSERT_TRUE(scene) << scene.error().message;
+    const std::vector<View> chains = cornerChainViews(*scene);
+    ASSERT_GE(chains.size(), 4u);
+    int culling = 0;
+    for (const View& view : chains) {
+        const std::vector<glm::vec4> planes = chainCullingPlanes(view);
+        if (planes.empty())
+            continue; // too few of its image's boundary rays have a path
+        ++culling;
+        // Every traced ray through a 17 x 17 grid of the image, up to 10 m beyond the chain.
+        int inside = 0, outside = 0, rays = 0;
+        glm::dvec3 firstExit(0.0);
+        for (int j = 0; j <= 16; ++j)
+            for (int i = 0; i <= 16; ++i) {
+                glm::dvec3 exit, direction;
+                if (!tracedRay(view, glm::vec2(i, j) / 8.0f - 1.0f, exit, direction))
+                    continue;
+                if (rays++ == 0)
+                    firstExit = exit;
+                for (const double t : {0.0, 0.5, 2.0, 10.0}) {
+                    const glm::vec3 x(exit + t * glm::normalize(direction));
+                    bool kept = true;
+                    for (const glm::vec4& p : planes)
+                        kept = kept && glm::dot(glm::vec3(p), x) + p.w >= 0.0f;
+                    ++(kept ? inside : outside);
+                }
+            }
+        EXPECT_GT(rays, 0);
+        EXPECT_EQ(outside, 0) << "chain view through " << view.warp.count << " planes";
+        // Of the points 20 m from where the rays leave, in 26 directions, those outside the
+        // bundle are cut: at least a third for the widest of these views.
+        int cut = 0;
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    if (dx == 0 && dy == 0 && dz == 0)
+                        continue;
+                    const glm::vec3 x =
+                        glm::vec3(firstExit) + 20.0f * glm::normalize(glm::vec3(dx, dy, dz));
+                    bool kept = true;
+                    for (const glm::vec4& p : planes)
+                        kept = kept && glm::dot(glm::vec3(p), x) + p.w >= 0.0f;
+                    cut += kept ? 0 : 1;
+                }
+        EXPECT_GE(cut, 9);
+    }
+    EXPECT_GE(culling, 4);
+}
+
+// The chain solver's second start (WarpInterfaces::start, the ray through the middle of the
+// view's image): from the first alone, a path that leaves the cube through its back face after
+// a side face's total internal reflection found none for most of the floor it shows.
+TEST(ChainPath, TheMiddleOfTheViewsImageStartsPathsTheUnfoldedGuessCannot) {
+    Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    ASSERT_TRUE(scene) << scene.error().message;
+    int solved = 0, solvedWithoutStart = 0, floorPoints = 0;
+    for (const View& view : cornerChainViews(*scene)) {
+        if (view.warp.count != 3 || !view.warp.hasStart)
+            continue;
+        WarpInterfaces withoutStart = view.warp;
+        withoutStart.hasStart = false;
+        for (int j = 0; j <= 8; ++j)
+            for (int i = 0; i <= 8; ++i) {
+                glm::dvec3 exit, direction;
+                if (!tracedRay(view, glm::vec2(i, j) / 4.0f - 1.0f, exit, direction) ||
+                    direction.y >= 0.0)
+                    continue;
+                const glm::vec3 onFloor(exit - direction * (exit.y / direction.y));
+                ++floorPoints;
+                const RefractedPath path = refractedPath(view.warp, view.eye, onFloor);
+                if (path.exact) {
+                    ++solved;
+                    // Drawn where its ray through the image is.
+                    const glm::vec4 clip = view.projection * view.view * glm::vec4(path.warped, 1);
+                    EXPECT_NEAR(clip.x / clip.w, i / 4.0f - 1.0f, 1e-3f);
+                    EXPECT_NEAR(clip.y / clip.w, j / 4.0f - 1.0f, 1e-3f);
+                }
+                solvedWithoutStart += refractedPath(withoutStart, view.eye, onFloor).exact ? 1 : 0;
+            }
+    }
+    ASSERT_GT(floorPoints, 50);
+    EXPECT_EQ(solved, floorPoints);
+    EXPECT_LT(solvedWithoutStart, floorPoints / 2);
 }
 
 } // namespace

@@ -136,7 +136,7 @@ TEST(ViewTree, NeverRecursesBeyondTheViewBudget) {
 void expectWithinTheBudget(const ViewTree& tree, const RenderSettings& s) {
     EXPECT_LE(tree.views.size(), static_cast<size_t>(s.maxViews) + 1);
     EXPECT_GT(tree.budget.cutByViews + tree.budget.cutByPixels, 0);
-    EXPECT_GE(tree.budget.lowestWorth, tree.budget.highestCutWorth);
+    EXPECT_GE(tree.budget.lowestPriority, tree.budget.highestCutPriority);
     EXPECT_LE(tree.budget.portalPixels, s.maxPortalPixels);
     for (const View& view : tree.views)
         EXPECT_LE(view.depth, s.maxDepth);
@@ -526,29 +526,40 @@ TEST(ViewTree, VertexModeChildrenKeepTheParentsEyeAndViewAndChainTheirFaces) {
             ++chains;
         }
     EXPECT_GT(chains, 0);
-    // Reflections inside a warped view are made from the approximate camera (`axis`), unless
-    // RenderSettings::warpReflections.
+    // Reflections inside a warped view: with RenderSettings::warpReflections (the default) an
+    // exact one, a reflecting plane of the view's chain, beside its fallback from the
+    // approximate camera (`axis`), which alone is made without.
     EXPECT_GT(glm::distance(inside->approxEye, root.eye), 0.1f);
-    for (const PortalDraw& draw : inside->portals) {
-        if (draw.reflection >= 0) {
-            EXPECT_EQ(tree.views[draw.reflection].warp.count, 0);
-        }
-    }
-    s.warpReflections = true;
-    const ViewTree exact = planViews(scene, lookingAt({0.5f, 2.0f, 2.5f}, {0, -1, 0}, 60.0f), s);
-    const View* inWater = childThrough(exact, scene, exact.views[0], {0, 1, 0});
-    ASSERT_NE(inWater, nullptr);
     int reflections = 0;
-    for (const PortalDraw& draw : inWater->portals)
+    for (const PortalDraw& draw : inside->portals)
         if (draw.reflection >= 0) {
-            const View& r = exact.views[draw.reflection];
+            const View& r = tree.views[draw.reflection];
             ASSERT_EQ(r.warp.count, 2);
             EXPECT_TRUE(r.warp.reflects(1));
             EXPECT_EQ(r.eye, root.eye);
-            EXPECT_NE(r.mirrored, inWater->mirrored);
+            EXPECT_NE(r.mirrored, inside->mirrored);
+            EXPECT_TRUE(r.coverage);
+            ASSERT_GE(draw.reflectionFallback, 0);
+            const View& f = tree.views[draw.reflectionFallback];
+            EXPECT_EQ(f.warp.count, 0);
+            EXPECT_TRUE(f.fallback);
+            EXPECT_FALSE(f.coverage);
+            EXPECT_EQ(f.worth, r.worth);
+            EXPECT_EQ(r.priority, 0.5f * f.priority); // the fallback goes first
             ++reflections;
         }
     EXPECT_GT(reflections, 0);
+    s.warpReflections = false;
+    const ViewTree approximate =
+        planViews(scene, lookingAt({0.5f, 2.0f, 2.5f}, {0, -1, 0}, 60.0f), s);
+    const View* inWater = childThrough(approximate, scene, approximate.views[0], {0, 1, 0});
+    ASSERT_NE(inWater, nullptr);
+    for (const PortalDraw& draw : inWater->portals) {
+        EXPECT_LT(draw.reflectionFallback, 0);
+        if (draw.reflection >= 0) {
+            EXPECT_EQ(approximate.views[draw.reflection].warp.count, 0);
+        }
+    }
 }
 
 TEST(ViewTree, VertexModeFromUnderWaterWarpsFromTheWaterIntoTheAir) {
@@ -611,7 +622,7 @@ TEST(ViewTree, AViewIsWorthThePixelsItsPortalCoversTimesItsWeight) {
     EXPECT_NEAR(tree.views[1].worth, 450.0f, 0.01f * 450.0f);
     EXPECT_NEAR(tree.views[2].worth, 180.0f, 0.01f * 180.0f);
     EXPECT_FLOAT_EQ(tree.views[0].worth, 320.0f * 240.0f);
-    EXPECT_NEAR(tree.budget.lowestWorth, 180.0f, 0.01f * 180.0f);
+    EXPECT_NEAR(tree.budget.lowestPriority, 180.0f, 0.01f * 180.0f);
 }
 
 TEST(ViewTree, TheViewBudgetCutsTheLeastValuableView) {
@@ -627,7 +638,7 @@ TEST(ViewTree, TheViewBudgetCutsTheLeastValuableView) {
     EXPECT_EQ(small->stop, StopReason::Budget);
     EXPECT_EQ(tree.budget.cutByViews, 1);
     EXPECT_EQ(tree.budget.cutByPixels, 0);
-    EXPECT_NEAR(tree.budget.highestCutWorth, 180.0f, 0.01f * 180.0f);
+    EXPECT_NEAR(tree.budget.highestCutPriority, 180.0f, 0.01f * 180.0f);
     // The cut is said where the tree is described.
     EXPECT_NE(describe(tree, scene).find("small#0: view budget"), std::string::npos);
     EXPECT_NE(describe(tree, scene).find("cut: 1 candidates by the view budget"),
@@ -800,6 +811,55 @@ TEST(ViewTree, VertexModeGoesToTheViewsWorthIt) {
         }
 }
 
+// Exact reflections (RenderSettings::warpReflections) under any view budget: an exact one is
+// made only beside its fallback, which the budget takes first (a draw left with the fallback
+// alone shows it as its reflection); under an exact reflection every child is exact too, what
+// could only be approximate being left to the fallback.
+TEST(ViewTree, AnExactReflectionGoesOnlyWithItsFallbackAndHasOnlyExactViewsUnderIt) {
+    Result<Scene> loaded = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    const Scene& scene = *loaded;
+    RenderSettings s = settings(6);
+    s.width = 480;
+    s.height = 270;
+    int pairs = 0, alone = 0, leftToFallback = 0;
+    // At a higher vertexMinWorth, views under exact reflections worth less are left to the
+    // fallbacks.
+    for (const float vertexMinWorth : {0.002f, 0.01f})
+    for (const int budget : {4, 8, 16, 32, 64, 128}) {
+        s.maxViews = budget;
+        s.vertexMinWorth = vertexMinWorth;
+        const ViewTree tree = planViews(scene, *scene.findCamera("corner"), s);
+        for (const View& view : tree.views)
+            for (const PortalDraw& draw : view.portals) {
+                leftToFallback += draw.stop == StopReason::LeftToFallback ? 1 : 0;
+                if (draw.reflectionFallback >= 0) {
+                    ++pairs;
+                    ASSERT_GE(draw.reflection, 0);
+                    const View& exact = tree.views[draw.reflection];
+                    EXPECT_GT(exact.warp.count, 0);
+                    EXPECT_TRUE(exact.coverage);
+                    EXPECT_LT(draw.reflectionFallback, draw.reflection); // made first
+                } else if (draw.reflection >= 0 && tree.views[draw.reflection].fallback &&
+                           !view.fallback) {
+                    ++alone; // a pair's fallback (not a view under one): its exact view was cut
+                    EXPECT_FALSE(view.coverage);
+                }
+                if (!view.coverage)
+                    continue;
+                for (const int child : {draw.reflection, draw.refraction})
+                    if (child >= 0) {
+                        EXPECT_GT(tree.views[child].warp.count, 0);
+                        EXPECT_TRUE(tree.views[child].coverage);
+                    }
+            }
+        EXPECT_GE(tree.budget.lowestPriority, tree.budget.highestCutPriority);
+    }
+    EXPECT_GT(pairs, 0);
+    EXPECT_GT(alone, 0);
+    EXPECT_GT(leftToFallback, 0);
+}
+
 // The tessellation's remaining error, measured on the CPU with the level rule the control
 // shader uses: for every edge segment and every small triangle of a uniform grid at the inner
 // level (GL's inner pattern is rings of about that size), the distance in final-image pixels
@@ -809,6 +869,7 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
     Result<Scene> loaded = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/water_pool.glb");
     ASSERT_TRUE(loaded) << loaded.error().message;
     const Scene& scene = *loaded;
+    for (const bool warpReflections : {false, true})
     for (const char* name : {"above", "grazing", "under_water"}) {
         RenderSettings s;
         s.width = 1280;
@@ -817,6 +878,7 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
         s.refraction = RefractionMode::Vertex;
         s.vertexMinWorth = 0.0f; // every refraction view warped
         s.portalResolution = 256;
+        s.warpReflections = warpReflections;
         const ViewTree tree = planViews(scene, *scene.findCamera(name), s);
         double worst = 0.0, sum = 0.0;
         size_t samples = 0, views = 0, overAPixel = 0;
@@ -898,10 +960,13 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
         std::printf("  %s: %zu warped views, %zu samples: error mean %.4f px, max %.4f px, "
                     "%zu samples at 1 px or more\n",
                     name, views, samples, sum / samples, worst, overAPixel);
-        if (std::string(name) == "under_water") {
+        if (std::string(name) != "above" || warpReflections) {
             // Through the surface from below, the paved floor 10 cm above the water lies at
             // the Snell window's edge, where the warp's derivative diverges: a thin band there
-            // stays above a pixel even at the maximum level. Elsewhere below a pixel.
+            // stays above a pixel even at the maximum level. So do the few triangles of a
+            // chain (a side face seen through the surface, from `grazing`; an exact
+            // reflection's) next to where its paths end, at the edge of what it shows.
+            // Elsewhere below a pixel.
             EXPECT_LT(static_cast<double>(overAPixel), 0.002 * samples) << name;
         } else {
             EXPECT_LT(worst, 1.0) << name;

@@ -20,6 +20,9 @@ layout(location = WARP_INDICES_LOCATION) uniform float warpIndices[MAX_WARP_INTE
 layout(location = WARP_PARALLEL_LOCATION) uniform bool warpParallel;
 layout(location = WARP_NORMALS_LOCATION) uniform vec3 warpNormals[MAX_WARP_INTERFACES];
 layout(location = WARP_REFLECTIONS_LOCATION) uniform int warpReflections; // bit k: plane k reflects
+// WarpInterfaces::start: a chain's second guess at where a path meets the first plane.
+layout(location = WARP_START_LOCATION) uniform vec3 warpStart;
+layout(location = WARP_HAS_START_LOCATION) uniform bool warpHasStart;
 
 // The parallel solver through the first `crossed` planes; `entry` on the first one.
 void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec3 entry) {
@@ -191,7 +194,12 @@ bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
     vec2 q = vec2(dot(entry - foot, axisU), dot(entry - foot, axisV));
     vec3 r, d;
     float len;
-    if (!chainResidual(x, foot, axisU, axisV, q, r, d, len)) {
+    bool started = chainResidual(x, foot, axisU, axisV, q, r, d, len);
+    if (!started && warpHasStart) {
+        q = vec2(dot(warpStart - foot, axisU), dot(warpStart - foot, axisV));
+        started = chainResidual(x, foot, axisU, axisV, q, r, d, len);
+    }
+    if (!started) {
         float along = dot(n0, x - eyePosition);
         if (along >= 0.0)
             return false;

@@ -175,12 +175,56 @@ layout(location = PREVIOUS_WEIGHTS_LOCATION) uniform vec2 previousWeights; // re
 layout(binding = PREVIOUS_REFLECTION_UNIT) uniform sampler2D previousReflection;
 layout(binding = PREVIOUS_REFRACTION_UNIT) uniform sampler2D previousRefraction;
 
+// An exact (warped) reflection's fallback (PortalDraw::reflectionFallback): the reflection as
+// the approximate camera sees it, shown where the exact image has nothing. Unwarped, so it is
+// sampled where the point is, and projectively whatever the mapping.
+layout(location = HAS_REFLECTION_FALLBACK_LOCATION) uniform bool hasReflectionFallback;
+layout(location = REFLECTION_FALLBACK_MATRIX_LOCATION) uniform mat4 reflectionFallbackMatrix;
+layout(location = REFLECTION_FALLBACK_RECT_LOCATION) uniform vec4 reflectionFallbackRect;
+layout(binding = REFLECTION_FALLBACK_UNIT) uniform sampler2D reflectionFallback;
+layout(binding = REFLECTION_FALLBACK_POINTS_UNIT) uniform sampler2D reflectionFallbackPoints;
+// View::coverage: true in a view whose image's alpha says what share of each texel shows
+// something (the colour premultiplied by it), which this fragment then writes as its alpha;
+// bit 0 (reflection), bit 1 (refraction): the child image is such a view's.
+layout(location = COVERAGE_OUTPUT_LOCATION) uniform bool coverageOutput;
+layout(location = CHILD_COVERAGE_LOCATION) uniform int childCoverage;
+
+vec2 fallbackCoord() {
+    vec4 clip = reflectionFallbackMatrix * vec4(worldPosition, 1.0);
+    return inImage(reflectionFallback, reflectionFallbackRect, 0.5 * clip.xy / clip.w + 0.5);
+}
+
+// The alpha of each layer's image where this fragment last sampled it (1 where it has no
+// coverage or none was sampled), for the coverage this fragment writes.
+float sampledCoverage[2] = float[2](1.0, 1.0);
+
+// A texel of a layer's image (filtered), premultiplied where it is a coverage view's: with the
+// reflection's fallback, the fallback's image fills what it leaves uncovered.
+vec3 filled(vec4 texel, int set, vec2 fallbackOffset) {
+    if (((childCoverage >> set) & 1) == 0)
+        return texel.rgb;
+    if (set == 0 && hasReflectionFallback)
+        return texel.rgb +
+               (1.0 - texel.a) * texture(reflectionFallback, fallbackCoord() + fallbackOffset).rgb;
+    sampledCoverage[set] = texel.a;
+    return texel.rgb;
+}
+
+// A layer without a view (a path cut by a limit) is black, and in a coverage view shows
+// nothing, so that the fallback above shows what its own view of the path does.
+vec3 absent(int set) {
+    if (coverageOutput)
+        sampledCoverage[set] = 0.0;
+    return vec3(0.0);
+}
+
 // What a layer's view shows at this point; black where there is none (a path that stopped sees
 // black).
 vec3 portalLayer(bool present, sampler2D image, vec4 rect, mat4 toClip, int set,
                  sampler2D previous, mat4 previousToClip, float previousWeight) {
-    vec3 c = present ? texture(image, inImage(image, rect, portalCoord(toClip, set))).rgb
-                     : vec3(0.0);
+    vec3 c = present ? filled(texture(image, inImage(image, rect, portalCoord(toClip, set))), set,
+                              vec2(0.0))
+                     : absent(set);
 #if FADE
     if (previousWeight > 0.0)
         c = mix(c, texture(previous, portalCoord(previousToClip, set)).rgb, previousWeight);
@@ -202,12 +246,12 @@ vec3 refraction() {
 // from where this point lands in it; no fade (the lookup wanders anyway).
 vec3 reflectionAt(vec2 offset) {
     vec2 uv = inImage(reflectionImage, reflectionRect, portalCoord(reflectionMatrix, 0) + offset);
-    return hasReflection ? texture(reflectionImage, uv).rgb : vec3(0.0);
+    return hasReflection ? filled(texture(reflectionImage, uv), 0, offset) : absent(0);
 }
 
 vec3 refractionAt(vec2 offset) {
     vec2 uv = inImage(refractionImage, refractionRect, portalCoord(refractionMatrix, 1) + offset);
-    return hasRefraction ? texture(refractionImage, uv).rgb : vec3(0.0);
+    return hasRefraction ? filled(texture(refractionImage, uv), 1, offset) : absent(1);
 }
 
 // blur(reflection, r) and blur(refraction, r): the image's mip level r × (its levels − 1), so
@@ -215,9 +259,9 @@ vec3 refractionAt(vec2 offset) {
 // image with a chain has its texture to itself (never in an atlas).
 vec3 blurred(bool present, sampler2D image, mat4 toClip, int set, float roughness) {
     if (!present)
-        return vec3(0.0);
+        return absent(set);
     float lod = clamp(roughness, 0.0, 1.0) * float(textureQueryLevels(image) - 1);
-    return textureLod(image, portalCoord(toClip, set), lod).rgb;
+    return filled(textureLod(image, portalCoord(toClip, set), lod), set, vec2(0.0));
 }
 
 vec3 reflectionBlurred(float roughness) {
@@ -228,18 +272,30 @@ vec3 refractionBlurred(float roughness) {
     return blurred(hasRefraction, refractionBlur, refractionMatrix, 1, roughness);
 }
 
-// The point a child view shows where this fragment samples it (the texel, unfiltered: a blend
-// of points across a silhouette would be a point on no surface), marked as seen through a
-// portal.
-vec4 childPoint(sampler2D points, vec4 imageRect, bool present, mat4 toClip, int gridSet) {
+// The point a child view shows at `uv` of its image (the texel, unfiltered: a blend of points
+// across a silhouette would be a point on no surface), marked as seen through a portal.
+vec4 childPoint(sampler2D points, vec4 imageRect, bool present, vec2 uv) {
     if (!present)
         return vec4(0.0, 0.0, 0.0, float(THROUGH_PORTAL_FLAG));
     vec4 rect = imageRect * vec2(textureSize(points, 0)).xyxy; // texels
     ivec2 origin = ivec2(rect.xy + 0.5), size = ivec2(rect.zw + 0.5);
-    ivec2 texel = clamp(ivec2(portalCoord(toClip, gridSet) * vec2(size)), ivec2(0), size - 1);
+    ivec2 texel = clamp(ivec2(uv * vec2(size)), ivec2(0), size - 1);
     vec4 p = texelFetch(points, origin + texel, 0);
     // Its own has-point flag kept, the through-portal flag set.
     return vec4(p.xyz, mod(p.w, float(THROUGH_PORTAL_FLAG)) + float(THROUGH_PORTAL_FLAG));
+}
+
+// The reflection's point; where its exact view has none (a chain with no path), the
+// fallback's.
+vec4 reflectionPoint() {
+    vec4 p = childPoint(reflectionPoints, reflectionRect, hasReflection,
+                        portalCoord(reflectionMatrix, 0));
+    if (hasReflectionFallback && mod(p.w, float(THROUGH_PORTAL_FLAG)) < float(HAS_POINT_FLAG)) {
+        vec4 clip = reflectionFallbackMatrix * vec4(worldPosition, 1.0);
+        p = childPoint(reflectionFallbackPoints, reflectionFallbackRect, true,
+                       0.5 * clip.xy / clip.w + 0.5);
+    }
+    return p;
 }
 
 // The material's layer expression, this pass of it (render/layer_glsl.cpp, appended to this
@@ -274,14 +330,27 @@ void main() {
     layerFresnel = f;
 #endif
     fragColor = layerColour();
+    if (coverageOutput) {
+        // What share of this fragment shows something: its layers' images' (all of them for
+        // other surfaces), weighed as glass weighs them (Fresnel and transmission).
+#if SHADING == SHADING_MIRROR
+        fragColor.a = sampledCoverage[0];
+#elif SHADING == SHADING_GLASS
+        float seen = hasRefraction && f < 1.0
+            ? mix(sampledCoverage[1], sampledCoverage[0], f) : sampledCoverage[0];
+        fragColor.a = 1.0 - transmission * (1.0 - seen);
+#else
+        fragColor.a = 1.0;
+#endif
+    }
 #if WRITE_POINTS && SHADING == SHADING_MIRROR
-    fragPoint = childPoint(reflectionPoints, reflectionRect, hasReflection, reflectionMatrix, 0);
+    fragPoint = reflectionPoint();
 #elif WRITE_POINTS && SHADING == SHADING_GLASS
     // The path goes on through the surface, unless this pixel's own ray is totally reflected
     // (f = 1) or the face has no refraction view: then the reflection's point.
     fragPoint = hasRefraction && f < 1.0
-        ? childPoint(refractionPoints, refractionRect, true, refractionMatrix, 1)
-        : childPoint(reflectionPoints, reflectionRect, hasReflection, reflectionMatrix, 0);
+        ? childPoint(refractionPoints, refractionRect, true, portalCoord(refractionMatrix, 1))
+        : reflectionPoint();
 #elif WRITE_POINTS
     fragPoint = vec4(worldPosition, float(HAS_POINT_FLAG));
 #endif

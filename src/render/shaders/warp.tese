@@ -1,6 +1,8 @@
 // Vertex mode's tessellation evaluation stage: each tessellated vertex drawn where its
 // refracted path shows it (refracted_path.glsl), lit and clipped where it is.
 layout(triangles, equal_spacing, ccw) in;
+// View::coverage (declared in both warp programs, so that its location stays reserved).
+layout(location = COVERAGE_VIEW_LOCATION) uniform bool coverageView;
 in vec3 tcPosition[];
 in vec3 tcNormal[];
 in vec2 tcUv[];
@@ -23,7 +25,9 @@ void main() {
 #ifdef CHAIN_WARP
     // A vertex with no path through the chain is clipped away (its triangles up to the middle
     // of their edges towards vertices with one): drawn anywhere, it could hide what is seen.
-    gl_ClipDistance[1] = exact ? 1.0 : -1.0;
+    // In a coverage view (View::coverage) the fallback shows what is not drawn, so only the
+    // triangles all of whose vertices have a path are (up to 1e-4 of the edges beyond).
+    gl_ClipDistance[1] = exact ? 1.0 : coverageView ? -1.0e4 : -1.0;
 #endif
     gl_Position = viewProjection * vec4(warpedPosition, 1.0);
 }
