@@ -155,16 +155,29 @@ px, cube-low from 26.0 to 26.7 dB, no view fell by more than 0.21 dB. Views warp
 parallel planes now tessellate only what they can show (BENCHMARKS.md): no view moved by more
 than 0.11 dB or 0.01 px but cube-above, 28.45 to 27.67 dB, one row at Snell's rim of the
 cube's bottom face. Faint views (a path's weight under 0.5) now get fewer texels a
-pixel: no view moved by more than 0.05 dB or 0.01 px. The default mode's mean
-geometric error is within 1 px on 15 of the 23 views, with a median over views of 0.72 px;
-the worst are cube-corner (4.0 px), cylinder-above (3.3 px) and cube-above (2.1 px), all
-through internal reflections drawn from the `axis` camera. `--warp-reflections` draws those
-exactly (cube-corner 0.92 px, cube-above 1.16 px, default-cube 0.26 px) but leaves the thin
-reflections of side faces, whose vertices have no path, showing the background (cube-front's
-masked PSNR falls from 26.7 to 16.8 dB), so it stays off by default. The paragraphs below keep
+pixel: no view moved by more than 0.05 dB or 0.01 px. Reflections inside warped views are
+now exact where they are worth 3 % of the frame (`--exact-reflection-min-worth`), each beside
+its `axis` fallback, which fills, pixel by pixel, what the exact chain has no path to (README
+"Portals"); chains also gained a second solver start and culling planes. Against the run
+before, no view lost: the pool's walls in the water's side faces are exact now (pool-0 23.5 to
+25.5 dB and 1.27 to 0.98 px, pool-30 22.3 to 26.2 dB and 1.22 to 0.76 px, pool-60 1.63 to 1.01
+px), and the cylinder's refraction chains gained from the solver's start (cylinder-close 18.6
+to 20.8 dB and 0.90 to 0.50 px). The median over views of the mean geometric error is 0.67 px
+(was 0.72); 17 of the 23 views are within 1 px. The glass cube's internal reflections are worth
+1 to 3 % of the frame here and stay `axis`: the worst views are still cube-corner (4.0 px),
+cylinder-above (3.1 px) and cube-above (2.1 px). With `--exact-reflection-min-worth 0.002`
+(every reflection worth vertex mode exact; measured on these views at the same commit) the
+median falls to 0.57 px and the worst to 1.72 px (cube-above): cube-corner 16.1 to 21.1 dB and
+4.01 to 1.06 px, cube-low 26.7 to 30.7 dB, slab-60 20.7 to 25.9 dB; three views lose PSNR
+while their geometric error falls: cylinder-above 21.0 to 18.6 dB (its 24 faces give 410
+candidates for 128 views, and views under the fallbacks are cut, showing black where the
+exact views have nothing; with `--max-views 1000` it gains 4 dB instead), prism-above 29.2 to
+27.1 dB (a dotted dark line where exact and fallback meet along an inner edge of the top face)
+and cube-above 27.7 to 26.7 dB. That is not the default because of its cost (BENCHMARKS.md,
+"exact reflections"): the walk-through of the default scene took three times as long. The
+paragraphs below keep
 the first run's reading of the original views; some of their figures have moved since (pool-0
-from 1.75 to 1.27 px, default-mirror from 0.39 to 0.48 px): where they differ, the tables are
-right.
+from 1.75 to 0.98 px): where they differ, the tables are right.
 
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's

@@ -478,6 +478,43 @@ Tried and dropped, each measured the same way:
   kept.
 - `LP_NUM_THREADS` 1 or 3 instead of 2: 1.49 and 1.01 of the time.
 
+## A/B: exact reflections inside glass, with a fallback (2026-12-17)
+
+Reflections seen inside a warped view are now exact where they are worth 3 % of the frame
+(`--exact-reflection-min-worth`), each beside its `axis` fallback (README "Portals"), and
+chain views are cut to what they can see (`chainCullingPlanes`) and solved from a second start.
+Interleaved, the binary of 05559f1 (before) against the change (after), each figure a run's
+median (`vitrum bench scene SCENE --frames N`, `vitrum bench path`), on this machine, which
+was noisy: the default room's six pairs ranged from 30 to 58 ms.
+
+| scene | runs | before, ms | after, ms | after ÷ before, median of pairs |
+|---|---|---|---|---|
+| default room, `overview` | 6 | 33.6 | 33.4 | 1.03 |
+| walk-through, median / p95 / max | 3 | 70.2 / 130.6 / 163.5 | 80.5 / 151.2 / 270.8 | 1.15 / 1.16 / 1.66 |
+| pool: above, grazing, under water | 2 | 438, 487, 527 | 649, 773, 530 | 1.48, 1.59, 1.01 |
+| glass cube, prism, cylinder | 2 | 47.2, 219, 1102 | 59.7, 154, 632 | 1.27, 0.71, 0.57 |
+
+- A second interleaved run of the walk-through (two pairs, with a binary whose fragment stage
+  left out the fallback's lookup and the coverage, to see what those cost): before 71.4 and
+  69.8 ms median, 134.7 and 125.0 ms p95; after 69.0 and 68.3 ms, 132.8 and 127.9 ms; without
+  the fragment work 78.5 and 70.7 ms, 142.1 and 132.5 ms. The walk-through's median and p95
+  move within the machine's noise; its slowest frame, next to the cube, does not (233 and
+  237 ms against 146 and 155).
+- The pool gets slower where its walls, seen by total internal reflection in the water's side
+  faces, are now exact: its views 9 and 11 from `grazing` (1216x240 and 1248x128 texels,
+  worth 10 and 7 % of the frame) cost 85 and 135 ms of the calling thread's time each, the
+  chain's Gauss-Newton at every tessellated vertex (`perf`: the calling thread's JIT code, the
+  vertex stages, is a third of the frame's samples). Against the tracer the pool gained 2.0 to
+  4.0 dB and 0.3 to 0.6 px (docs/ACCURACY.md).
+- The prism and the cylinder got faster: their refraction chains (a side face seen through
+  another) now tessellate only the part of each triangle they can show.
+- Tried and not kept: exact reflections from vertex mode's two thousandths of the frame (the
+  accuracy report's median geometric error 0.57 px instead of 0.67): the walk-through's
+  median 200 ms, p95 585 ms, against 67.7 and 121.7 before (one pair; with reflections under
+  reflections exact too, two runs gave 208 and 233 ms, p95 601 and 666). Reflections under
+  reflections exact (a chain with two reflecting planes): the pool seen grazing took 2.6 s a
+  frame instead of 0.97 s.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,

@@ -158,6 +158,8 @@ void Panel::settingsSection(RenderSettings& settings) {
         settings.fresnel =
             fresnel == 0 ? std::nullopt : std::optional(static_cast<FresnelMode>(fresnel - 1));
     ImGui::Checkbox("warp reflections", &settings.warpReflections);
+    ImGui::SliderFloat("exact reflection min worth", &settings.exactReflectionMinWorth, 0.0f, 0.2f,
+                       "%.3f");
     hint("Vertex mode: reflections inside warped views exact too (README: Portals)");
 
     float range = std::isfinite(settings.portalRange) ? settings.portalRange : 0.0f;

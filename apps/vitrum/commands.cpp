@@ -113,6 +113,7 @@ std::string optionProblem(const SettingProblem& problem, const std::string& type
         {"portalTexelsPerPixel", "--texels-per-pixel", ""},
         {"maxPortalPixels", "--max-portal-pixels", ""},
         {"vertexMinWorth", "--vertex-min-worth", ""},
+        {"exactReflectionMinWorth", "--exact-reflection-min-worth", ""},
         {"cacheMaxErrorPixels", "--cache-error", ""},
         {"cacheMemoryMiB", "--cache-mib", ""},
         {"fadeSeconds", "--fade", ""},
@@ -188,6 +189,7 @@ Status applyPortalOptions(const PortalOptions& options, RenderSettings& settings
     }
     settings.portalTexelsPerPixel = toFloat(options.texelsPerPixel);
     settings.vertexMinWorth = toFloat(options.vertexMinWorth);
+    settings.exactReflectionMinWorth = toFloat(options.exactReflectionMinWorth);
     settings.maxPortalPixels = options.maxPortalPixels;
     settings.cache = options.cache;
     settings.cacheMaxErrorPixels = toFloat(options.cacheErrorPixels);

@@ -26,6 +26,7 @@ struct PortalOptions {
     std::string portalResolution = "adaptive"; // or N for N x N
     double texelsPerPixel = 2.0;
     double vertexMinWorth = kDefaultVertexMinWorth;
+    double exactReflectionMinWorth = kDefaultExactReflectionMinWorth;
     int maxDepth = 6;
     int maxViews = 128;
     int textureUnits = 0; // 0: all this GL has

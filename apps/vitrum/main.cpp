@@ -78,6 +78,11 @@ void addPortalOptions(CLI::App* command, vitrum::app::PortalOptions& options) {
                      "What a portal out of range shows: latest (its latest kept image) or "
                      "transparent (glass not drawn)")
         ->capture_default_str();
+    command
+        ->add_option("--exact-reflection-min-worth", options.exactReflectionMinWorth,
+                     "Exact reflections inside warped views only for those worth this share of "
+                     "the frame's pixels (the rest: axis); 0 for every one")
+        ->capture_default_str();
     command->add_flag("--warp-reflections,!--no-warp-reflections", options.warpReflections,
                       "Vertex mode: reflections inside warped views warped exactly too, the axis "
                       "one filling where the chain has no path (the default); "

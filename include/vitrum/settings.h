@@ -21,6 +21,15 @@ struct Mapping {
 // RenderSettings::maxPortalPixels by default: four 1920 × 1080 frames.
 constexpr std::int64_t kDefaultMaxPortalPixels = 4 * 1920 * 1080;
 
+// RenderSettings::exactReflectionMinWorth by default: three hundredths of the frame. An exact
+// reflection costs its chain's solution at every tessellated vertex, on llvmpipe's calling
+// thread: from vertex mode's two thousandths on, the default scene's walk-through took a median
+// of 200 ms a frame and a 95th percentile of 585 ms, against 68 and 122 ms without exact
+// reflections; from three hundredths about as long as without but for its slowest frames
+// (BENCHMARKS.md, "exact reflections"). The pool's walls in the water's side faces are worth more and are
+// exact; the glass cube's reflections in the accuracy report, worth 1 to 3 %, are not.
+constexpr float kDefaultExactReflectionMinWorth = 0.03f;
+
 // RenderSettings::vertexMinWorth by default: two thousandths of the frame. Against the
 // tracer, the views worth less were no better warped than in `axis` mode (bench/accuracy.py:
 // no view worse by more than 0.21 dB or 0.05 px, slab-60 0.79 dB and 0.22 px better), and the
@@ -52,11 +61,14 @@ struct RenderSettings {
     std::int64_t maxPortalPixels = kDefaultMaxPortalPixels;
     std::optional<FresnelMode> fresnel; // overrides the scene's extras.vitrum.fresnel
     // Vertex mode: reflections seen inside a warped view (total internal reflection at a
-    // volume's face, a mirror) and worth vertexMinWorth warped exactly too, as one more
+    // volume's face, a mirror) and worth exactReflectionMinWorth warped exactly too, as one more
     // (reflecting) plane of the view's chain, with the `axis` reflection from the approximate
     // camera beside it as a fallback for the pixels the chain has no path to (see README
     // "Portals"). False: the `axis` reflection alone.
     bool warpReflections = true;
+    // The share of the frame's pixels (View::worth) a reflection inside a warped view must be
+    // worth to be made exactly (with warpReflections); 0 for every one.
+    float exactReflectionMinWorth = kDefaultExactReflectionMinWorth;
     // Section 5's image cache: portal images are kept with the camera they were drawn with, and
     // a view whose fresh image would differ from a kept one by at most cacheMaxErrorPixels on
     // the final image (see README "Image cache") is not drawn again: the kept one, and all it

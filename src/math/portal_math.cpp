@@ -284,7 +284,8 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
         unfolded == x ? fallback.entry : refractedPath(first, eyeF, glm::vec3(unfolded)).entry;
     glm::dvec2 q = coordinates(glm::dvec3(start));
     Trace current;
-    if (!trace(q, current) && !(w.hasStart && trace(q = coordinates(glm::dvec3(w.start)), current))) {
+    if (!trace(q, current) &&
+        !(w.hasStart && trace(q = coordinates(glm::dvec3(w.start)), current))) {
         // The straight line from the eye to x, where it meets the first plane.
         const double along = glm::dot(n0, x - eye);
         if (along >= 0.0)

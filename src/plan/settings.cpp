@@ -36,6 +36,10 @@ std::optional<SettingProblem> findProblem(const RenderSettings& s) {
     if (!(s.vertexMinWorth >= 0.0f && s.vertexMinWorth <= 1.0f))
         return problem("vertexMinWorth", "vertex min worth", formatNumber(s.vertexMinWorth),
                        "must be 0 to 1 (a share of the frame's pixels)");
+    if (!(s.exactReflectionMinWorth >= 0.0f && s.exactReflectionMinWorth <= 1.0f))
+        return problem("exactReflectionMinWorth", "exact reflection min worth",
+                       formatNumber(s.exactReflectionMinWorth),
+                       "must be 0 to 1 (a share of the frame's pixels)");
     if (!(s.cacheMaxErrorPixels >= 0.0f && s.cacheMaxErrorPixels <= 1000.0f))
         return problem("cacheMaxErrorPixels", "cache max error",
                        formatNumber(s.cacheMaxErrorPixels), "must be 0 to 1000 pixels");

@@ -577,8 +577,9 @@ private:
     // A reflection child of `view` in `portal` (the plane `facing`, towards the eye, covering
     // `portalPixels` of the final image): the mirrored camera (from the approximate one in a
     // warped view, as `axis` would). In a warped view with RenderSettings::warpReflections,
-    // for views worth RenderSettings::vertexMinWorth, also the exact reflection: one more,
-    // reflecting, plane of the view's chain, seen from the real eye. Where the chain has no
+    // for views worth RenderSettings::exactReflectionMinWorth (and vertexMinWorth), also the
+    // exact reflection: one more, reflecting, plane of the view's chain, seen from the real
+    // eye. Where the chain has no
     // path to a vertex (a face the reflection shows only a sliver of, such as a glass cube's
     // back face in the total internal reflection of a side face, has none at its corners), the
     // exact view's image has nothing, and the approximate one fills it, pixel by pixel (View::
@@ -594,8 +595,13 @@ private:
                 makeView(slot, view, portal, approx, mirrorMatrix(portal.plane), nearSide, weight);
         std::optional<Candidate> exact;
         const float worth = std::min(portalPixels * weight, view.worth);
-        if (settings_.warpReflections && view.warp.count > 0 &&
-            view.warp.count < kMaxWarpInterfaces && worth >= vertexMinWorthPixels()) {
+        // One reflecting plane a chain: deeper, each exact view cost as much again (the pool
+        // seen grazing took 2.6 s a frame, not 0.97), and under an exact reflection the rest
+        // is its fallback's.
+        const float leastWorth =
+            std::max(vertexMinWorthPixels(), framePixels(settings_.exactReflectionMinWorth));
+        if (settings_.warpReflections && view.warp.count > 0 && view.warp.reflections == 0 &&
+            view.warp.count < kMaxWarpInterfaces && worth >= leastWorth) {
             WarpInterfaces w = view.warp;
             appendOwnPlane(w, facing);
             w.indices[w.count + 1] = w.indices[w.count];
@@ -638,8 +644,8 @@ private:
         WarpInterfaces& w = view.warp;
         if (w.parallel || w.count == 0)
             return;
-        const glm::vec4 middle = glm::inverse(view.projection * view.view) *
-                                 glm::vec4(0.0f, 0.0f, -1.0f, 1.0f);
+        const glm::vec4 middle =
+            glm::inverse(view.projection * view.view) * glm::vec4(0.0f, 0.0f, -1.0f, 1.0f);
         const glm::vec3 direction = glm::vec3(middle) / middle.w - view.eye;
         const glm::vec3 n = w.planeNormal(0);
         const float towards = -glm::dot(n, direction);
@@ -649,11 +655,13 @@ private:
             w.start = view.eye + direction * (height / towards);
     }
 
-    // RenderSettings::vertexMinWorth in final-image pixels: warped views are worth at least it.
-    float vertexMinWorthPixels() const {
-        return settings_.vertexMinWorth * static_cast<float>(settings_.width) *
-               static_cast<float>(settings_.height);
+    // A share of the frame, in final-image pixels.
+    float framePixels(float share) const {
+        return share * static_cast<float>(settings_.width) * static_cast<float>(settings_.height);
     }
+
+    // RenderSettings::vertexMinWorth in final-image pixels: warped views are worth at least it.
+    float vertexMinWorthPixels() const { return framePixels(settings_.vertexMinWorth); }
 
     // A child view seen through `portal` in `slot`, with the frustum narrowed to the visible
     // part of the portal, sized when it is accepted; empty (with stopOfLastAttempt_ set) when
@@ -832,7 +840,7 @@ private:
         budget.lowestPriority =
             made == 0 ? child.priority : std::min(budget.lowestPriority, child.priority);
         const int index = static_cast<int>(tree_.views.size());
-        (c.slot.kind == ViewKind::Refraction  ? draw.refraction
+        (c.slot.kind == ViewKind::Refraction ? draw.refraction
          : c.slot.role == SlotRole::Fallback ? draw.reflectionFallback
                                              : draw.reflection) = index;
         tree_.views[c.slot.parent].children.push_back(index);
@@ -951,10 +959,10 @@ void describeView(const ViewTree& tree, const Scene& scene, size_t i, std::strin
             "%.1f px%s\n",
             2 * v.depth, "", i, toString(v.kind),
             v.portal >= 0 ? (" of " + scene.portals[v.portal].name).c_str() : "",
-            v.kind == ViewKind::Refraction ? (std::string(" (") + toString(v.mode) + ")").c_str()
-            : v.warp.count > 0             ? " (warped)"
+            v.kind == ViewKind::Refraction  ? (std::string(" (") + toString(v.mode) + ")").c_str()
+            : v.warp.count > 0              ? " (warped)"
             : isReflectionFallback(tree, i) ? " (fallback)"
-                                           : "",
+                                            : "",
             v.mirrored ? " mirrored" : "", formatVec3(v.eye).c_str(), formatVec3(forward).c_str(),
             v.volume >= 0 ? ("in " + scene.instances[v.volume].name +
                              " n=" + std::to_string(v.medium).substr(0, 5))
@@ -985,7 +993,8 @@ std::string describe(const ViewTree& tree, const Scene& scene) {
     std::snprintf(line, sizeof line,
                   "budgets: %zu portal views, %.3f Mpx of portal images; the least valuable view "
                   "made ranks at %.2f px\n",
-                  tree.views.size() - 1, static_cast<double>(b.portalPixels) * 1e-6, b.lowestPriority);
+                  tree.views.size() - 1, static_cast<double>(b.portalPixels) * 1e-6,
+                  b.lowestPriority);
     out += line;
     if (b.imageScale < 1.0f) {
         std::snprintf(line, sizeof line,

@@ -48,8 +48,8 @@ struct PortalDraw {
     // (View::approxView), shown where the exact view's image has nothing (a chain with no path
     // to what lies there, View::coverage); -1 otherwise.
     int reflectionFallback = -1;
-    float nNear = 1.0f;  // index on the viewer's side of the portal
-    float nFar = 1.0f;   // index on the far side (the material's for thin glass: Fresnel only)
+    float nNear = 1.0f; // index on the viewer's side of the portal
+    float nFar = 1.0f;  // index on the far side (the material's for thin glass: Fresnel only)
     StopReason stop = StopReason::None;
     float coverage = 0.0f; // pixels of the final image it covers (estimated below the root)
 };
@@ -120,9 +120,9 @@ struct View {
 // How the budgets were spent, and where they cut.
 struct PlanBudget {
     std::int64_t portalPixels = 0; // over every portal view's image
-    float imageScale = 1.0f;      // adaptive images' sides over their size without the pixel budget
-    int cutByViews = 0;           // candidates cut by RenderSettings::maxViews
-    int cutByPixels = 0;          // by RenderSettings::maxPortalPixels
+    float imageScale = 1.0f; // adaptive images' sides over their size without the pixel budget
+    int cutByViews = 0;      // candidates cut by RenderSettings::maxViews
+    int cutByPixels = 0;     // by RenderSettings::maxPortalPixels
     // View::priority (the worth, but for an exact reflection and under a fallback):
     float lowestPriority = 0.0f;     // of the views made (0 with none)
     float highestCutPriority = 0.0f; // of the candidates cut (0 with none)

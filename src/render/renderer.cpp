@@ -38,7 +38,7 @@ struct ChildImage {
     const PortalTarget* target = nullptr;
     glm::mat4 viewProjection{1.0f};
     bool warped = false;
-    bool coverage = false; // View::coverage: its alpha is what share of a texel shows something
+    bool coverage = false;  // View::coverage: its alpha is what share of a texel shows something
     std::uint64_t kept = 0; // the image cache's entry shown, 0 for an image drawn this frame
     // Fading from the image shown before (RenderSettings::fadeSeconds): it, its camera, and
     // its weight, 0 for none.
@@ -757,9 +757,9 @@ struct Renderer::Impl {
                             imageCache.latest(childViewKey(viewKeys[static_cast<size_t>(index)],
                                                            draw.portal, layer == 0),
                                               draw.portal, layer == 0, frameNumber))
-                        images[{d, layer}] = ChildImage{
-                            latest->image.get(), latest->view.viewProjection, false, false,
-                            latest->id};
+                        images[{d, layer}] =
+                            ChildImage{latest->image.get(), latest->view.viewProjection, false,
+                                       false, latest->id};
                 }
                 if (keepImages && layer < 2) {
                     const std::string key = viewKeys[static_cast<size_t>(index)] + "|" +
@@ -1097,12 +1097,12 @@ struct Renderer::Impl {
         reuseImages = s.cache && projective;
         keepImages = keepsImages(s);
         char signature[256];
-        std::snprintf(signature, sizeof signature, "%d %d %d %d %d %d %d %g %g %d %d", s.width,
+        std::snprintf(signature, sizeof signature, "%d %d %d %d %d %d %d %g %g %d %g %d", s.width,
                       s.height, static_cast<int>(s.refraction), s.portalResolution.value_or(0),
                       s.maxDepth, s.fresnel ? static_cast<int>(*s.fresnel) : -1,
                       s.writePoints ? 1 : 0, static_cast<double>(s.portalTexelsPerPixel),
                       static_cast<double>(s.vertexMinWorth), s.warpReflections ? 1 : 0,
-                      s.msaaSamples);
+                      static_cast<double>(s.exactReflectionMinWorth), s.msaaSamples);
         if (!keepImages || cacheSignature != signature)
             imageCache.clear();
         cacheSignature = signature;

@@ -115,6 +115,7 @@ expect_refusal "pixel budget 0" "^vitrum: error: --max-portal-pixels 0: must be 
 expect_refusal "pixel budget negative" "^vitrum: error: --max-portal-pixels -5: must be 1 to " render --max-portal-pixels -5 "${out[@]}"
 expect_refusal "texels per pixel NaN" "^vitrum: error: --texels-per-pixel nan: must be 0.0625 to 16" render --texels-per-pixel nan "${out[@]}"
 expect_refusal "texels per pixel 0" "^vitrum: error: --texels-per-pixel 0: must be 0.0625 to 16" render --texels-per-pixel 0 "${out[@]}"
+expect_refusal "exact reflection min worth 2" "^vitrum: error: --exact-reflection-min-worth 2: must be 0 to 1 \(a share of the frame.s pixels\)" render --exact-reflection-min-worth 2 "${out[@]}"
 expect_refusal "a negative range is refused" "^vitrum: error: --range -2: must be above 0 metres \(0: no range\)" render --range -2 "${out[@]}"
 expect_refusal "unknown range fallback" "^vitrum: error: --range-fallback 'grey': expected latest or transparent" render --range-fallback grey "${out[@]}"
 expect_refusal "unknown cut fallback" "^vitrum: error: --cut-fallback 'white': expected black, nearest or latest" render --cut-fallback white "${out[@]}"

@@ -71,8 +71,7 @@ public:
         }
         Result<FramePoints> drawn = renderer_->readPoints();
         EXPECT_TRUE(drawn);
-        Result<GeometricError> e =
-            geometricError(drawn->points, truth_.points, &truth_.mask, 16);
+        Result<GeometricError> e = geometricError(drawn->points, truth_.points, &truth_.mask, 16);
         EXPECT_TRUE(e) << e.error().message;
         return e ? *e : GeometricError{};
     }
@@ -261,7 +260,11 @@ TEST(Reference, AnExactReflectionsFallbackFillsWhatItsChainHasNoPathTo) {
     const Camera* front = scene->findCamera("front");
     const Camera* corner = scene->findCamera("corner");
     ASSERT_TRUE(front && corner);
-    const Pair pair = renderBoth(*scene, *front, test::sized(240, 135));
+    // Every reflection worth vertex mode made exactly (the default makes only those worth 3 %
+    // of the frame exact, and the cube's are worth 1 to 3 %).
+    RenderSettings exactSettings = test::sized(240, 135);
+    exactSettings.exactReflectionMinWorth = kDefaultVertexMinWorth;
+    const Pair pair = renderBoth(*scene, *front, exactSettings);
     ASSERT_FALSE(pair.reference.rgba.empty());
     const glm::vec3 background = scene->settings.background;
     const int code[3] = {encodeSrgb8(background.r), encodeSrgb8(background.g),
@@ -288,6 +291,7 @@ TEST(Reference, AnExactReflectionsFallbackFillsWhatItsChainHasNoPathTo) {
     auto meanError = [&](bool warpReflections) {
         RenderSettings settings = errors.settings();
         settings.warpReflections = warpReflections;
+        settings.exactReflectionMinWorth = kDefaultVertexMinWorth;
         const GeometricError e = errors.of(settings);
         std::printf("  warp reflections %s: mean geometric error %.2f px over %zu points\n",
                     warpReflections ? "on" : "off", e.mean, e.measured);

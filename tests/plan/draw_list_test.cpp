@@ -1,8 +1,8 @@
 #include "plan/draw_list.h"
 
+#include "math/portal_math.h"
 #include "plan/portal_grid.h"
 #include "plan/view_tree.h"
-#include "math/portal_math.h"
 #include "support/test_scenes.h"
 #include "vitrum/scene_io.h"
 #include "vitrum/shapes.h"
@@ -271,12 +271,13 @@ TEST(PortalGrid, HoldsEachDrawsRectanglesAndCornerCoordinatesAligned) {
     EXPECT_NEAR(coords[1 * (n + 1) + 2].y, expected.y, 1e-6f);
 }
 
-// The chain views of the glass cube seen across its corner, with exact reflections (the
-// default): each an exact reflection or what lies beyond one, through 2 to 4 planes.
+// The chain views of the glass cube seen across its corner, with exact reflections from vertex
+// mode's worth on: each an exact reflection or what lies beyond one, through 2 to 4 planes.
 std::vector<View> cornerChainViews(const Scene& scene) {
     RenderSettings s;
     s.width = 480;
     s.height = 270;
+    s.exactReflectionMinWorth = kDefaultVertexMinWorth; // the cube's are worth 1 to 3 %
     const ViewTree tree = planViews(scene, *scene.findCamera("corner"), s);
     std::vector<View> chains;
     for (const View& v : tree.views)
@@ -295,8 +296,9 @@ bool tracedRay(const View& view, glm::vec2 ndc, glm::dvec3& exit, glm::dvec3& di
     if (towards <= 0.0)
         return false;
     double length = 0.0;
-    return traceChain(view.warp, eye, eye + d * ((glm::dot(n, eye) + view.warp.offsets[0]) / towards),
-                      exit, direction, length);
+    return traceChain(view.warp, eye,
+                      eye + d * ((glm::dot(n, eye) + view.warp.offsets[0]) / towards), exit,
+                      direction, length);
 }
 
 TEST(DrawList, AChainViewsCullingPlanesKeepEveryRayItsImageShowsAndCutTheRest) {

@@ -365,6 +365,10 @@ TEST(RenderSettingsValidation, NamesTheValueOutOfRange) {
     EXPECT_EQ(validate(s).error().message,
               "vertex min worth -1: must be 0 to 1 (a share of the frame's pixels)");
     s = RenderSettings{};
+    s.exactReflectionMinWorth = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_EQ(validate(s).error().message,
+              "exact reflection min worth nan: must be 0 to 1 (a share of the frame's pixels)");
+    s = RenderSettings{};
     s.maxViews = 100001;
     const std::optional<SettingProblem> problem = findProblem(s);
     ASSERT_TRUE(problem);
@@ -822,39 +826,40 @@ TEST(ViewTree, AnExactReflectionGoesOnlyWithItsFallbackAndHasOnlyExactViewsUnder
     RenderSettings s = settings(6);
     s.width = 480;
     s.height = 270;
+    s.exactReflectionMinWorth = 0.0f; // as vertex mode: the cube's are worth 1 to 3 % of the frame
     int pairs = 0, alone = 0, leftToFallback = 0;
     // At a higher vertexMinWorth, views under exact reflections worth less are left to the
     // fallbacks.
     for (const float vertexMinWorth : {0.002f, 0.01f})
-    for (const int budget : {4, 8, 16, 32, 64, 128}) {
-        s.maxViews = budget;
-        s.vertexMinWorth = vertexMinWorth;
-        const ViewTree tree = planViews(scene, *scene.findCamera("corner"), s);
-        for (const View& view : tree.views)
-            for (const PortalDraw& draw : view.portals) {
-                leftToFallback += draw.stop == StopReason::LeftToFallback ? 1 : 0;
-                if (draw.reflectionFallback >= 0) {
-                    ++pairs;
-                    ASSERT_GE(draw.reflection, 0);
-                    const View& exact = tree.views[draw.reflection];
-                    EXPECT_GT(exact.warp.count, 0);
-                    EXPECT_TRUE(exact.coverage);
-                    EXPECT_LT(draw.reflectionFallback, draw.reflection); // made first
-                } else if (draw.reflection >= 0 && tree.views[draw.reflection].fallback &&
-                           !view.fallback) {
-                    ++alone; // a pair's fallback (not a view under one): its exact view was cut
-                    EXPECT_FALSE(view.coverage);
-                }
-                if (!view.coverage)
-                    continue;
-                for (const int child : {draw.reflection, draw.refraction})
-                    if (child >= 0) {
-                        EXPECT_GT(tree.views[child].warp.count, 0);
-                        EXPECT_TRUE(tree.views[child].coverage);
+        for (const int budget : {4, 8, 16, 32, 64, 128}) {
+            s.maxViews = budget;
+            s.vertexMinWorth = vertexMinWorth;
+            const ViewTree tree = planViews(scene, *scene.findCamera("corner"), s);
+            for (const View& view : tree.views)
+                for (const PortalDraw& draw : view.portals) {
+                    leftToFallback += draw.stop == StopReason::LeftToFallback ? 1 : 0;
+                    if (draw.reflectionFallback >= 0) {
+                        ++pairs;
+                        ASSERT_GE(draw.reflection, 0);
+                        const View& exact = tree.views[draw.reflection];
+                        EXPECT_GT(exact.warp.count, 0);
+                        EXPECT_TRUE(exact.coverage);
+                        EXPECT_LT(draw.reflectionFallback, draw.reflection); // made first
+                    } else if (draw.reflection >= 0 && tree.views[draw.reflection].fallback &&
+                               !view.fallback) {
+                        ++alone; // a pair's fallback (not a view under one): its exact view was cut
+                        EXPECT_FALSE(view.coverage);
                     }
-            }
-        EXPECT_GE(tree.budget.lowestPriority, tree.budget.highestCutPriority);
-    }
+                    if (!view.coverage)
+                        continue;
+                    for (const int child : {draw.reflection, draw.refraction})
+                        if (child >= 0) {
+                            EXPECT_GT(tree.views[child].warp.count, 0);
+                            EXPECT_TRUE(tree.views[child].coverage);
+                        }
+                }
+            EXPECT_GE(tree.budget.lowestPriority, tree.budget.highestCutPriority);
+        }
     EXPECT_GT(pairs, 0);
     EXPECT_GT(alone, 0);
     EXPECT_GT(leftToFallback, 0);
@@ -870,108 +875,114 @@ TEST(VertexTessellation, ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePoo
     ASSERT_TRUE(loaded) << loaded.error().message;
     const Scene& scene = *loaded;
     for (const bool warpReflections : {false, true})
-    for (const char* name : {"above", "grazing", "under_water"}) {
-        RenderSettings s;
-        s.width = 1280;
-        s.height = 720;
-        s.maxDepth = 2;
-        s.refraction = RefractionMode::Vertex;
-        s.vertexMinWorth = 0.0f; // every refraction view warped
-        s.portalResolution = 256;
-        s.warpReflections = warpReflections;
-        const ViewTree tree = planViews(scene, *scene.findCamera(name), s);
-        double worst = 0.0, sum = 0.0;
-        size_t samples = 0, views = 0, overAPixel = 0;
-        for (const View& view : tree.views) {
-            if (view.warp.count == 0)
-                continue;
-            ++views;
-            const glm::mat4 vp = view.projection * view.view;
-            const glm::vec2 half = 0.5f * finalImageSize(view);
-            auto warped = [&](glm::vec3 x) { return refractedPath(view.warp, view.eye, x).warped; };
-            auto pixel = [&](glm::vec3 w, bool& inside) {
-                const glm::vec4 c = vp * glm::vec4(w, 1.0f);
-                inside = c.w > 0.0f && std::abs(c.x) <= c.w && std::abs(c.y) <= c.w;
-                return half * glm::vec2(c) / c.w;
-            };
-            // Points a chain of planes has no path to are clipped where drawn, and so are the
-            // parts of segments and triangles towards them: not measured.
-            auto hasPath = [&](glm::vec3 x) { return refractedPath(view.warp, view.eye, x).exact; };
-            auto measure = [&](glm::vec3 x, glm::vec3 drawn) {
-                if (glm::dot(view.clipPlane, glm::vec4(x, 1.0f)) < 0.0f || !hasPath(x))
-                    return;
-                bool a = false, b = false;
-                const float error = glm::distance(pixel(warped(x), a), pixel(drawn, b));
-                if (!a || !b)
-                    return;
-                if (error > worst && std::getenv("VITRUM_TESS_DEBUG"))
-                    std::printf("    view %d: x (%.3f %.3f %.3f) %.3f px\n",
-                                static_cast<int>(&view - tree.views.data()), x.x, x.y, x.z, error);
-                worst = std::max(worst, static_cast<double>(error));
-                sum += error;
-                ++samples;
-                overAPixel += error >= 1.0f;
-            };
-            for (const Instance& instance : scene.instances)
-                for (const Primitive& primitive : scene.meshes[instance.mesh].primitives) {
-                    if (scene.materials[primitive.material].kind == MaterialKind::Glass)
-                        continue; // portals: as flat polygons they warp the same way
-                    for (size_t t = 0; t + 2 < primitive.indices.size(); t += 3) {
-                        glm::vec3 p[3];
-                        for (int k = 0; k < 3; ++k)
-                            p[k] = glm::vec3(
-                                instance.world *
-                                glm::vec4(primitive.vertices[primitive.indices[t + k]].position,
-                                          1));
-                        float inner = 1.0f;
-                        for (int e = 0; e < 3; ++e) {
-                            const glm::vec3 a = p[e], b = p[(e + 1) % 3];
-                            const int n = static_cast<int>(vertexTessellationLevel(
-                                view.warp, view.eye, vp, finalImageSize(view), a, b));
-                            inner = std::max(inner, static_cast<float>(n));
-                            for (int k = 0; k < n; ++k) {
-                                const glm::vec3 s0 = a + (b - a) * (float(k) / n);
-                                const glm::vec3 s1 = a + (b - a) * (float(k + 1) / n);
-                                const glm::vec3 w0 = warped(s0), w1 = warped(s1);
-                                if (!hasPath(s0) || !hasPath(s1))
-                                    continue;
-                                for (float f : {0.25f, 0.5f, 0.75f})
-                                    measure(s0 + (s1 - s0) * f, w0 + (w1 - w0) * f);
+        for (const char* name : {"above", "grazing", "under_water"}) {
+            RenderSettings s;
+            s.width = 1280;
+            s.height = 720;
+            s.maxDepth = 2;
+            s.refraction = RefractionMode::Vertex;
+            s.vertexMinWorth = 0.0f; // every refraction view warped
+            s.portalResolution = 256;
+            s.warpReflections = warpReflections;
+            const ViewTree tree = planViews(scene, *scene.findCamera(name), s);
+            double worst = 0.0, sum = 0.0;
+            size_t samples = 0, views = 0, overAPixel = 0;
+            for (const View& view : tree.views) {
+                if (view.warp.count == 0)
+                    continue;
+                ++views;
+                const glm::mat4 vp = view.projection * view.view;
+                const glm::vec2 half = 0.5f * finalImageSize(view);
+                auto warped = [&](glm::vec3 x) {
+                    return refractedPath(view.warp, view.eye, x).warped;
+                };
+                auto pixel = [&](glm::vec3 w, bool& inside) {
+                    const glm::vec4 c = vp * glm::vec4(w, 1.0f);
+                    inside = c.w > 0.0f && std::abs(c.x) <= c.w && std::abs(c.y) <= c.w;
+                    return half * glm::vec2(c) / c.w;
+                };
+                // Points a chain of planes has no path to are clipped where drawn, and so are the
+                // parts of segments and triangles towards them: not measured.
+                auto hasPath = [&](glm::vec3 x) {
+                    return refractedPath(view.warp, view.eye, x).exact;
+                };
+                auto measure = [&](glm::vec3 x, glm::vec3 drawn) {
+                    if (glm::dot(view.clipPlane, glm::vec4(x, 1.0f)) < 0.0f || !hasPath(x))
+                        return;
+                    bool a = false, b = false;
+                    const float error = glm::distance(pixel(warped(x), a), pixel(drawn, b));
+                    if (!a || !b)
+                        return;
+                    if (error > worst && std::getenv("VITRUM_TESS_DEBUG"))
+                        std::printf("    view %d: x (%.3f %.3f %.3f) %.3f px\n",
+                                    static_cast<int>(&view - tree.views.data()), x.x, x.y, x.z,
+                                    error);
+                    worst = std::max(worst, static_cast<double>(error));
+                    sum += error;
+                    ++samples;
+                    overAPixel += error >= 1.0f;
+                };
+                for (const Instance& instance : scene.instances)
+                    for (const Primitive& primitive : scene.meshes[instance.mesh].primitives) {
+                        if (scene.materials[primitive.material].kind == MaterialKind::Glass)
+                            continue; // portals: as flat polygons they warp the same way
+                        for (size_t t = 0; t + 2 < primitive.indices.size(); t += 3) {
+                            glm::vec3 p[3];
+                            for (int k = 0; k < 3; ++k)
+                                p[k] = glm::vec3(
+                                    instance.world *
+                                    glm::vec4(primitive.vertices[primitive.indices[t + k]].position,
+                                              1));
+                            float inner = 1.0f;
+                            for (int e = 0; e < 3; ++e) {
+                                const glm::vec3 a = p[e], b = p[(e + 1) % 3];
+                                const int n = static_cast<int>(vertexTessellationLevel(
+                                    view.warp, view.eye, vp, finalImageSize(view), a, b));
+                                inner = std::max(inner, static_cast<float>(n));
+                                for (int k = 0; k < n; ++k) {
+                                    const glm::vec3 s0 = a + (b - a) * (float(k) / n);
+                                    const glm::vec3 s1 = a + (b - a) * (float(k + 1) / n);
+                                    const glm::vec3 w0 = warped(s0), w1 = warped(s1);
+                                    if (!hasPath(s0) || !hasPath(s1))
+                                        continue;
+                                    for (float f : {0.25f, 0.5f, 0.75f})
+                                        measure(s0 + (s1 - s0) * f, w0 + (w1 - w0) * f);
+                                }
                             }
+                            const int n = static_cast<int>(inner);
+                            auto at = [&](int i, int j) {
+                                return p[0] + (p[1] - p[0]) * (float(i) / n) +
+                                       (p[2] - p[0]) * (float(j) / n);
+                            };
+                            for (int i = 0; i < n; ++i)
+                                for (int j = 0; i + j < n; ++j) {
+                                    const glm::vec3 c0 = at(i, j), c1 = at(i + 1, j),
+                                                    c2 = at(i, j + 1);
+                                    if (!hasPath(c0) || !hasPath(c1) || !hasPath(c2))
+                                        continue;
+                                    measure((c0 + c1 + c2) / 3.0f,
+                                            (warped(c0) + warped(c1) + warped(c2)) / 3.0f);
+                                }
                         }
-                        const int n = static_cast<int>(inner);
-                        auto at = [&](int i, int j) {
-                            return p[0] + (p[1] - p[0]) * (float(i) / n) +
-                                   (p[2] - p[0]) * (float(j) / n);
-                        };
-                        for (int i = 0; i < n; ++i)
-                            for (int j = 0; i + j < n; ++j) {
-                                const glm::vec3 c0 = at(i, j), c1 = at(i + 1, j), c2 = at(i, j + 1);
-                                if (!hasPath(c0) || !hasPath(c1) || !hasPath(c2))
-                                    continue;
-                                measure((c0 + c1 + c2) / 3.0f,
-                                        (warped(c0) + warped(c1) + warped(c2)) / 3.0f);
-                            }
                     }
-                }
+            }
+            ASSERT_GT(views, 0u);
+            ASSERT_GT(samples, 1000u);
+            std::printf("  %s: %zu warped views, %zu samples: error mean %.4f px, max %.4f px, "
+                        "%zu samples at 1 px or more\n",
+                        name, views, samples, sum / samples, worst, overAPixel);
+            if (std::string(name) != "above" || warpReflections) {
+                // Through the surface from below, the paved floor 10 cm above the water lies at
+                // the Snell window's edge, where the warp's derivative diverges: a thin band there
+                // stays above a pixel even at the maximum level. So do the few triangles of a
+                // chain (a side face seen through the surface, from `grazing`; an exact
+                // reflection's) next to where its paths end, at the edge of what it shows.
+                // Elsewhere below a pixel.
+                EXPECT_LT(static_cast<double>(overAPixel), 0.002 * samples) << name;
+            } else {
+                EXPECT_LT(worst, 1.0) << name;
+            }
         }
-        ASSERT_GT(views, 0u);
-        ASSERT_GT(samples, 1000u);
-        std::printf("  %s: %zu warped views, %zu samples: error mean %.4f px, max %.4f px, "
-                    "%zu samples at 1 px or more\n",
-                    name, views, samples, sum / samples, worst, overAPixel);
-        if (std::string(name) != "above" || warpReflections) {
-            // Through the surface from below, the paved floor 10 cm above the water lies at
-            // the Snell window's edge, where the warp's derivative diverges: a thin band there
-            // stays above a pixel even at the maximum level. So do the few triangles of a
-            // chain (a side face seen through the surface, from `grazing`; an exact
-            // reflection's) next to where its paths end, at the edge of what it shows.
-            // Elsewhere below a pixel.
-            EXPECT_LT(static_cast<double>(overAPixel), 0.002 * samples) << name;
-        } else {
-            EXPECT_LT(worst, 1.0) << name;
-        }
-    }
 }
 
 } // namespace
