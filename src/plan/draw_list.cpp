@@ -331,10 +331,6 @@ void clipToPlane(const std::vector<Vertex>& polygon, const glm::vec4& plane,
     }
 }
 
-} // namespace
-
-namespace {
-
 // Triangle `t` (its first index) of `primitive` of `instance`, in world space, cut to the
 // kept side of every plane and appended to `out` as triangles; `polygon` and `cut` are
 // scratch.

@@ -579,12 +579,12 @@ private:
     // warped view, as `axis` would). In a warped view with RenderSettings::warpReflections,
     // for views worth RenderSettings::exactReflectionMinWorth (and vertexMinWorth), also the
     // exact reflection: one more, reflecting, plane of the view's chain, seen from the real
-    // eye. Where the chain has no
-    // path to a vertex (a face the reflection shows only a sliver of, such as a glass cube's
-    // back face in the total internal reflection of a side face, has none at its corners), the
-    // exact view's image has nothing, and the approximate one fills it, pixel by pixel (View::
-    // coverage). The pair is worth the same; the approximate one, made first, goes first when a
-    // budget cuts between them. True when the reflection became a candidate.
+    // eye. Where the chain has no path to a vertex (a face the reflection shows only a sliver
+    // of, such as a glass cube's back face in the total internal reflection of a side face, has
+    // none at its corners), the exact view's image has nothing, and the approximate one fills
+    // it, pixel by pixel (View::coverage). The pair is worth the same; the exact one ranks at
+    // kExactPriority of it, so a budget takes the approximate one first. True when the
+    // reflection became a candidate.
     bool addReflection(const Slot& slot, const View& view, const Portal& portal,
                        const Plane& facing, const Base& approx, const Base& real,
                        const glm::vec4& nearSide, float weight, float portalPixels) {
@@ -811,29 +811,22 @@ private:
             cut = StopReason::Budget;
         else if (leastPortalPixels_ + least > settings_.maxPortalPixels)
             cut = StopReason::PixelBudget;
-        // An exact reflection goes only with its fallback (made first); cut, or without it,
-        // the fallback alone shows the reflection.
-        const bool exactAlone = c.slot.role == SlotRole::Exact && draw.reflectionFallback < 0;
-        if (c.slot.role == SlotRole::Exact && (cut != StopReason::None || exactAlone)) {
-            if (!exactAlone) {
+        // An exact reflection goes only with its fallback (made first): where the exact one is
+        // cut, the fallback alone shows the reflection; where the fallback was, neither does.
+        const bool exact = c.slot.role == SlotRole::Exact;
+        if (cut != StopReason::None) {
+            if (exact && draw.reflectionFallback >= 0) {
                 draw.reflection = draw.reflectionFallback;
                 draw.reflectionFallback = -1;
-            }
-            if (cut != StopReason::None) {
-                if (exactAlone && draw.stop == StopReason::None)
-                    draw.stop = cut;
-                ++(cut == StopReason::Budget ? budget.cutByViews : budget.cutByPixels);
-                budget.highestCutPriority = std::max(budget.highestCutPriority, c.view.priority);
-            }
-            return;
-        }
-        if (cut != StopReason::None) {
-            if (draw.stop == StopReason::None)
+            } else if (draw.stop == StopReason::None) {
                 draw.stop = cut;
+            }
             ++(cut == StopReason::Budget ? budget.cutByViews : budget.cutByPixels);
             budget.highestCutPriority = std::max(budget.highestCutPriority, c.view.priority);
             return;
         }
+        if (exact && draw.reflectionFallback < 0)
+            return;
         leastPortalPixels_ += least;
         View& child = c.view;
         setSize(child, sizing, 1.0);

@@ -132,6 +132,9 @@ struct Renderer::Impl {
     bool frameGrid = false;
     bool frameFades = false; // kept images may give way to fresh ones with a fade
     std::vector<glm::vec4> volumePlanes;
+    // The view's cullingPlanes, made once by setView for its geometry and (through a chain)
+    // its portals.
+    std::vector<glm::vec4> viewCullingPlanes;
     GLuint currentProgram = 0;
     FrameTarget target;
     TargetPool pool;
@@ -231,6 +234,7 @@ struct Renderer::Impl {
             glDisable(GL_CLIP_DISTANCE1);
         if (warped)
             glPatchParameteri(GL_PATCH_VERTICES, 3);
+        viewCullingPlanes = cullingPlanes(v);
         volumePlanes.clear();
         if (warped && v.volume >= 0)
             for (const Portal& portal : scene.portals)
@@ -246,11 +250,11 @@ struct Renderer::Impl {
     // depth test rejects hidden fragments before they are shaded.
     void drawGeometry(const ViewTree& tree, int index, FrameStats& stats) {
         const View& view = tree.views[index];
-        std::vector<glm::vec4> planes = cullingPlanes(view);
         const std::vector<std::size_t> list =
-            drawList(scene, bounds, view, planes, volumeTolerance);
-        if (geometry == ProgramKey::kWarp || (geometry == ProgramKey::kChain && !planes.empty())) {
-            drawClippedGeometry(view, list, std::move(planes), stats);
+            drawList(scene, bounds, view, viewCullingPlanes, volumeTolerance);
+        if (geometry == ProgramKey::kWarp ||
+            (geometry == ProgramKey::kChain && !viewCullingPlanes.empty())) {
+            drawClippedGeometry(view, list, viewCullingPlanes, stats);
             return;
         }
         for (const std::size_t i : list) {
@@ -277,8 +281,8 @@ struct Renderer::Impl {
     // that the tessellator gets about the part of each triangle that reaches the image, not a
     // wall many times the image's size at the largest level. Through a chain, a wall whose
     // corners all lack a path would otherwise be clipped whole: the vertices with one are
-    // those the tessellation puts in the part seen. In world
-    // space: the instances' transforms are applied already. One draw a patch: llvmpipe's draw
+    // those the tessellation puts in the part seen. In world space: the instances'
+    // transforms are applied already. One draw a patch: llvmpipe's draw
     // module goes over all of a draw's vertices again each time its buffer of tessellated
     // vertices fills, which cut triangles, many to a draw, made slower than the whole ones.
     // `planes`: the view's cullingPlanes.
@@ -339,11 +343,9 @@ struct Renderer::Impl {
         // Through a chain, each portal cut to where the view can see (drawClippedGeometry):
         // a face whose corners all lack a path would otherwise be clipped whole.
         std::vector<glm::vec4> portalPlanes;
-        if (geometry == ProgramKey::kChain) {
-            portalPlanes = cullingPlanes(view);
-            if (!portalPlanes.empty())
-                portalPlanes.push_back(view.clipPlane +
-                                       glm::vec4(0.0f, 0.0f, 0.0f, volumeTolerance));
+        if (geometry == ProgramKey::kChain && !viewCullingPlanes.empty()) {
+            portalPlanes = viewCullingPlanes;
+            portalPlanes.push_back(view.clipPlane + glm::vec4(0.0f, 0.0f, 0.0f, volumeTolerance));
         }
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];

@@ -189,9 +189,10 @@ layout(binding = REFLECTION_FALLBACK_POINTS_UNIT) uniform sampler2D reflectionFa
 layout(location = COVERAGE_OUTPUT_LOCATION) uniform bool coverageOutput;
 layout(location = CHILD_COVERAGE_LOCATION) uniform int childCoverage;
 
-vec2 fallbackCoord() {
+// Where this point lands in the fallback's image (0 to 1 over it).
+vec2 fallbackUv() {
     vec4 clip = reflectionFallbackMatrix * vec4(worldPosition, 1.0);
-    return inImage(reflectionFallback, reflectionFallbackRect, 0.5 * clip.xy / clip.w + 0.5);
+    return 0.5 * clip.xy / clip.w + 0.5;
 }
 
 // The alpha of each layer's image where this fragment last sampled it (1 where it has no
@@ -205,7 +206,9 @@ vec3 filled(vec4 texel, int set, vec2 fallbackOffset) {
         return texel.rgb;
     if (set == 0 && hasReflectionFallback)
         return texel.rgb +
-               (1.0 - texel.a) * texture(reflectionFallback, fallbackCoord() + fallbackOffset).rgb;
+               (1.0 - texel.a) *
+                   texture(reflectionFallback, inImage(reflectionFallback, reflectionFallbackRect,
+                                                       fallbackUv()) + fallbackOffset).rgb;
     sampledCoverage[set] = texel.a;
     return texel.rgb;
 }
@@ -290,11 +293,8 @@ vec4 childPoint(sampler2D points, vec4 imageRect, bool present, vec2 uv) {
 vec4 reflectionPoint() {
     vec4 p = childPoint(reflectionPoints, reflectionRect, hasReflection,
                         portalCoord(reflectionMatrix, 0));
-    if (hasReflectionFallback && mod(p.w, float(THROUGH_PORTAL_FLAG)) < float(HAS_POINT_FLAG)) {
-        vec4 clip = reflectionFallbackMatrix * vec4(worldPosition, 1.0);
-        p = childPoint(reflectionFallbackPoints, reflectionFallbackRect, true,
-                       0.5 * clip.xy / clip.w + 0.5);
-    }
+    if (hasReflectionFallback && mod(p.w, float(THROUGH_PORTAL_FLAG)) < float(HAS_POINT_FLAG))
+        p = childPoint(reflectionFallbackPoints, reflectionFallbackRect, true, fallbackUv());
     return p;
 }
 
