@@ -174,7 +174,16 @@ candidates for 128 views, and views under the fallbacks are cut, showing black w
 exact views have nothing; with `--max-views 1000` it gains 4 dB instead), prism-above 29.2 to
 27.1 dB (a dotted dark line where exact and fallback meet along an inner edge of the top face)
 and cube-above 27.7 to 26.7 dB. That is not the default because of its cost (BENCHMARKS.md,
-"exact reflections"): the walk-through of the default scene took three times as long. The
+"exact reflections"): the walk-through of the default scene took three times as long. Then
+the points: a pixel seen through a portal now takes the point blended from the four texels of
+the portal image's points that its colour is filtered from, where they lie on one surface, and
+the nearest texel's across a silhouette (README, "The program"). The pictures are unchanged to the
+last digit, and the geometric error fell on every view: most of it was that half-texel readout.
+The median over views is 0.30 px (was 0.67), 20 of the 23 views are within 1 px (17 before):
+pool-under 0.67 to 0.04 px, slab-60 0.31 to 0.02, cube-front 0.24 to 0.04, the mirrors 0.48 to
+0.13, pool-0 0.98 to 0.32. Above 1 px stay the glass cube's internal reflections and the
+cylinder's cut views: cube-corner 3.61 px, cylinder-above 2.46, cube-above 1.74 (the figures
+at `--exact-reflection-min-worth 0.002` above are with the old readout). The
 paragraphs below keep
 the first run's reading of the original views; some of their figures have moved since (pool-0
 from 1.75 to 0.98 px): where they differ, the tables are right.

@@ -38,7 +38,7 @@ struct FrameTarget {
 };
 
 // A portal view's image: half-float colour (sampled, linear filtering, clamped) and depth;
-// with points, a float texture of world points and flags (sampled texel by texel); with
+// with points, a float texture of world points and flags (fetched texel by texel); with
 // mipmaps, the colour has its full mip chain (made by the renderer after drawing; for blur()).
 struct PortalTarget {
     int width = 0, height = 0;

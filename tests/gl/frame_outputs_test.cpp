@@ -43,8 +43,7 @@ TEST(FrameOutputs, PointsAndMaskShowWhatEachPixelsPathEndsOn) {
     ASSERT_TRUE(renderer);
     RenderSettings settings = test::sized(kSize, kSize);
     settings.writePoints = true;
-    // Points are read texel by texel: 256² texels over the mirror's 16² pixels put the
-    // centre's point within 0.004 m of the true one.
+    // 256² texels over the mirror's 16² pixels.
     settings.portalResolution = 256;
     const Camera camera = lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f);
     ASSERT_TRUE(renderer->renderFrame(camera, settings));
@@ -72,6 +71,58 @@ TEST(FrameOutputs, PointsAndMaskShowWhatEachPixelsPathEndsOn) {
     EXPECT_EQ(masked, 16 * 16);
 }
 
+// The mirror of mirrorAndWall sees the backdrop (z = +1) and, in front of its right part, a post
+// (z = +0.5, x from 0.2 m on), both facing the mirror and parallel to it, in an image of only
+// 16² texels over the mirror's 32² pixels. A pixel's point is blended from the image's texels
+// as its colour is, so it lies where the pixel's own ray ends, not on the nearest texel's (a
+// quarter of a texel, 0.04 m, away here); and where the texels straddle the post's edge it is
+// on the post or on the backdrop, never between them.
+TEST(FrameOutputs, APointSeenInAMirrorIsBlendedLikeItsColourButNeverAcrossASilhouette) {
+    Scene scene = mirrorAndWall();
+    place(scene, "post", makeQuad(2.0f, 4.0f, 0), test::unlitMaterial({0, 1, 0}),
+          glm::rotate(translation({1.2f, 0, 0.5f}), glm::radians(180.0f), glm::vec3(0, 1, 0)));
+    (void)finalizeScene(scene);
+    std::unique_ptr<Renderer> renderer = makeRenderer(scene);
+    ASSERT_TRUE(renderer);
+    constexpr int kWide = 128;
+    RenderSettings settings = test::sized(kWide, kWide);
+    settings.writePoints = true;
+    settings.portalResolution = 16;
+    ASSERT_TRUE(renderer->renderFrame(lookingAt({0, 0, 0}, {0, 0, -1}, 90.0f), settings));
+    Result<FramePoints> frame = renderer->readPoints();
+    ASSERT_TRUE(frame) << frame.error().message;
+
+    // The mirror covers pixels 48 to 79. Its pixels at least 1.5 texels (3 pixels) inside it,
+    // where every texel bilinear filtering takes has neighbours: 51 to 76. The ray of pixel
+    // (x, y) leaves the eye along (dx, dy, -1), meets the mirror at z = -2 and comes back along
+    // (dx, dy, 1): on the post at 4.5 (dx, dy) while 4.5 dx > 0.2 (from pixel 66.8 on), else
+    // on the backdrop at 5 (dx, dy).
+    const float silhouette = kWide / 2 * (1.0f + 0.2f / 4.5f) - 0.5f;
+    int exact = 0, nearSilhouette = 0;
+    for (int y = 51; y <= 76; ++y)
+        for (int x = 51; x <= 76; ++x) {
+            const float* point = frame->points.pixel(x, y);
+            // Rows from the top.
+            const float dx = (x + 0.5f) / (kWide / 2) - 1.0f, dy = 1.0f - (y + 0.5f) / (kWide / 2);
+            const bool onPost = x > silhouette;
+            const float reach = onPost ? 4.5f : 5.0f;
+            SCOPED_TRACE(testing::Message() << "pixel " << x << ", " << y);
+            // On one of the two surfaces, whichever the texels around it show.
+            EXPECT_TRUE(std::abs(point[2] - 0.5f) < 1e-3f || std::abs(point[2] - 1.0f) < 1e-3f)
+                << "z " << point[2];
+            // Two texels and more from the edge: where the pixel's own ray ends.
+            if (std::abs(x - silhouette) < 4.0f) {
+                ++nearSilhouette;
+                continue;
+            }
+            EXPECT_NEAR(point[2], onPost ? 0.5f : 1.0f, 1e-3f);
+            EXPECT_NEAR(point[0], reach * dx, 2e-3f);
+            EXPECT_NEAR(point[1], reach * dy, 2e-3f);
+            ++exact;
+        }
+    EXPECT_EQ(exact + nearSilhouette, 26 * 26);
+    EXPECT_GE(exact, 18 * 26);
+}
 TEST(FrameOutputs, PointsOfNothingAreNotANumber) {
     Scene scene;
     scene.source = "empty";

@@ -275,15 +275,52 @@ vec3 refractionBlurred(float roughness) {
     return blurred(hasRefraction, refractionBlur, refractionMatrix, 1, roughness);
 }
 
-// The point a child view shows at `uv` of its image (the texel, unfiltered: a blend of points
-// across a silhouette would be a point on no surface), marked as seen through a portal.
+// Whether the edge from `a` to `b` (the points of neighbouring texels) steps along one surface
+// rather than jumping across a silhouette: it is at most twice as long as the steps beyond its
+// ends, from `before` to `a` and from `b` to `after`. (Within the four texels alone an object
+// parallel to a wall behind it would look like one slanted surface.)
+bool smoothEdge(vec4 before, vec4 a, vec4 b, vec4 after) {
+    return distance(a.xyz, b.xyz) <=
+           2.0 * min(distance(before.xyz, a.xyz), distance(b.xyz, after.xyz));
+}
+
+// The point a child view shows at `uv` of its image, marked as seen through a portal. Its
+// colour there is the bilinear blend of four texels, and so is its point where their edges
+// step along one surface (smoothEdge) and the texels around them all have points with the
+// same flags: a texel's point alone is up to half a texel off, a third of a pixel on average
+// at a texel a pixel. Elsewhere a blend of points would be a point on no surface, and the
+// nearest texel's is taken.
 vec4 childPoint(sampler2D points, vec4 imageRect, bool present, vec2 uv) {
     if (!present)
         return vec4(0.0, 0.0, 0.0, float(THROUGH_PORTAL_FLAG));
     vec4 rect = imageRect * vec2(textureSize(points, 0)).xyxy; // texels
     ivec2 origin = ivec2(rect.xy + 0.5), size = ivec2(rect.zw + 0.5);
-    ivec2 texel = clamp(ivec2(uv * vec2(size)), ivec2(0), size - 1);
-    vec4 p = texelFetch(points, origin + texel, 0);
+    ivec2 nearest = clamp(ivec2(uv * vec2(size)), ivec2(0), size - 1);
+    vec4 p = texelFetch(points, origin + nearest, 0);
+    // The four texels bilinear filtering takes at uv (t[1..2][1..2]) and a ring around them,
+    // all inside the image; their weights w.
+    vec2 f = uv * vec2(size) - 0.5;
+    ivec2 first = ivec2(floor(f)) - 1;
+    vec2 w = f - floor(f);
+    bool oneSurface = all(greaterThanEqual(first, ivec2(0))) &&
+                      all(lessThan(first + 3, size)) &&
+                      mod(p.w, float(THROUGH_PORTAL_FLAG)) >= float(HAS_POINT_FLAG);
+    if (oneSurface) {
+        vec4 t[4][4]; // [y][x]
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 4; ++x) {
+                t[y][x] = texelFetch(points, origin + first + ivec2(x, y), 0);
+                if ((x == 0 || x == 3) && (y == 0 || y == 3))
+                    continue; // the ring's corners take no part
+                oneSurface = oneSurface && t[y][x].w == p.w;
+            }
+        for (int i = 1; i <= 2; ++i)
+            oneSurface = oneSurface && smoothEdge(t[i][0], t[i][1], t[i][2], t[i][3]) &&
+                         smoothEdge(t[0][i], t[1][i], t[2][i], t[3][i]);
+        if (oneSurface)
+            p.xyz = mix(mix(t[1][1].xyz, t[1][2].xyz, w.x), mix(t[2][1].xyz, t[2][2].xyz, w.x),
+                        w.y);
+    }
     // Its own has-point flag kept, the through-portal flag set.
     return vec4(p.xyz, mod(p.w, float(THROUGH_PORTAL_FLAG)) + float(THROUGH_PORTAL_FLAG));
 }
