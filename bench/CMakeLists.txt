@@ -10,3 +10,8 @@ find_package(benchmark REQUIRED)
 add_executable(vitrum_cpu_bench cpu_bench.cpp)
 target_link_libraries(vitrum_cpu_bench PRIVATE vitrum::plan vitrum::scene vitrum::math
     vitrum::internal vitrum::warnings benchmark::benchmark)
+
+# The rasterizer's floor: a frame and portal images each textured once, with GL alone. Run on
+# purpose (never by ctest); BENCHMARKS.md, "The rasterizer's floor".
+add_executable(vitrum_fill_floor fill_floor.cpp)
+target_link_libraries(vitrum_fill_floor PRIVATE vitrum::gl vitrum::warnings)

@@ -90,6 +90,27 @@ else
 fi
 cat >>"$out" <<'EOF'
 
+What the peer room's frame costs at the least on this GL, whoever draws it: every pixel of the
+1280x720 frame (RGBA16F colour and 32-bit depth, as vitrum's, cleared) textured once from a
+256² sRGB texture filtered trilinearly, as the room's materials are, and nothing else; then the
+same with twelve 256² (or 128²) portal images drawn that way first. GL alone, no vitrum
+renderer (`bench/fill_floor.cpp`, built as `vitrum_fill_floor`):
+EOF
+step "the rasterizer's floor"
+run "$build/bench/vitrum_fill_floor" 1280x720 256 12
+run "$build/bench/vitrum_fill_floor" 1280x720 128 12
+cat >>"$out" <<'EOF'
+
+Half of three.js's frame on the peer room (the table above) is about one textured pass over
+the bare frame, and below that pass in as many triangles as the room has (the grid row: every
+block of pixels on a triangle's edge is shaded once for each triangle it touches). So on this
+rasterizer no renderer draws the room's triangles in half of three.js's time; only fewer
+triangles (the room's walls are grids of them) or fewer or cheaper texels would. And a frame
+at the floor with twelve 256² images runs at about half its speed without them: fps(12) ÷
+fps(0) ≥ 0.6 at 256² is out of any renderer's reach here; at 128² the floor leaves 0.75.
+EOF
+cat >>"$out" <<'EOF'
+
 The viewer (`vitrum view`, README "The viewer") on the same scene in a window, with its panel
 and without (the issue's aim: 60 fps at 1280x720):
 

@@ -20,7 +20,7 @@ vitrum_room(plan
     DEPS vitrum::scene vitrum::math)
 
 vitrum_room(gl SOURCES gl/context.cpp gl/egl_context.cpp gl/shader.cpp gl/object_counts.cpp
-    DEPS PkgConfig::EPOXY PkgConfig::EGL)
+    DEPS vitrum::math PkgConfig::EPOXY PkgConfig::EGL)
 
 # The windowed context lives apart so that only programs with windows link GLFW.
 if(VITRUM_WITH_WINDOW)
