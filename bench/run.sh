@@ -536,6 +536,37 @@ was noisy: the default room's six pairs ranged from 30 to 58 ms.
   reflections exact (a chain with two reflecting planes): the pool seen grazing took 2.6 s a
   frame instead of 0.97 s.
 
+## A/B: frames that keep their images drawn by levels, in atlases (2026-12-17)
+
+With the image cache (`--cache`) the walk-through was slower than without it (100 against
+72 ms in the run of 869b166, every image a miss while the camera moves). Such frames
+drew depth first, a target a view, and `perf stat` counted five times the context switches
+of a frame without the cache (46,400 against 8,100 for 51 frames): on llvmpipe each change of
+framebuffer waits for the rasterizer's threads. They are now planned top-down and drawn as
+frames without the cache are, level by level, the deepest first, each level's small images in
+one atlas and copied from there to the targets the cache keeps (`drawKeepingImages`).
+Interleaved, the binary before (8a72308) against after, each figure a run's median over its
+frames:
+
+    vitrum bench path --fps 5 --warmup 2 --cache      # 51 frames of the walk-through
+
+| set of runs | before: median, p95 ms | after: median, p95 ms | after ÷ before, median of pairs | after without the cache, median ms |
+|---|---|---|---|---|
+| 6 pairs | 110.4, 202.7 | 87.9, 191.9 | 0.80 (p95 0.96) | 78.6 |
+| 4 pairs | 107.5, 195.3 | 85.9, 185.4 | 0.77 (p95 0.91) | |
+
+The context switches fell to those of a frame without the cache (7,900 to 8,100); level
+order alone, without the atlas, took them only to 35,000 and the frame time within noise. The
+cache is still 1.11 times as slow as no cache on this path (1.41 before).
+
+A still camera, where the cache's images stand for every view after the first frame, got
+slower: `vitrum bench scene --camera overview --frames 40 --warmup 3 --cache`, 8 pairs, 16.45
+against 18.19 ms, after ÷ before 1.09 (`vitrum render --cache --frames 40`: 14.2-16.9 against
+15.5-18.3 ms). Those frames draw the same 14 draws of the root from the same kept images, the
+pictures are identical, and the rasterizer's JIT code takes the same share of the samples; we
+did not find the cause. Tried and not kept: the copies deferred to the end of the frame, the
+parents sampling the atlas (walk-through 0.76 of before in the same set, still camera 1.07).
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,

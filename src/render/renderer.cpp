@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -702,17 +703,28 @@ struct Renderer::Impl {
     }
 
     // A child image drawn this frame: its target, its view, and the layer that shows it (for
-    // the fade's record once the image is kept; empty when images are not kept).
+    // the fade's record once the image is kept).
     struct DrawnChild {
         PortalTarget* target;
         int view;
         std::string layer;
     };
 
+    // A view of a frame that keeps its images, to be drawn: its target (none for the root) with
+    // the images and opacities its portals show, and its children drawn this frame.
+    struct KeptView {
+        int index = 0;
+        PortalTarget* own = nullptr;
+        bool mipmapped = false;
+        ChildImages images;
+        std::vector<float> opacity;
+        std::vector<DrawnChild> drawn;
+    };
+
     // The image that stands for child `child` of a view: a kept one within the cache's bound,
-    // else the child drawn now (its subtree first), recorded in `drawn`.
+    // else the child drawn this frame (planned with its subtree), recorded in `drawn`.
     Result<ChildImage> childImage(const ViewTree& tree, int child, const RenderSettings& settings,
-                                  FrameStats& stats, std::vector<DrawnChild>& drawn) {
+                                  std::vector<KeptView>& views, std::vector<DrawnChild>& drawn) {
         const View& view = tree.views[static_cast<size_t>(child)];
         const bool warped = view.warp.count > 0;
         if (reuseImages)
@@ -720,41 +732,46 @@ struct Renderer::Impl {
                                                    settings.cacheMaxErrorPixels, frameNumber))
                 return ChildImage{kept->image.get(), kept->view.viewProjection, warped,
                                   view.coverage, kept->id};
-        Result<PortalTarget*> image = drawSubtree(tree, child, settings, stats);
+        Result<PortalTarget*> image = planSubtree(tree, child, settings, views);
         if (!image)
             return image.error();
         drawn.push_back({*image, child, {}});
         return ChildImage{*image, view.projection * view.view, warped, view.coverage};
     }
 
-    // Draws the subtree under `index` children first; returns the view's own target (none for
-    // the root, which draws into the frame target).
-    Result<PortalTarget*> drawSubtree(const ViewTree& tree, int index,
-                                      const RenderSettings& settings, FrameStats& stats) {
+    // Plans the views under `index` that are drawn this frame, children before their parent,
+    // into `views`: what each portal shows (a kept image, the latest one for a cut path, or a
+    // child drawn now), with its fade, and a target for each; returns the view's own target
+    // (none for the root, which draws into the frame target).
+    Result<PortalTarget*> planSubtree(const ViewTree& tree, int index,
+                                      const RenderSettings& settings,
+                                      std::vector<KeptView>& views) {
         const View& view = tree.views[static_cast<size_t>(index)];
-        ChildImages images;
-        std::vector<DrawnChild> drawn;
-        std::vector<float> opacity(view.portals.size(), 1.0f);
+        KeptView planned;
+        planned.index = index;
+        planned.opacity.assign(view.portals.size(), 1.0f);
+        ChildImages& images = planned.images;
+        std::vector<DrawnChild>& drawn = planned.drawn;
         const bool fadeGlass = fadesGlassOutOfRange(settings);
         for (size_t d = 0; d < view.portals.size(); ++d) {
             const PortalDraw& draw = view.portals[d];
             const bool glass = scene.portals[draw.portal].kind == PortalKind::Glass;
             const bool hiddenGlass = glass && draw.stop == StopReason::OutOfRange;
             if (fadeGlass && glass)
-                opacity[d] = glassOpacity(viewKeys[static_cast<size_t>(index)] + "|" +
-                                              std::to_string(draw.portal),
-                                          hiddenGlass, settings);
+                planned.opacity[d] = glassOpacity(viewKeys[static_cast<size_t>(index)] + "|" +
+                                                      std::to_string(draw.portal),
+                                                  hiddenGlass, settings);
             for (int layer = 0; layer < 3; ++layer) {
                 const int child = layerChild(draw, layer);
                 if (child >= 0) {
-                    Result<ChildImage> image = childImage(tree, child, settings, stats, drawn);
+                    Result<ChildImage> image = childImage(tree, child, settings, views, drawn);
                     if (!image)
                         return image.error();
                     images[{d, layer}] = *image;
                 } else if (layer == 2) {
                     continue;
-                } else if (keepImages && (showsLatestImage(draw.stop, settings) ||
-                                          (hiddenGlass && opacity[d] > 0.0f))) {
+                } else if (showsLatestImage(draw.stop, settings) ||
+                           (hiddenGlass && planned.opacity[d] > 0.0f)) {
                     if (const auto* latest =
                             imageCache.latest(childViewKey(viewKeys[static_cast<size_t>(index)],
                                                            draw.portal, layer == 0),
@@ -763,7 +780,7 @@ struct Renderer::Impl {
                             ChildImage{latest->image.get(), latest->view.viewProjection, false,
                                        false, latest->id};
                 }
-                if (keepImages && layer < 2) {
+                if (layer < 2) {
                     const std::string key = viewKeys[static_cast<size_t>(index)] + "|" +
                                             std::to_string(draw.portal) + (layer ? "t" : "r");
                     fade(key, images, {d, layer}, settings);
@@ -773,39 +790,105 @@ struct Renderer::Impl {
                 }
             }
         }
-        PortalTarget* own = nullptr;
-        GLuint framebuffer = target.framebuffer.id();
         // A portal image that its parent's material blurs gets a mip chain.
-        const bool mipmapped = index != 0 && hasMipChain(tree, index);
+        planned.mipmapped = index != 0 && hasMipChain(tree, index);
         if (index != 0) {
             Result<PortalTarget*> acquired =
-                pool.acquire(view.width, view.height, settings.writePoints, mipmapped);
+                pool.acquire(view.width, view.height, settings.writePoints, planned.mipmapped);
             if (!acquired)
                 return acquired.error();
-            own = *acquired;
-            framebuffer = own->framebuffer.id();
+            planned.own = *acquired;
         }
-        drawOneView(tree, index, framebuffer, std::nullopt, settings, images, opacity, stats);
-        if (mipmapped)
-            glGenerateTextureMipmap(own->colour.id());
-        // Children drawn fresh: kept for later frames, or back to the pool.
-        const auto budget = static_cast<std::size_t>(settings.cacheMemoryMiB * 1024.0 * 1024.0);
-        for (const DrawnChild& child : drawn) {
-            if (!keepImages) {
-                pool.release(child.target);
+        PortalTarget* own = planned.own;
+        views.push_back(std::move(planned));
+        return own;
+    }
+
+    // A frame that keeps its images (for the cache, or to show where paths are cut), planned
+    // top-down by planSubtree and then drawn as drawByLevels draws: level by level, the
+    // deepest first, each level's small images side by side in an atlas, each then copied to
+    // the target it is kept in. On llvmpipe every change of framebuffer waits for the
+    // rasterizer's threads: drawn a view a target, depth first, the walk-through with the
+    // image cache switched context five times as often as without, and its frames took 1.15
+    // to 1.3 times as long as they do now (BENCHMARKS.md, "A/B: frames that keep their
+    // images"). Then each view's children drawn fresh are kept, in the order they were
+    // planned.
+    Status drawKeepingImages(const ViewTree& tree, const RenderSettings& settings,
+                             FrameStats& stats) {
+        std::vector<KeptView> views;
+        if (Result<PortalTarget*> planned = planSubtree(tree, 0, settings, views); !planned)
+            return planned.error();
+        // [depth, the deepest first]: its views in index order, as drawByLevels takes them,
+        // so that the atlases are laid out alike.
+        std::map<int, std::vector<const KeptView*>, std::greater<>> byDepth;
+        for (const KeptView& v : views)
+            byDepth[tree.views[static_cast<size_t>(v.index)].depth].push_back(&v);
+        for (auto& [depth, level] : byDepth)
+            std::sort(level.begin(), level.end(),
+                      [](const KeptView* a, const KeptView* b) { return a->index < b->index; });
+        const int portalLimit = std::min(maxTextureSize, maxSize);
+        for (const auto& [depth, level] : byDepth) {
+            std::vector<const KeptView*> inAtlas;
+            std::vector<glm::ivec2> sizes;
+            for (const KeptView* v : level) {
+                const View& view = tree.views[static_cast<size_t>(v->index)];
+                if (v->own && !v->mipmapped && view.width * view.height < kAtlasMaxImageTexels) {
+                    inAtlas.push_back(v);
+                    sizes.emplace_back(view.width, view.height);
+                    continue;
+                }
+                drawOneView(tree, v->index,
+                            v->own ? v->own->framebuffer.id() : target.framebuffer.id(),
+                            std::nullopt, settings, v->images, v->opacity, stats);
+                if (v->mipmapped)
+                    glGenerateTextureMipmap(v->own->colour.id());
+            }
+            if (inAtlas.empty())
+                continue;
+            const AtlasLayout layout = packAtlas(sizes, portalLimit);
+            if (layout.width == 0) {
+                for (const KeptView* v : inAtlas)
+                    drawOneView(tree, v->index, v->own->framebuffer.id(), std::nullopt, settings,
+                                v->images, v->opacity, stats);
                 continue;
             }
-            for (std::unique_ptr<PortalTarget>& evicted :
-                 imageCache.insert(cacheView(tree, child.view), child.target->bytes(), frameNumber,
-                                   pool.take(child.target), budget))
-                pool.adopt(std::move(evicted));
-            if (!child.layer.empty())
-                shown[child.layer].image = imageCache.lastId();
+            Result<PortalTarget*> atlas =
+                pool.acquire(layout.width, layout.height, settings.writePoints, false);
+            if (!atlas)
+                return atlas.error();
+            clearTarget((*atlas)->framebuffer.id(), settings);
+            for (size_t k = 0; k < inAtlas.size(); ++k)
+                drawOneView(tree, inAtlas[k]->index, (*atlas)->framebuffer.id(), layout.origins[k],
+                            settings, inAtlas[k]->images, inAtlas[k]->opacity, stats);
+            for (size_t k = 0; k < inAtlas.size(); ++k) {
+                const glm::ivec2 origin = layout.origins[k], size = sizes[k];
+                const PortalTarget& own = *inAtlas[k]->own;
+                glCopyImageSubData((*atlas)->colour.id(), GL_TEXTURE_2D, 0, origin.x, origin.y, 0,
+                                   own.colour.id(), GL_TEXTURE_2D, 0, 0, 0, 0, size.x, size.y, 1);
+                if (settings.writePoints)
+                    glCopyImageSubData((*atlas)->points.id(), GL_TEXTURE_2D, 0, origin.x, origin.y,
+                                       0, own.points.id(), GL_TEXTURE_2D, 0, 0, 0, 0, size.x,
+                                       size.y, 1);
+            }
+            pool.release(*atlas);
         }
-        if (own && settings.keepViewImages)
-            viewImages.push_back(
-                {viewName(tree, index), readTexture(own->colour, {0, 0}, view.width, view.height)});
-        return own;
+        const auto budget = static_cast<std::size_t>(settings.cacheMemoryMiB * 1024.0 * 1024.0);
+        for (const KeptView& v : views) {
+            for (const DrawnChild& child : v.drawn) {
+                for (std::unique_ptr<PortalTarget>& evicted :
+                     imageCache.insert(cacheView(tree, child.view), child.target->bytes(),
+                                       frameNumber, pool.take(child.target), budget))
+                    pool.adopt(std::move(evicted));
+                if (!child.layer.empty())
+                    shown[child.layer].image = imageCache.lastId();
+            }
+            if (v.own && settings.keepViewImages) {
+                const View& view = tree.views[static_cast<size_t>(v.index)];
+                viewImages.push_back({viewName(tree, v.index),
+                                      readTexture(v.own->colour, {0, 0}, view.width, view.height)});
+            }
+        }
+        return {};
     }
 
     // Whether view `index` (not the root) gets a mip chain: its parent's material blurs it.
@@ -880,7 +963,7 @@ struct Renderer::Impl {
     }
 
     // Draws the frame's views level by level, the deepest first, for frames that keep no
-    // images (the image cache keeps targets whole): a level's small images side by side in
+    // images (drawKeepingImages draws the others so): a level's small images side by side in
     // one atlas (plan/atlas.h), so that they are one framebuffer's work. Images of
     // kAtlasMaxImageTexels or more, those with a mip chain, and a level too large for one
     // texture get targets of their own. A level's targets go back to the pool once the level
@@ -1238,7 +1321,7 @@ Result<FrameStats> Renderer::renderFrame(const Camera& camera, const RenderSetti
     r.prepareCache(*tree, settings);
     const CacheStatistics before = r.imageCache.statistics();
     if (r.keepImages) {
-        if (Result<PortalTarget*> drawn = r.drawSubtree(*tree, 0, settings, stats); !drawn)
+        if (Status drawn = r.drawKeepingImages(*tree, settings, stats); !drawn)
             return drawn.error();
     } else if (Status drawn = r.drawByLevels(*tree, settings, stats); !drawn) {
         return drawn.error();

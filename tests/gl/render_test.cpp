@@ -259,49 +259,52 @@ TEST(Render, FacingMirrorsDrawNoMoreViewsThanTheBudgetsAllow) {
 namespace vitrum {
 namespace {
 
-// A frame that keeps no images draws each level's small images into one atlas; one that
-// keeps them (the image cache, whose first frame has nothing kept) gives every view a target
-// of its own. Both must show the same picture and the same world points: the atlas's
-// rectangles are sampled as images of their own, clamped at their edges, never a neighbour.
-// At 640x360 the mirror's and the cube's front images are too large for an atlas: levels mix
-// both kinds.
-TEST(Render, LevelsDrawnInAtlasesShowWhatViewsWithTargetsOfTheirOwnShow) {
+// A frame that keeps its images (the image cache here) plans its views top-down and draws them
+// level by level, each level's small images in an atlas and then copied to the targets they
+// are kept in: it shows what a frame drawn by levels alone shows, and the next frame, made from
+// the kept images, shows it again.
+TEST(Render, AFrameKeepingItsImagesShowsWhatAFrameDrawnByLevelsShowsAndSoDoTheImagesItKept) {
     const Scene scene = makeDefaultScene();
     RenderSettings settings = test::sized(640, 360);
     settings.writePoints = true;
-    // Stand-ins for cut faces inside the cube come only to frames drawn level by level.
+    // Stand-ins for cut faces inside the cube come only to frames that keep no images.
     settings.cutFallback = RenderSettings::CutFallback::Black;
-    RenderSettings own = settings;
-    own.cache = true;
-    Result<std::unique_ptr<Renderer>> atlas = Renderer::create(scene);
-    Result<std::unique_ptr<Renderer>> alone = Renderer::create(scene);
-    ASSERT_TRUE(atlas && alone);
-    Result<FrameStats> a = (*atlas)->renderFrame(scene.cameras[0], settings);
-    Result<FrameStats> b = (*alone)->renderFrame(scene.cameras[0], own);
-    ASSERT_TRUE(a && b);
+    RenderSettings keeping = settings;
+    keeping.cache = true;
+    Result<std::unique_ptr<Renderer>> levels = Renderer::create(scene);
+    Result<std::unique_ptr<Renderer>> kept = Renderer::create(scene);
+    ASSERT_TRUE(levels && kept);
+    Result<FrameStats> a = (*levels)->renderFrame(scene.cameras[0], settings);
+    ASSERT_TRUE(a);
     ASSERT_GT(a->views, 100u); // the cube's inner reflections, six levels deep
-    EXPECT_EQ(a->views, b->views);
-    EXPECT_EQ(b->cacheHits, 0u);
-    const Image8 imageA = toSrgb8((*atlas)->readFrame());
-    const Image8 imageB = toSrgb8((*alone)->readFrame());
-    int largest = 0;
-    for (size_t i = 0; i < imageA.rgba.size(); ++i)
-        largest = std::max(largest, std::abs(imageA.rgba[i] - imageB.rgba[i]));
-    EXPECT_LE(largest, 1); // half floats rounded either way
-    Result<FramePoints> pointsA = (*atlas)->readPoints();
-    Result<FramePoints> pointsB = (*alone)->readPoints();
-    ASSERT_TRUE(pointsA && pointsB);
-    int different = 0;
-    for (size_t i = 0; i < pointsA->points.xyz.size(); ++i) {
-        const float p = pointsA->points.xyz[i], q = pointsB->points.xyz[i];
-        different += std::isnan(p) != std::isnan(q) || (!std::isnan(p) && std::abs(p - q) > 1e-5f);
+    const Image8 imageA = toSrgb8((*levels)->readFrame());
+    Result<FramePoints> pointsA = (*levels)->readPoints();
+    ASSERT_TRUE(pointsA);
+    for (const bool fromKeptImages : {false, true}) {
+        SCOPED_TRACE(fromKeptImages ? "the second frame" : "the first frame");
+        Result<FrameStats> b = (*kept)->renderFrame(scene.cameras[0], keeping);
+        ASSERT_TRUE(b);
+        EXPECT_EQ(a->views, b->views);
+        if (fromKeptImages)
+            EXPECT_GT(b->cacheHits, 0u);
+        else
+            EXPECT_EQ(b->cacheHits, 0u);
+        const Image8 imageB = toSrgb8((*kept)->readFrame());
+        int largest = 0;
+        for (size_t i = 0; i < imageA.rgba.size(); ++i)
+            largest = std::max(largest, std::abs(imageA.rgba[i] - imageB.rgba[i]));
+        EXPECT_LE(largest, 1); // half floats rounded either way
+        Result<FramePoints> pointsB = (*kept)->readPoints();
+        ASSERT_TRUE(pointsB);
+        int different = 0;
+        for (size_t i = 0; i < pointsA->points.xyz.size(); ++i) {
+            const float p = pointsA->points.xyz[i], q = pointsB->points.xyz[i];
+            different +=
+                std::isnan(p) != std::isnan(q) || (!std::isnan(p) && std::abs(p - q) > 1e-5f);
+        }
+        EXPECT_EQ(different, 0) << different << " coordinates differ";
+        EXPECT_EQ(pointsA->mask.rgba, pointsB->mask.rgba);
     }
-    // An image drawn at another place in its framebuffer is rasterized from window
-    // coordinates rounded otherwise (the viewport's offset is added in float): a texel on a
-    // triangle's edge may take the neighbouring triangle's point. Seen once (one pixel's point
-    // 1.7 cm away on the same wall) in 640x360; a wrong rectangle moves thousands.
-    EXPECT_LE(different, 3 * 640 * 360 / 10000) << different << " coordinates differ";
-    EXPECT_EQ(pointsA->mask.rgba, pointsB->mask.rgba);
     EXPECT_NO_GL_ERROR();
 }
 
