@@ -306,12 +306,12 @@ vec4 childPoint(sampler2D points, vec4 imageRect, bool present, vec2 uv) {
                       all(lessThan(first + 3, size)) &&
                       mod(p.w, float(THROUGH_PORTAL_FLAG)) >= float(HAS_POINT_FLAG);
     if (oneSurface) {
-        vec4 t[4][4]; // [y][x]
+        vec4 t[4][4]; // [y][x]; the ring's corners take no part
         for (int y = 0; y < 4; ++y)
             for (int x = 0; x < 4; ++x) {
-                t[y][x] = texelFetch(points, origin + first + ivec2(x, y), 0);
                 if ((x == 0 || x == 3) && (y == 0 || y == 3))
-                    continue; // the ring's corners take no part
+                    continue;
+                t[y][x] = texelFetch(points, origin + first + ivec2(x, y), 0);
                 oneSurface = oneSurface && t[y][x].w == p.w;
             }
         for (int i = 1; i <= 2; ++i)
