@@ -24,7 +24,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -818,60 +817,54 @@ struct Renderer::Impl {
         std::vector<KeptView> views;
         if (Result<PortalTarget*> planned = planSubtree(tree, 0, settings, views); !planned)
             return planned.error();
-        // [depth, the deepest first]: its views in index order, as drawByLevels takes them,
-        // so that the atlases are laid out alike.
-        std::map<int, std::vector<const KeptView*>, std::greater<>> byDepth;
+        std::vector<const KeptView*> byIndex(tree.views.size(), nullptr);
         for (const KeptView& v : views)
-            byDepth[tree.views[static_cast<size_t>(v.index)].depth].push_back(&v);
-        for (auto& [depth, level] : byDepth)
-            std::sort(level.begin(), level.end(),
-                      [](const KeptView* a, const KeptView* b) { return a->index < b->index; });
-        const int portalLimit = std::min(maxTextureSize, maxSize);
-        for (const auto& [depth, level] : byDepth) {
-            std::vector<const KeptView*> inAtlas;
-            std::vector<glm::ivec2> sizes;
-            for (const KeptView* v : level) {
-                const View& view = tree.views[static_cast<size_t>(v->index)];
-                if (v->own && !v->mipmapped && view.width * view.height < kAtlasMaxImageTexels) {
-                    inAtlas.push_back(v);
-                    sizes.emplace_back(view.width, view.height);
-                    continue;
-                }
-                drawOneView(tree, v->index,
-                            v->own ? v->own->framebuffer.id() : target.framebuffer.id(),
-                            std::nullopt, settings, v->images, v->opacity, stats);
-                if (v->mipmapped)
-                    glGenerateTextureMipmap(v->own->colour.id());
+            byIndex[static_cast<size_t>(v.index)] = &v;
+        const std::vector<std::vector<int>> byDepth = viewsByDepth(tree);
+        for (size_t depth = byDepth.size(); depth-- > 1;) {
+            std::vector<int> drawn; // the level's views not stood for by kept images
+            for (const int i : byDepth[depth])
+                if (byIndex[static_cast<size_t>(i)])
+                    drawn.push_back(i);
+            const LevelLayout level = layOutLevel(tree, drawn);
+            // The images of their own first: the copies out of the atlas wait for it to be
+            // rasterized, and meanwhile the rasterizer has these to draw (drawn after the atlas,
+            // the walk-through's 95th percentile rose by a fifth in 7 interleaved pairs).
+            for (const int i : level.alone) {
+                const KeptView& v = *byIndex[static_cast<size_t>(i)];
+                drawOneView(tree, i, v.own->framebuffer.id(), std::nullopt, settings, v.images,
+                            v.opacity, stats);
+                if (v.mipmapped)
+                    glGenerateTextureMipmap(v.own->colour.id());
             }
-            if (inAtlas.empty())
+            if (level.inAtlas.empty())
                 continue;
-            const AtlasLayout layout = packAtlas(sizes, portalLimit);
-            if (layout.width == 0) {
-                for (const KeptView* v : inAtlas)
-                    drawOneView(tree, v->index, v->own->framebuffer.id(), std::nullopt, settings,
-                                v->images, v->opacity, stats);
-                continue;
-            }
             Result<PortalTarget*> atlas =
-                pool.acquire(layout.width, layout.height, settings.writePoints, false);
+                pool.acquire(level.atlas.width, level.atlas.height, settings.writePoints, false);
             if (!atlas)
                 return atlas.error();
             clearTarget((*atlas)->framebuffer.id(), settings);
-            for (size_t k = 0; k < inAtlas.size(); ++k)
-                drawOneView(tree, inAtlas[k]->index, (*atlas)->framebuffer.id(), layout.origins[k],
-                            settings, inAtlas[k]->images, inAtlas[k]->opacity, stats);
-            for (size_t k = 0; k < inAtlas.size(); ++k) {
-                const glm::ivec2 origin = layout.origins[k], size = sizes[k];
-                const PortalTarget& own = *inAtlas[k]->own;
+            for (size_t k = 0; k < level.inAtlas.size(); ++k) {
+                const KeptView& v = *byIndex[static_cast<size_t>(level.inAtlas[k])];
+                drawOneView(tree, v.index, (*atlas)->framebuffer.id(), level.atlas.origins[k],
+                            settings, v.images, v.opacity, stats);
+            }
+            for (size_t k = 0; k < level.inAtlas.size(); ++k) {
+                const View& view = tree.views[static_cast<size_t>(level.inAtlas[k])];
+                const glm::ivec2 origin = level.atlas.origins[k];
+                const PortalTarget& own = *byIndex[static_cast<size_t>(level.inAtlas[k])]->own;
                 glCopyImageSubData((*atlas)->colour.id(), GL_TEXTURE_2D, 0, origin.x, origin.y, 0,
-                                   own.colour.id(), GL_TEXTURE_2D, 0, 0, 0, 0, size.x, size.y, 1);
+                                   own.colour.id(), GL_TEXTURE_2D, 0, 0, 0, 0, view.width,
+                                   view.height, 1);
                 if (settings.writePoints)
                     glCopyImageSubData((*atlas)->points.id(), GL_TEXTURE_2D, 0, origin.x, origin.y,
-                                       0, own.points.id(), GL_TEXTURE_2D, 0, 0, 0, 0, size.x,
-                                       size.y, 1);
+                                       0, own.points.id(), GL_TEXTURE_2D, 0, 0, 0, 0, view.width,
+                                       view.height, 1);
             }
             pool.release(*atlas);
         }
+        drawOneView(tree, 0, target.framebuffer.id(), std::nullopt, settings, byIndex[0]->images,
+                    byIndex[0]->opacity, stats);
         const auto budget = static_cast<std::size_t>(settings.cacheMemoryMiB * 1024.0 * 1024.0);
         for (const KeptView& v : views) {
             for (const DrawnChild& child : v.drawn) {
@@ -962,20 +955,52 @@ struct Renderer::Impl {
         return images;
     }
 
-    // Draws the frame's views level by level, the deepest first, for frames that keep no
-    // images (drawKeepingImages draws the others so): a level's small images side by side in
-    // one atlas (plan/atlas.h), so that they are one framebuffer's work. Images of
-    // kAtlasMaxImageTexels or more, those with a mip chain, and a level too large for one
-    // texture get targets of their own. A level's targets go back to the pool once the level
-    // above has sampled them.
-    Status drawByLevels(const ViewTree& tree, const RenderSettings& settings, FrameStats& stats) {
-        std::vector<std::vector<int>> byDepth; // [depth]: the views there, in index order
+    // The frame's portal views by depth ([depth]: in index order; the root, alone at depth 0,
+    // left out).
+    static std::vector<std::vector<int>> viewsByDepth(const ViewTree& tree) {
+        std::vector<std::vector<int>> byDepth;
         for (size_t i = 1; i < tree.views.size(); ++i) {
             const auto depth = static_cast<size_t>(tree.views[i].depth);
             byDepth.resize(std::max(byDepth.size(), depth + 1));
             byDepth[depth].push_back(static_cast<int>(i));
         }
-        const int portalLimit = std::min(maxTextureSize, maxSize);
+        return byDepth;
+    }
+
+    // How a level's views are drawn: images under kAtlasMaxImageTexels without a mip chain
+    // side by side in one atlas (plan/atlas.h; `atlas` places them in the order of inAtlas),
+    // the others, and all of them when no texture holds the atlas, with targets of their own.
+    struct LevelLayout {
+        std::vector<int> inAtlas, alone;
+        AtlasLayout atlas;
+    };
+
+    LevelLayout layOutLevel(const ViewTree& tree, const std::vector<int>& views) const {
+        LevelLayout level;
+        std::vector<glm::ivec2> sizes;
+        for (const int i : views) {
+            const View& v = tree.views[static_cast<size_t>(i)];
+            if (hasMipChain(tree, i) || v.width * v.height >= kAtlasMaxImageTexels) {
+                level.alone.push_back(i);
+            } else {
+                level.inAtlas.push_back(i);
+                sizes.emplace_back(v.width, v.height);
+            }
+        }
+        level.atlas = packAtlas(sizes, std::min(maxTextureSize, maxSize));
+        if (level.atlas.width == 0) {
+            level.alone.insert(level.alone.end(), level.inAtlas.begin(), level.inAtlas.end());
+            level.inAtlas.clear();
+        }
+        return level;
+    }
+
+    // Draws the frame's views level by level, the deepest first, for frames that keep no
+    // images (drawKeepingImages draws the others so): a level's small images side by side in
+    // one atlas (layOutLevel), so that they are one framebuffer's work. A level's targets go
+    // back to the pool once the level above has sampled them.
+    Status drawByLevels(const ViewTree& tree, const RenderSettings& settings, FrameStats& stats) {
+        const std::vector<std::vector<int>> byDepth = viewsByDepth(tree);
         std::vector<Placed> placed(tree.views.size());
         // The targets of the level drawn last, and of the level being drawn.
         std::vector<PortalTarget*> below, level;
@@ -990,22 +1015,9 @@ struct Renderer::Impl {
             return error;
         };
         for (size_t depth = byDepth.size(); depth-- > 1;) {
-            std::vector<int> inAtlas, alone;
-            std::vector<glm::ivec2> sizes;
-            for (const int i : byDepth[depth]) {
-                const View& v = tree.views[static_cast<size_t>(i)];
-                if (hasMipChain(tree, i) || v.width * v.height >= kAtlasMaxImageTexels) {
-                    alone.push_back(i);
-                } else {
-                    inAtlas.push_back(i);
-                    sizes.emplace_back(v.width, v.height);
-                }
-            }
-            const AtlasLayout layout = packAtlas(sizes, portalLimit);
-            if (layout.width == 0) {
-                alone.insert(alone.end(), inAtlas.begin(), inAtlas.end());
-                inAtlas.clear();
-            }
+            const LevelLayout levelLayout = layOutLevel(tree, byDepth[depth]);
+            const std::vector<int>&inAtlas = levelLayout.inAtlas, &alone = levelLayout.alone;
+            const AtlasLayout& layout = levelLayout.atlas;
             if (!inAtlas.empty()) {
                 Result<PortalTarget*> atlas =
                     pool.acquire(layout.width, layout.height, settings.writePoints, false);
