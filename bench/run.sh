@@ -567,6 +567,39 @@ pictures are identical, and the rasterizer's JIT code takes the same share of th
 did not find the cause. Tried and not kept: the copies deferred to the end of the frame, the
 parents sampling the atlas (walk-through 0.76 of before in the same set, still camera 1.07).
 
+## A/B: the solver compiled once (2026-12-21)
+
+llvmpipe compiles a program's machine code when a draw first uses it, so a new user's first
+frame, and the first frame near the glass cube in a walk, waited for it: the chain program's
+tessellation stages held seven inlined copies of the refracted-path solver, each with the
+chain's Gauss-Newton and its line search written out several times. The solver's parts are now
+each called from one place (two-try loops instead of copies), the control stage passes the
+corners' paths to the evaluation stage (which reuses them and starts its other vertices from
+the corners' solutions, interpolated), and a path counts as converged at 1e-5 of its scale
+(1e-6 before; a pixel is about 1e-3). The pictures are the same: on the accuracy report's 23
+views (`bench/accuracy.py`'s views, default mode, 480x270) every masked PSNR and mean
+geometric error is within 0.01 of before, at the default and with
+`--exact-reflection-min-worth 0.01`; the golden images are unchanged.
+
+The first frame with Mesa's shader cache empty, the binary before (bc0d3dc) against after,
+two runs each, interleaved (the default view from the cube's front; the camera of the
+walk-through 4.4 s in):
+
+    MESA_SHADER_CACHE_DISABLE=true vitrum bench path --path still.path --fps 4 --warmup 0 \
+        --json f.json [--exact-reflection-min-worth 0.01]
+    # still.path: camera overview / 0 0.18 1.52 1.76 0 1.1 -0.06 / 1 (the same pose)
+
+| settings | first frame before, s | after, s | the frames after it, before, ms | after, ms |
+|---|---|---|---|---|
+| default (0.03) | 10.3, 7.8 | 5.8, 6.2 | 128 to 166 | 142 to 165 |
+| `--exact-reflection-min-worth 0.01` | 47.8, 41.9 | 11.3, 10.6 | 326 to 398 | 241 to 279 |
+
+With the cache warm, that pose over 17 frames (`--path` of the same pose for 4 s, `--warmup
+2`), 3 interleaved pairs: 183 to 186 against 165 to 172 ms at the default (0.90 to 0.93), and
+384 to 404 against 324 to 332 ms with exact reflections from 1 % (0.81 to 0.85). The default
+walk-through (`vitrum bench path --fps 5 --warmup 2`, 3 pairs) stayed within noise: medians
+116.5 / 119.1 / 117.8 against 108.5 / 115.4 / 129.1 ms.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,

@@ -659,8 +659,12 @@ int runRender(const RenderOptions& options) {
                 describePortalImages(settings, stats).c_str(), settings.maxDepth);
     std::printf("  %zu triangles drawn in %zu draw calls; %s\n", stats.trianglesDrawn,
                 stats.drawCalls, portalSummary(*scene).c_str());
-    std::printf("  %zu GL programs compiled in %.0f ms (by the first frame, kept for the rest)\n",
-                programsCompiled, compileMilliseconds);
+    // llvmpipe finishes a program's code when a draw first needs it, so the first frame is
+    // where a new user waits: say how long, not only what glLinkProgram took.
+    std::printf("  %zu GL programs compiled in %.0f ms, the first frame drawn in %.0f ms (the "
+                "driver compiles what a frame first draws; kept for the rest, and in Mesa's "
+                "shader cache for later runs)\n",
+                programsCompiled, compileMilliseconds, milliseconds.front());
     std::printf("  GL objects: %s\n", stats.glObjects.describe().c_str());
     printFrameFiles({options.out, options.maskOut, options.pointsOut});
     if (!options.debugViews.empty())

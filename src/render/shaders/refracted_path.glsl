@@ -93,6 +93,21 @@ void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec
     entry = eyePosition + h[0] * (u * t[0] - n);
 }
 
+// A point in front of a plane (`front` from it, `foot` its foot) is drawn continued linearly
+// from the foot, at the slope the path of a point `scale` behind the foot has (kMaxWarpSlope =
+// 8), and solved itself where that is steeper. Its two tries, in turn: `continued` for the one
+// behind the foot, whose path ends at `solved`; true when `warped` is the answer.
+bool continuedPath(bool continued, vec3 solved, vec3 foot, float front, float scale,
+                   out vec3 warped) {
+    if (!continued) {
+        warped = solved;
+        return true;
+    }
+    vec3 slope = (foot - solved) / scale;
+    warped = foot + front * slope;
+    return length(slope) <= MAX_WARP_SLOPE;
+}
+
 // The chain solver: only in the program for chains (CHAIN_WARP), so that views through
 // parallel planes run the 1-D solver alone.
 #ifdef CHAIN_WARP
@@ -132,13 +147,45 @@ bool traceChain(vec3 p1, out vec3 exitPoint, out vec3 direction, out float pathL
     return true;
 }
 
+// refractedPath() through the first plane alone (with its continuation in front of it).
+void firstInterface(vec3 x, out vec3 warped, out vec3 direction, out vec3 entry) {
+    vec3 n = warpNormal;
+    float front = dot(n, x) + warpOffsets[0];
+    vec3 foot = x - n * front;
+    vec3 v = foot - eyePosition;
+    float scale =
+        1e-3 * (dot(n, eyePosition) + warpOffsets[0] + length(v - n * dot(n, v))) + 1e-9;
+    // Each solver is called from one place only, in a loop of two tries (here: a point just
+    // behind the plane, then x itself where the slope is too steep), not written out twice:
+    // llvmpipe compiles every copy, and a chain program's copies took it seconds to compile.
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        bool continued = front > 0.0 && attempt == 0;
+        vec3 solved;
+        solvePath(continued ? foot - n * scale : x, 1, solved, direction, entry);
+        if (continuedPath(continued, solved, foot, front, scale, warped))
+            return;
+    }
+}
+
+// Where chainPath() looks for x's path: the eye's foot on the first plane and two axes in it;
+// a path is the point foot + q.x * axisU + q.y * axisV of that plane. `scale`: the path's
+// scale, for its tolerances.
+struct ChainFrame {
+    vec3 foot, axisU, axisV;
+    float scale;
+};
+
+vec3 chainPoint(ChainFrame f, vec2 q) { return f.foot + q.x * f.axisU + q.y * f.axisV; }
+vec2 chainCoordinates(ChainFrame f, vec3 p) {
+    return vec2(dot(p - f.foot, f.axisU), dot(p - f.foot, f.axisV));
+}
+
 // chainPath() in float: Gauss-Newton on P1's coordinates in the first plane, residual x's
-// offset perpendicular to the traced final ray; the first-interface solution where no path is
-// found (residual above kChainTolerance = 1e-4 of the path's scale).
-bool chainResidual(vec3 x, vec3 foot, vec3 axisU, vec3 axisV, vec2 q, out vec3 residual,
-                   out vec3 direction, out float pathLength) {
+// offset perpendicular to the traced final ray.
+bool chainResidual(vec3 x, ChainFrame f, vec2 q, out vec3 residual, out vec3 direction,
+                   out float pathLength) {
     vec3 exitPoint;
-    if (!traceChain(foot + q.x * axisU + q.y * axisV, exitPoint, direction, pathLength))
+    if (!traceChain(chainPoint(f, q), exitPoint, direction, pathLength))
         return false;
     vec3 to = x - exitPoint;
     float ahead = dot(to, direction);
@@ -149,97 +196,49 @@ bool chainResidual(vec3 x, vec3 foot, vec3 axisU, vec3 axisV, vec2 q, out vec3 r
     return true;
 }
 
-// refractedPath() through the first plane alone (with its continuation in front of it).
-void firstInterface(vec3 x, out vec3 warped, out vec3 direction, out vec3 entry) {
-    vec3 n = warpNormal;
-    float front = dot(n, x) + warpOffsets[0];
-    if (front <= 0.0) {
-        solvePath(x, 1, warped, direction, entry);
-        return;
-    }
-    vec3 foot = x - n * front;
-    vec3 v = foot - eyePosition;
-    float scale =
-        1e-3 * (dot(n, eyePosition) + warpOffsets[0] + length(v - n * dot(n, v))) + 1e-9;
-    vec3 inner;
-    solvePath(foot - n * scale, 1, inner, direction, entry);
-    vec3 slope = (foot - inner) / scale;
-    if (length(slope) > MAX_WARP_SLOPE)
-        solvePath(x, 1, warped, direction, entry);
-    else
-        warped = foot + front * slope;
-}
-
-bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
-    vec3 entry;
-    firstInterface(x, warped, direction, entry); // the start, and the answer without a path
-    vec3 n0 = warpNormal;
-    float h0 = dot(n0, eyePosition) + warpOffsets[0];
-    if (h0 <= 0.0)
-        return false;
-    vec3 foot = eyePosition - n0 * h0;
-    vec3 axisU = normalize(abs(n0.x) < 0.9 ? cross(n0, vec3(1.0, 0.0, 0.0))
-                                           : cross(n0, vec3(0.0, 1.0, 0.0)));
-    vec3 axisV = cross(n0, axisU);
-    float scale = h0 + length(x - eyePosition);
-    // The start: x mirrored back across the reflecting planes, through the first plane.
-    vec3 unfolded = x;
-    for (int k = warpCount - 1; k >= 1; --k)
-        if (((warpReflections >> k) & 1) != 0)
-            unfolded -= 2.0 * (dot(warpNormals[k], unfolded) + warpOffsets[k]) * warpNormals[k];
-    if (unfolded != x) {
-        vec3 w, dir;
-        firstInterface(unfolded, w, dir, entry);
-    }
-    vec2 q = vec2(dot(entry - foot, axisU), dot(entry - foot, axisV));
-    vec3 r, d;
-    float len;
-    bool started = chainResidual(x, foot, axisU, axisV, q, r, d, len);
-    if (!started && warpHasStart) {
-        q = vec2(dot(warpStart - foot, axisU), dot(warpStart - foot, axisV));
-        started = chainResidual(x, foot, axisU, axisV, q, r, d, len);
-    }
-    if (!started) {
-        float along = dot(n0, x - eyePosition);
-        if (along >= 0.0)
-            return false;
-        vec3 p = eyePosition + (x - eyePosition) * (h0 / -along);
-        q = vec2(dot(p - foot, axisU), dot(p - foot, axisV));
-        if (!chainResidual(x, foot, axisU, axisV, q, r, d, len))
-            return false;
-    }
+// Gauss-Newton from q, whose residual is r: true when it ends within kChainTolerance of the
+// path's scale (a path found), with q, the final direction d and the path's length there.
+bool chainIterate(vec3 x, ChainFrame f, inout vec2 q, vec3 r, inout vec3 d, inout float len) {
     float error = length(r);
-    // Converged at 1e-6 of the path's scale (micrometres: float's resolution is about 1e-7).
-    // Given up after 4 iterations still 1e-2 of the scale off (no path: most of what a chain
-    // view draws), as chainPath does.
-    for (int iteration = 0; iteration < 10 && error > 1e-6 * scale; ++iteration) {
-        if (iteration >= 4 && error > 1e-2 * scale)
+    // Converged at 1e-5 of the path's scale (tens of micrometres, a hundredth of a pixel at
+    // any size this draws). Given up after 4 iterations still 1e-2 of the scale off (no path:
+    // most of what a chain view draws), as chainPath does.
+    for (int iteration = 0; iteration < 10 && error > 1e-5 * f.scale; ++iteration) {
+        if (iteration >= 4 && error > 1e-2 * f.scale)
             break;
-        float h = 3e-4 * scale;
-        vec3 c0, c1, rs, ds;
-        float ls;
-        if (chainResidual(x, foot, axisU, axisV, q + vec2(h, 0.0), rs, ds, ls))
-            c0 = (rs - r) / h;
-        else if (chainResidual(x, foot, axisU, axisV, q - vec2(h, 0.0), rs, ds, ls))
-            c0 = (r - rs) / h;
-        else
+        // The Jacobian's columns by forward differences, backward where the step has no path.
+        float h = 3e-4 * f.scale;
+        vec3 column[2];
+        int found = 0;
+        for (int k = 0; k < 4; ++k) {
+            int j = k / 2;
+            float side = (k & 1) == 0 ? 1.0 : -1.0;
+            if (found > j)
+                continue;
+            if (found < j)
+                break; // column j - 1 has no path either way
+            vec3 rs, ds;
+            float ls;
+            vec2 step = j == 0 ? vec2(side * h, 0.0) : vec2(0.0, side * h);
+            if (chainResidual(x, f, q + step, rs, ds, ls)) {
+                column[j] = side * (rs - r) / h;
+                found = j + 1;
+            }
+        }
+        if (found < 2)
             break;
-        if (chainResidual(x, foot, axisU, axisV, q + vec2(0.0, h), rs, ds, ls))
-            c1 = (rs - r) / h;
-        else if (chainResidual(x, foot, axisU, axisV, q - vec2(0.0, h), rs, ds, ls))
-            c1 = (r - rs) / h;
-        else
-            break;
-        float a11 = dot(c0, c0), a12 = dot(c0, c1), a22 = dot(c1, c1);
-        float b1 = -dot(c0, r), b2 = -dot(c1, r);
+        float a11 = dot(column[0], column[0]), a12 = dot(column[0], column[1]),
+              a22 = dot(column[1], column[1]);
+        float b1 = -dot(column[0], r), b2 = -dot(column[1], r);
         float det = a11 * a22 - a12 * a12;
         if (!(det > 1e-10 * a11 * a22))
             break;
         vec2 delta = vec2(b1 * a22 - b2 * a12, a11 * b2 - a12 * b1) / det;
         bool accepted = false;
         for (int halving = 0; halving < 4 && !accepted; ++halving) {
-            if (chainResidual(x, foot, axisU, axisV, q + delta, rs, ds, ls) &&
-                length(rs) < error) {
+            vec3 rs, ds;
+            float ls;
+            if (chainResidual(x, f, q + delta, rs, ds, ls) && length(rs) < error) {
                 q += delta;
                 r = rs;
                 d = ds;
@@ -252,29 +251,105 @@ bool chainPath(vec3 x, out vec3 warped, out vec3 direction) {
         if (!accepted)
             break;
     }
-    if (error > CHAIN_TOLERANCE * scale)
+    return error <= CHAIN_TOLERANCE * f.scale;
+}
+
+// x's path through the chain, from `start` (its point's coordinates q on the first plane, say
+// interpolated from a patch's corners) where one is given and leads to a path, else from
+// chainPath's own starts. Where there is none (false), `warped` is the first-interface
+// solution to x. `solution`: the path's q.
+bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 direction,
+               out vec2 solution) {
+    vec3 n0 = warpNormal;
+    float h0 = dot(n0, eyePosition) + warpOffsets[0];
+    ChainFrame f;
+    f.foot = eyePosition - n0 * h0;
+    f.axisU = normalize(abs(n0.x) < 0.9 ? cross(n0, vec3(1.0, 0.0, 0.0))
+                                        : cross(n0, vec3(0.0, 1.0, 0.0)));
+    f.axisV = cross(n0, f.axisU);
+    f.scale = h0 + length(x - eyePosition);
+    solution = vec2(0.0);
+    warped = x;
+    direction = vec3(0.0);
+    if (h0 <= 0.0)
         return false;
-    vec3 p1 = foot + q.x * axisU + q.y * axisV;
-    warped = eyePosition + len * normalize(p1 - eyePosition);
-    direction = d;
-    return true;
+    // The starts, in turn, until one traces: the given one; the first-interface solution to x
+    // with the chain's reflections unfolded (x mirrored back across them, last first), which
+    // also makes the answer without a path; WarpInterfaces::start; where the straight line
+    // from the eye to x meets the first plane. Gauss-Newton runs from the given start, and
+    // again from the first of the others that traces where it fails.
+    int next = hasStart ? 0 : 1;
+    while (next < 4) {
+        vec2 q = start;
+        vec3 r, d;
+        float len;
+        bool started = false;
+        for (; next < 4 && !started; ++next) {
+            if (next == 1) {
+                vec3 unfolded = x;
+                for (int k = warpCount - 1; k >= 1; --k)
+                    if (((warpReflections >> k) & 1) != 0)
+                        unfolded -= 2.0 * (dot(warpNormals[k], unfolded) + warpOffsets[k]) *
+                                    warpNormals[k];
+                // x itself (the answer without a path), then x unfolded where that differs.
+                vec3 entry;
+                for (int pass = 0; pass < 2; ++pass) {
+                    if (pass == 1 && unfolded == x)
+                        break;
+                    vec3 placed, bent;
+                    firstInterface(pass == 0 ? x : unfolded, placed, bent, entry);
+                    if (pass == 0) {
+                        warped = placed;
+                        direction = bent;
+                    }
+                }
+                q = chainCoordinates(f, entry);
+            } else if (next == 2) {
+                if (!warpHasStart)
+                    continue;
+                q = chainCoordinates(f, warpStart);
+            } else if (next == 3) {
+                float along = dot(n0, x - eyePosition);
+                if (along >= 0.0)
+                    break;
+                q = chainCoordinates(f, eyePosition + (x - eyePosition) * (h0 / -along));
+            }
+            started = chainResidual(x, f, q, r, d, len);
+        }
+        if (!started)
+            break;
+        if (chainIterate(x, f, q, r, d, len)) {
+            warped = eyePosition + len * normalize(chainPoint(f, q) - eyePosition);
+            direction = d;
+            solution = q;
+            return true;
+        }
+        // From the given start: once more from the others. From theirs: no path.
+        if (next > 1)
+            break;
+    }
+    return false;
 }
 
 #endif
 
-bool solveAny(vec3 x, out vec3 warped, out vec3 direction) {
+// False where a chain has no path (through parallel planes there is always one).
+bool solveAny(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 direction,
+               out vec2 solution) {
+    solution = vec2(0.0);
 #ifdef CHAIN_WARP
     if (!warpParallel)
-        return chainPath(x, warped, direction);
+        return chainPath(x, hasStart, start, warped, direction, solution);
 #endif
     vec3 entry;
     solvePath(x, warpCount, warped, direction, entry);
     return true;
 }
 
-// In front of the last plane: continued linearly from the foot (kMaxWarpSlope = 8). False
-// where a chain has no path (RefractedPath::exact).
-bool refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
+// In front of the last plane: continued from the foot (continuedPath). False where a chain
+// has no path (RefractedPath::exact). `start` and `solution`: as chainPath's.
+bool refractedPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 direction,
+                   out vec2 solution) {
     vec3 n0 = warpNormal;
 #ifdef CHAIN_WARP
     // Turned away from what the last plane shows (a reflecting one shows its positive side).
@@ -285,23 +360,19 @@ bool refractedPath(vec3 x, out vec3 warped, out vec3 direction) {
     vec3 n = warpNormal;
 #endif
     float front = dot(n, x) + turn * warpOffsets[warpCount - 1];
-    if (front <= 0.0)
-        return solveAny(x, warped, direction);
     vec3 foot = x - n * front;
     vec3 v = foot - eyePosition;
     float scale =
         1e-3 * (dot(n0, eyePosition) + warpOffsets[0] + length(v - n0 * dot(n0, v))) + 1e-9;
-    vec3 inner;
-    bool exact = solveAny(foot - n * scale, inner, direction);
-    vec3 slope = (foot - inner) / scale;
-    if (length(slope) > MAX_WARP_SLOPE)
-        return solveAny(x, warped, direction);
-    warped = foot + front * slope;
+    bool exact = false;
+    // Two tries from one call site, as in firstInterface.
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        bool continued = front > 0.0 && attempt == 0;
+        vec3 solved;
+        exact = solveAny(continued ? foot - n * scale : x, hasStart, start, solved, direction,
+                         solution);
+        if (continuedPath(continued, solved, foot, front, scale, warped))
+            break;
+    }
     return exact;
-}
-
-vec3 warp(vec3 x) {
-    vec3 warped, direction;
-    bool unused = refractedPath(x, warped, direction);
-    return warped;
 }

@@ -12,8 +12,12 @@ out vec3 tcPosition[];
 out vec3 tcNormal[];
 out vec2 tcUv[];
 out vec4 tcColor[];
-
-vec4 clipOf(vec3 x) { return viewProjection * vec4(warp(x), 1.0); }
+// The corners' paths, for the evaluation stage: their warped points and final directions as
+// they are, and the interior's start: the corners' q, to be interpolated (z = 1 where a corner
+// has a path). Solved once here, where the levels need them anyway.
+patch out vec3 tcCornerWarped[3];
+patch out vec3 tcCornerDirection[3];
+patch out vec3 tcCornerSolution[3];
 
 float level(vec4 ca, vec4 cb, vec4 cm) {
     if (ca.w <= 1e-6 || cb.w <= 1e-6 || cm.w <= 1e-6)
@@ -58,9 +62,23 @@ void main() {
             kept = kept || dot(clipPlane, vec4(vsPosition[i], 1.0)) >= 0.0;
         vec4 c[6];
         if (kept) {
-            for (int i = 0; i < 3; ++i) {
-                c[i] = clipOf(vsPosition[i]);
-                c[3 + i] = clipOf(0.5 * (vsPosition[i] + vsPosition[(i + 1) % 3]));
+            // Samples 0-2: the corners; 3-5: the edges' midpoints, each from its corners'
+            // solutions. One call site (see firstInterface).
+            for (int i = 0; i < 6; ++i) {
+                vec3 a = i < 3 ? vec3(0.0) : tcCornerSolution[i - 3];
+                vec3 b = i < 3 ? vec3(0.0) : tcCornerSolution[(i - 2) % 3];
+                vec3 x = i < 3 ? vsPosition[i]
+                               : 0.5 * (vsPosition[i - 3] + vsPosition[(i - 2) % 3]);
+                vec3 warped, direction;
+                vec2 q;
+                bool exact = refractedPath(x, i >= 3 && a.z > 0.5 && b.z > 0.5,
+                                           0.5 * (a.xy + b.xy), warped, direction, q);
+                if (i < 3) {
+                    tcCornerWarped[i] = warped;
+                    tcCornerDirection[i] = direction;
+                    tcCornerSolution[i] = vec3(q, exact ? 1.0 : 0.0);
+                }
+                c[i] = viewProjection * vec4(warped, 1.0);
             }
             kept = !outsideFrustum(c);
         }

@@ -7,6 +7,9 @@ in vec3 tcPosition[];
 in vec3 tcNormal[];
 in vec2 tcUv[];
 in vec4 tcColor[];
+patch in vec3 tcCornerWarped[3];
+patch in vec3 tcCornerDirection[3];
+patch in vec3 tcCornerSolution[3];
 out vec3 worldPosition;
 out vec3 worldNormal;
 out vec2 texCoord;
@@ -20,7 +23,21 @@ void main() {
     worldNormal = b.x * tcNormal[0] + b.y * tcNormal[1] + b.z * tcNormal[2];
     texCoord = b.x * tcUv[0] + b.y * tcUv[1] + b.z * tcUv[2];
     vertexColor = b.x * tcColor[0] + b.y * tcColor[1] + b.z * tcColor[2];
-    bool exact = refractedPath(x, warpedPosition, incidentDirection);
+    // A corner's path is the control stage's; the others start from the corners' solutions
+    // where all three were found (a few Gauss-Newton steps instead of a search).
+    int corner = b.x == 1.0 ? 0 : b.y == 1.0 ? 1 : b.z == 1.0 ? 2 : -1;
+    bool exact;
+    if (corner >= 0) {
+        warpedPosition = tcCornerWarped[corner];
+        incidentDirection = tcCornerDirection[corner];
+        exact = tcCornerSolution[corner].z > 0.5;
+    } else {
+        vec3 s0 = tcCornerSolution[0], s1 = tcCornerSolution[1], s2 = tcCornerSolution[2];
+        bool started = s0.z > 0.5 && s1.z > 0.5 && s2.z > 0.5;
+        vec2 solution;
+        exact = refractedPath(x, started, b.x * s0.xy + b.y * s1.xy + b.z * s2.xy,
+                              warpedPosition, incidentDirection, solution);
+    }
     gl_ClipDistance[0] = dot(clipPlane, vec4(x, 1.0));
 #ifdef CHAIN_WARP
     // A vertex with no path through the chain is clipped away (its triangles up to the middle
