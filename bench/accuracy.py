@@ -188,6 +188,22 @@ paragraphs below keep
 the first run's reading of the original views; some of their figures have moved since (pool-0
 from 1.75 to 0.98 px): where they differ, the tables are right.
 
+**Then** (2026-12-21): the refracted-path solver is compiled once (BENCHMARKS.md, "A/B: the
+solver compiled once"), with the same pictures (every figure within 0.01 of the run above,
+which stands). Measured at that commit, beside the report: cylinder-above is not held back by
+its cut views, as said above. With `--max-views 1000` it gains 5.3 dB and stays at 2.53 px;
+with every reflection exact as well (`--exact-reflection-min-worth 0`) it is 0.42 px and
+24.2 dB. Its error lies in bands over the far half of the top cap: the side faces' total
+internal reflections seen through the top, each worth under 3 % of the frame and so `axis`,
+as the cube's are. With exact reflections from 0.2 % of the frame
+(`--exact-reflection-min-worth 0.002`) every one of the 23 views is within 1 px (the worst
+cube-above, 0.82 px; the median 0.24 px, against 0.30 at the default) and the masked PSNR
+averaged over the views rises by 0.65 dB, but three views lose: cylinder-above 21.0 to 18.6 dB
+(views under the fallbacks cut by the view budget), prism-above 29.2 to 27.1 dB and cube-above
+27.7 to 26.7 dB (dotted and saw-toothed seams where an exact image ends and its fallback
+begins). From 1 %, 22 of the 23 are within 1 px (not cylinder-above). The default stays at 3 %
+for the frame time near the glass cube (BENCHMARKS.md).
+
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's
 mask (pixels whose centre ray first meets a mirror or glass face), so that the pixels outside

@@ -600,6 +600,24 @@ With the cache warm, that pose over 17 frames (`--path` of the same pose for 4 s
 walk-through (`vitrum bench path --fps 5 --warmup 2`, 3 pairs) stayed within noise: medians
 116.5 / 119.1 / 117.8 against 108.5 / 115.4 / 129.1 ms.
 
+What lower thresholds for exact reflections still cost after it (the same binary, 2 rounds,
+interleaved, `vitrum bench path --fps 5 --warmup 2 --exact-reflection-min-worth W`, medians
+and p95 over the 51 frames):
+
+| W | median, ms | p95, ms |
+|---|---|---|
+| 0.03 (default) | 118.7, 125.6 | 212.2, 241.4 |
+| 0.01 | 114.5, 134.8 | 485.1, 435.1 |
+| 0.002 | 540.8, 265.7 | 1819.2, 647.8 |
+
+The frames near the glass cube pay: at 1 % two exact reflections there, 2.5 % of the frame
+together, took about 100 ms more (the still pose above). Most of that is tessellated vertices
+that have no path (85 to 89 % of those of a coverage view's refraction child, counted with
+pipeline statistics and a counter in the evaluation stage), each solved in full before it is
+clipped; tried and not kept, since they lost the pool's exact wall reflections 0.2 to 2 dB:
+not dividing edges or patches whose samples all lack a path, and placing such vertices by the
+unfolded first-interface solution.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
