@@ -269,16 +269,13 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
     f.axisV = cross(n0, f.axisU);
     f.scale = h0 + length(x - eyePosition);
     solution = vec2(0.0);
-    warped = x;
-    direction = vec3(0.0);
-    if (h0 <= 0.0)
-        return false;
     // The starts, in turn, until one traces: the given one; the first-interface solution to x
     // with the chain's reflections unfolded (x mirrored back across them, last first), which
     // also makes the answer without a path; WarpInterfaces::start; where the straight line
     // from the eye to x meets the first plane. Gauss-Newton runs from the given start, and
-    // again from the first of the others that traces where it fails.
-    int next = hasStart ? 0 : 1;
+    // again from the first of the others that traces where it fails. With the eye behind the
+    // first plane, no path: only the answer without one is made.
+    int next = hasStart && h0 > 0.0 ? 0 : 1;
     while (next < 4) {
         vec2 q = start;
         vec3 r, d;
@@ -304,6 +301,8 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
                     }
                 }
                 q = chainCoordinates(f, entry);
+                if (h0 <= 0.0)
+                    break;
             } else if (next == 2) {
                 if (!warpHasStart)
                     continue;

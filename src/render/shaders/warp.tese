@@ -24,7 +24,9 @@ void main() {
     texCoord = b.x * tcUv[0] + b.y * tcUv[1] + b.z * tcUv[2];
     vertexColor = b.x * tcColor[0] + b.y * tcColor[1] + b.z * tcColor[2];
     // A corner's path is the control stage's; the others start from the corners' solutions
-    // where all three were found (a few Gauss-Newton steps instead of a search).
+    // (a few Gauss-Newton steps instead of a search) where those they are interpolated from
+    // have a path: on an edge only its two corners, so that both patches sharing it start
+    // its vertices alike and place them alike (no cracks).
     int corner = b.x == 1.0 ? 0 : b.y == 1.0 ? 1 : b.z == 1.0 ? 2 : -1;
     bool exact;
     if (corner >= 0) {
@@ -33,7 +35,8 @@ void main() {
         exact = tcCornerSolution[corner].z > 0.5;
     } else {
         vec3 s0 = tcCornerSolution[0], s1 = tcCornerSolution[1], s2 = tcCornerSolution[2];
-        bool started = s0.z > 0.5 && s1.z > 0.5 && s2.z > 0.5;
+        bool started = (b.x == 0.0 || s0.z > 0.5) && (b.y == 0.0 || s1.z > 0.5) &&
+                       (b.z == 0.0 || s2.z > 0.5);
         vec2 solution;
         exact = refractedPath(x, started, b.x * s0.xy + b.y * s1.xy + b.z * s2.xy,
                               warpedPosition, incidentDirection, solution);
