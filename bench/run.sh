@@ -571,9 +571,10 @@ parents sampling the atlas (walk-through 0.76 of before in the same set, still c
 
 llvmpipe compiles a program's machine code when a draw first uses it, so a new user's first
 frame, and the first frame near the glass cube in a walk, waited for it: the chain program's
-tessellation stages held seven inlined copies of the refracted-path solver, each with the
-chain's Gauss-Newton and its line search written out several times. The solver's parts are now
-each called from one place (two-try loops instead of copies), the control stage passes the
+tessellation stages inlined the refracted-path solver once per call site, and within it each
+try (the point behind a plane, then the point itself; the chain's starts; the Jacobian's
+backward steps) was a call of its own, inlined again. The tries are now loops around one call
+each, the control stage passes the
 corners' paths to the evaluation stage (which reuses them and starts its other vertices from
 the corners' solutions, interpolated), and a path counts as converged at 1e-5 of its scale
 (1e-6 before; a pixel is about 1e-3). The pictures are the same: on the accuracy report's 23

@@ -155,9 +155,9 @@ void firstInterface(vec3 x, out vec3 warped, out vec3 direction, out vec3 entry)
     vec3 v = foot - eyePosition;
     float scale =
         1e-3 * (dot(n, eyePosition) + warpOffsets[0] + length(v - n * dot(n, v))) + 1e-9;
-    // Each solver is called from one place only, in a loop of two tries (here: a point just
-    // behind the plane, then x itself where the slope is too steep), not written out twice:
-    // llvmpipe compiles every copy, and a chain program's copies took it seconds to compile.
+    // The tries (a point just behind the plane, then x itself where the slope is too steep) in
+    // a loop around one call, not a call each: llvmpipe compiles every inlined copy, and a
+    // chain program's copies took it seconds to compile.
     for (int attempt = 0; attempt < 2; ++attempt) {
         bool continued = front > 0.0 && attempt == 0;
         vec3 solved;
