@@ -10,7 +10,7 @@ packages=(
     libtinygltf-dev nlohmann-json3-dev libstb-dev libglm-dev libcli11-dev
     libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev
     libgtest-dev libbenchmark-dev libembree-dev gnuplot-nox python3
-    libimgui-dev xvfb
+    libimgui-dev xvfb valgrind
     clang-14 libclang-rt-14-dev assimp-testmodels
 )
 # Node.js runs the glTF validator in the tests; any installed node and npm will do.

@@ -56,6 +56,23 @@ add_test(NAME soak_short COMMAND $<TARGET_FILE:vitrum> bench soak --frames 120 -
 set_tests_properties(soak_short PROPERTIES LABELS "gl" TIMEOUT 300
     ENVIRONMENT "${VITRUM_GL_TEST_ENVIRONMENT};${VITRUM_CLI_ASAN_OPTIONS}")
 
+# Memcheck over one frame of the default scene with every refraction in vertex mode and every
+# reflection exact: the GL programs' machine code (llvmpipe's) reads no memory outside what
+# the driver allocated. AddressSanitizer catches such a read only where it leaves mapped
+# memory (it did, now and then, in soak_short); Memcheck checks every one. Not under the
+# sanitizers, which Memcheck cannot run beside. About two minutes of one core.
+find_program(VITRUM_VALGRIND valgrind)
+if(VITRUM_VALGRIND AND NOT VITRUM_SANITIZE)
+    add_test(NAME memcheck_vertex_mode_frame COMMAND ${VITRUM_VALGRIND} --error-exitcode=1
+        --leak-check=no --suppressions=${PROJECT_SOURCE_DIR}/tests/support/valgrind.supp
+        $<TARGET_FILE:vitrum> render --size 64x36 --frames 1 --vertex-min-worth 0
+        --exact-reflection-min-worth 0 --out ${CMAKE_CURRENT_BINARY_DIR}/memcheck/frame.png)
+    set_tests_properties(memcheck_vertex_mode_frame PROPERTIES LABELS "gl" TIMEOUT 600)
+elseif(NOT VITRUM_SANITIZE)
+    message(STATUS "valgrind not found: memcheck_vertex_mode_frame not registered "
+        "(scripts/setup.sh installs it)")
+endif()
+
 # The viewer: its window-free pieces, and the window itself in a virtual X display.
 if(TARGET vitrum_viewer)
     add_executable(vitrum_viewer_tests viewer/viewer_test.cpp)

@@ -37,11 +37,12 @@ void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec
     int m = -1;
     for (int i = 0; i <= crossed; ++i) {
         index[i] = warpIndices[i];
-        float below = i == 0 ? 0.0 : -(dot(n, x) + warpOffsets[i - 1]);
+        // max(i - 1, 0): an index in range for i = 0 too, where a select reads both sides.
+        float below = i == 0 ? 0.0 : -(dot(n, x) + warpOffsets[max(i - 1, 0)]);
         if (i == 0)
             h[i] = max(dot(n, eyePosition) + warpOffsets[0], 0.0);
         else if (i < crossed)
-            h[i] = clamp(below, 0.0, warpOffsets[i] - warpOffsets[i - 1]);
+            h[i] = clamp(below, 0.0, warpOffsets[i] - warpOffsets[max(i - 1, 0)]);
         else
             h[i] = max(below, 1e-5 * (h[0] + distance) + 1e-9);
         t[i] = 0.0;

@@ -65,13 +65,17 @@ void main() {
             // Samples 0-2: the corners; 3-5: the edges' midpoints, each from its corners'
             // solutions. One call site (see firstInterface).
             for (int i = 0; i < 6; ++i) {
-                vec3 a = i < 3 ? vec3(0.0) : tcCornerSolution[i - 3];
-                vec3 b = i < 3 ? vec3(0.0) : tcCornerSolution[(i - 2) % 3];
-                vec3 x = i < 3 ? vsPosition[i]
-                               : 0.5 * (vsPosition[i - 3] + vsPosition[(i - 2) % 3]);
+                // Edge e runs from corner e to corner f. Every index stays in range for every
+                // i: llvmpipe evaluates both sides of a select, and an index out of range reads
+                // memory outside the patch (AddressSanitizer's SEGV in soak_short).
+                int e = i % 3, f = (e + 1) % 3;
+                bool midpoint = i >= 3;
+                vec3 a = midpoint ? tcCornerSolution[e] : vec3(0.0);
+                vec3 b = midpoint ? tcCornerSolution[f] : vec3(0.0);
+                vec3 x = midpoint ? 0.5 * (vsPosition[e] + vsPosition[f]) : vsPosition[e];
                 vec3 warped, direction;
                 vec2 q;
-                bool exact = refractedPath(x, i >= 3 && a.z > 0.5 && b.z > 0.5,
+                bool exact = refractedPath(x, midpoint && a.z > 0.5 && b.z > 0.5,
                                            0.5 * (a.xy + b.xy), warped, direction, q);
                 if (i < 3) {
                     tcCornerWarped[i] = warped;

@@ -27,9 +27,11 @@ void main() {
     // (a few Gauss-Newton steps instead of a search) where those they are interpolated from
     // have a path: on an edge only its two corners, so that both patches sharing it start
     // its vertices alike and place them alike (no cracks).
-    int corner = b.x == 1.0 ? 0 : b.y == 1.0 ? 1 : b.z == 1.0 ? 2 : -1;
+    // The corner b sits on, if any; 2 where there is none, so that the index stays in range
+    // even there (llvmpipe may read an array under a branch that no vertex takes).
+    int corner = b.x == 1.0 ? 0 : b.y == 1.0 ? 1 : 2;
     bool exact;
-    if (corner >= 0) {
+    if (b[corner] == 1.0) {
         warpedPosition = tcCornerWarped[corner];
         incidentDirection = tcCornerDirection[corner];
         exact = tcCornerSolution[corner].z > 0.5;
