@@ -460,4 +460,48 @@ float projectedArea(const std::vector<glm::vec3>& polygon, const glm::mat4& view
     return 0.5f * std::abs(twiceArea);
 }
 
+std::vector<glm::vec3> hullEdgesInImage(const std::vector<glm::vec3>& points,
+                                        const glm::mat4& toClip, glm::vec2 texels, int maxEdges) {
+    if (points.size() < 3)
+        return {};
+    std::vector<glm::dvec2> t;
+    for (const glm::vec3& p : points) {
+        const glm::dvec4 clip = glm::dmat4(toClip) * glm::dvec4(glm::dvec3(p), 1.0);
+        if (!(clip.w > 0.0))
+            return {};
+        t.push_back((0.5 * glm::dvec2(clip) / clip.w + 0.5) * glm::dvec2(texels));
+    }
+    // Andrew's monotone chain: the lower hull left to right, then the upper one back, each
+    // turning counter-clockwise (so an edge's inside is on its left).
+    std::sort(t.begin(), t.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
+        return a.x < b.x || (a.x == b.x && a.y < b.y);
+    });
+    const auto cross = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+        return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+    };
+    std::vector<glm::dvec2> hull;
+    for (int pass = 0; pass < 2; ++pass) {
+        const size_t start = hull.size();
+        for (size_t k = 0; k < t.size(); ++k) {
+            const glm::dvec2& p = pass == 0 ? t[k] : t[t.size() - 1 - k];
+            while (hull.size() >= start + 2 && cross(hull[hull.size() - 2], hull.back(), p) <= 0.0)
+                hull.pop_back();
+            hull.push_back(p);
+        }
+        hull.pop_back(); // each chain's last point starts the other
+    }
+    if (hull.size() < 3 || hull.size() > static_cast<size_t>(maxEdges))
+        return {};
+    std::vector<glm::vec3> edges;
+    for (size_t i = 0; i < hull.size(); ++i) {
+        const glm::dvec2 along = hull[(i + 1) % hull.size()] - hull[i];
+        const double length = glm::length(along);
+        if (!(length > 1e-9))
+            return {};
+        const glm::dvec2 inward = glm::dvec2(-along.y, along.x) / length;
+        edges.emplace_back(glm::vec2(inward), static_cast<float>(-glm::dot(inward, hull[i])));
+    }
+    return edges;
+}
+
 } // namespace vitrum

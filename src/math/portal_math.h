@@ -160,4 +160,12 @@ std::vector<glm::vec4> frustumPlanes(const glm::mat4& viewProjection);
 float projectedArea(const std::vector<glm::vec3>& polygon, const glm::mat4& viewProjection,
                     int width, int height);
 
+// The convex hull of `points` (world space) as the image drawn through `toClip` shows them:
+// each of its edges as (n, c), n the unit normal into the hull and n·t + c how far inside that
+// edge the image's point t lies, in texels (t from (0, 0) to `texels`), counter-clockwise.
+// Empty where the hull has more than `maxEdges` edges or fewer than 3, or a point lies behind
+// the image's eye (clip w <= 0).
+std::vector<glm::vec3> hullEdgesInImage(const std::vector<glm::vec3>& points,
+                                        const glm::mat4& toClip, glm::vec2 texels, int maxEdges);
+
 } // namespace vitrum

@@ -20,6 +20,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -52,6 +53,51 @@ struct ChildImage {
 // A view's child images by (portal draw, layer: 0 reflection, 1 refraction, 2 the reflection's
 // fallback, PortalDraw::reflectionFallback).
 using ChildImages = std::map<std::pair<size_t, int>, ChildImage>;
+
+// The portal's outline in each image it shows, for insidePortal in surface.frag: set 0 in its
+// reflection's, 1 in its refraction's, 2 and 3 in the images those fade from (so that a fade
+// mixes what the portal shows in both).
+struct PortalEdges {
+    std::array<glm::vec3, shader::kPortalEdgeSets * shader::kMaxPortalEdges> edges{};
+    glm::ivec4 counts{0};
+};
+
+// Only for images whose view sees from inside a glass volume (View::volume, as the planner
+// sets it: a face's reflection keeps its view's volume, a volume's face crossed from outside
+// enters it, unless refraction is off: RefractionMode::None sees straight past the volume).
+// Such a view draws the volume's faces alone, so beside the portal's outline its
+// image shows the background; elsewhere it shows what lies beyond the portal's plane, as the
+// outline continued, and the lookups stay where they are. Not for lookups at warped points
+// (ChildImage::warped in a warped view): the outline bends there.
+PortalEdges portalEdgesInImages(const View& view, const Portal& portal,
+                                const ChildImages::const_iterator (&layers)[2],
+                                ChildImages::const_iterator none, RefractionMode refraction) {
+    PortalEdges out;
+    for (int set = 0; set < shader::kPortalEdgeSets; ++set) {
+        const ChildImages::const_iterator image = layers[set % 2];
+        if (image == none)
+            continue;
+        const ChildImage& shown = image->second;
+        const bool previous = set >= 2;
+        const bool reflection = set % 2 == 0;
+        const bool insideVolume = reflection || !portal.volume || refraction == RefractionMode::None
+                                      ? view.volume >= 0
+                                      : view.volume != static_cast<int>(portal.instance);
+        // An image faded from is looked up where the one it gives way to is (portalCoord).
+        if ((previous && shown.previousWeight <= 0.0f) || !insideVolume ||
+            (shown.warped && view.warp.count > 0))
+            continue;
+        const PortalTarget& target = previous ? *shown.previous : *shown.target;
+        const glm::vec2 size = glm::vec2(target.width, target.height) *
+                               (previous ? glm::vec2(1.0f) : glm::vec2(shown.rect.z, shown.rect.w));
+        const std::vector<glm::vec3> edges = hullEdgesInImage(
+            portal.outline, previous ? shown.previousViewProjection : shown.viewProjection, size,
+            shader::kMaxPortalEdges);
+        std::copy(edges.begin(), edges.end(), out.edges.begin() + set * shader::kMaxPortalEdges);
+        out.counts[set] = static_cast<int>(edges.size());
+    }
+    return out;
+}
 
 // Whether a path stopped for `stop` was cut by the view or the pixel budget.
 bool cutByBudget(StopReason stop) {
@@ -383,6 +429,10 @@ struct Renderer::Impl {
                 layers[0] != images.end() ? layers[0]->second.previousWeight : 0.0f,
                 layers[1] != images.end() ? layers[1]->second.previousWeight : 0.0f};
             const bool fading = previous[0] > 0.0f || previous[1] > 0.0f;
+            // Not through the paper's grid, whose lookups go elsewhere.
+            const PortalEdges edges =
+                grid ? PortalEdges{}
+                     : portalEdgesInImages(view, portal, layers, images.end(), settings.refraction);
             // Glass fading over what lies behind it blends once: its whole expression in one
             // pass.
             const std::vector<MaterialPass>& passes = programs.passes(portal.material, fadingGlass);
@@ -444,6 +494,9 @@ struct Renderer::Impl {
                                           image->second.target->points.id());
                 }
                 glUniform1i(shader::kWarpedLookup, warpedLookup);
+                glUniform3fv(shader::kPortalEdges, static_cast<GLsizei>(edges.edges.size()),
+                             glm::value_ptr(edges.edges[0]));
+                glUniform4iv(shader::kPortalEdgeCounts, 1, glm::value_ptr(edges.counts));
                 bindReflectionFallback(images, d, layers, settings);
                 glUniform4fv(shader::kReflectionRect, 1, glm::value_ptr(rects[0]));
                 glUniform4fv(shader::kRefractionRect, 1, glm::value_ptr(rects[1]));

@@ -54,6 +54,8 @@ std::string glslInterface() {
 #undef VITRUM_SHADER_SLOT
     define(out, "MAX_WARP_INTERFACES", std::to_string(kMaxWarpInterfaces));
     define(out, "MAX_VOLUME_PLANES", std::to_string(kMaxVolumePlanes));
+    define(out, "MAX_PORTAL_EDGES", std::to_string(kMaxPortalEdges));
+    define(out, "PORTAL_EDGE_SETS", std::to_string(kPortalEdgeSets));
     define(out, "SHADING_BASE_COLOUR", std::to_string(kShadingBaseColour));
     define(out, "SHADING_LIT", std::to_string(kShadingLit));
     define(out, "SHADING_MIRROR", std::to_string(kShadingMirror));

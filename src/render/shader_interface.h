@@ -22,7 +22,8 @@ namespace vitrum::shader {
     X(kColorAttribute, color, 3)
 
 // Arrays take consecutive locations from their first: warpOffsets 26 to 29, warpIndices 30 to
-// 34, volumePlanes 36 to 67, warpNormals 69 to 72 (static_asserts below).
+// 34, volumePlanes 36 to 67, warpNormals 69 to 72, portalEdges 88 to 151 (static_asserts
+// below).
 #define VITRUM_SHADER_UNIFORMS(X)                                                                  \
     X(kModel, model, 0)                                                                            \
     X(kViewProjection, viewProjection, 1)                                                          \
@@ -67,7 +68,9 @@ namespace vitrum::shader {
     X(kReflectionFallbackRect, reflectionFallbackRect, 84)                                         \
     X(kWarpStart, warpStart, 85)                                                                   \
     X(kWarpHasStart, warpHasStart, 86)                                                             \
-    X(kCoverageView, coverageView, 87)
+    X(kCoverageView, coverageView, 87)                                                             \
+    X(kPortalEdges, portalEdges, 88)                                                               \
+    X(kPortalEdgeCounts, portalEdgeCounts, 152)
 
 // Units 0 to 11 are vitrum's own (8 and 9: the portal images again, through a mipmapping
 // sampler, for blur(); 10 and 11: an exact reflection's fallback, PortalDraw::
@@ -108,12 +111,17 @@ enum Output : int { VITRUM_SHADER_OUTPUTS(VITRUM_SHADER_ENUM_ENTRY) };
 
 // A warped view inside a glass volume keeps to at most this many of its faces.
 inline constexpr int kMaxVolumePlanes = 32;
+// A portal's outline in each of the images it shows (portalEdges: its reflection, refraction,
+// and the two they fade from), at most this many edges each.
+inline constexpr int kMaxPortalEdges = 16;
+inline constexpr int kPortalEdgeSets = 4;
 
 // Array sizes as the shaders declare them (MAX_WARP_INTERFACES, MAX_VOLUME_PLANES).
 static_assert(kWarpOffsets + kMaxWarpInterfaces <= kWarpIndices);
 static_assert(kWarpIndices + kMaxWarpInterfaces + 1 <= kVolumePlaneCount);
 static_assert(kVolumePlanes + kMaxVolumePlanes <= kWarpParallel);
 static_assert(kWarpNormals + kMaxWarpInterfaces <= kWarpReflections);
+static_assert(kPortalEdges + kPortalEdgeSets * kMaxPortalEdges <= kPortalEdgeCounts);
 
 // surface.frag's SHADING, the program variant: SHADING_BASE_COLOUR, SHADING_LIT,
 // SHADING_MIRROR, SHADING_GLASS (SCENES.md's L = B, lit, mirror and glass).

@@ -5,6 +5,7 @@
 #include "support/test_scenes.h"
 #include "vitrum/metrics.h"
 #include "vitrum/renderer.h"
+#include "vitrum/scene_io.h"
 #include "vitrum/shapes.h"
 #include "vitrum/tracer.h"
 
@@ -245,6 +246,57 @@ TEST(Reference, VertexModeDrawsThePoolFloorWithinAPixelOfTheTruth) {
     EXPECT_GT(vertex.measured, 10000u); // the surface fills most of the view
     EXPECT_LT(vertex.mean, 1.0);
     EXPECT_GT(errorOf(RefractionMode::Paper).mean, 2.0);
+}
+
+// A portal's pixels at its edge show what the portal shows. They are filtered from its image,
+// and the texels just beside its outline there show what lies beyond the portal's plane outside
+// it: for a glass cube's side faces seen from inside through its top, the background, as
+// dotted lines along the cube's inner edges (insidePortal in surface.frag keeps the lookups
+// inside). A pixel shows the background where its colour follows the background's: drawn and
+// traced once with a red and once with a green one. Next to no glass pixel does where no traced
+// pixel within one of it does (an area that shows it in both may end a pixel apart).
+TEST(Reference, APortalsEdgePixelsShowWhatThePortalShowsNotWhatLiesBesideIt) {
+    Result<Scene> loaded = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    Scene red = std::move(loaded).value();
+    Scene green = red;
+    red.settings.background = glm::vec3(1.0f, 0.0f, 0.0f);
+    green.settings.background = glm::vec3(0.0f, 1.0f, 0.0f);
+    // From above at 45 degrees: every side face seen through the top (bench/accuracy.py's
+    // cube-above).
+    const Camera above = lookingAt({0.0f, 2.651f, 1.5f}, {0.0f, 1.151f, 0.0f}, 40.0f);
+    const Pair onRed = renderBoth(red, above, test::sized(320, 180));
+    const Pair onGreen = renderBoth(green, above, test::sized(320, 180));
+    ASSERT_FALSE(onRed.reference.rgba.empty() || onGreen.reference.rgba.empty());
+    const auto showsBackground = [](const Image8& a, const Image8& b, int x, int y) {
+        const std::uint8_t *p = a.pixel(x, y), *q = b.pixel(x, y);
+        return std::abs(static_cast<int>(p[0]) - q[0]) > 16 ||
+               std::abs(static_cast<int>(p[1]) - q[1]) > 16;
+    };
+    const Image8& mask = onRed.mask;
+    int masked = 0, stray = 0;
+    for (int y = 0; y < mask.height; ++y)
+        for (int x = 0; x < mask.width; ++x) {
+            if (mask.pixel(x, y)[0] < 128)
+                continue;
+            ++masked;
+            if (!showsBackground(onRed.raster, onGreen.raster, x, y))
+                continue;
+            bool traced = false;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int u = std::clamp(x + dx, 0, mask.width - 1);
+                    const int v = std::clamp(y + dy, 0, mask.height - 1);
+                    traced = traced || showsBackground(onRed.reference, onGreen.reference, u, v);
+                }
+            stray += traced ? 0 : 1;
+        }
+    EXPECT_GT(masked, 5000); // the cube fills a good part of the frame
+    // The dotted lines were 101 pixels (1.9 %). A few remain (4: two at the corners of the band
+    // the front shows, one short streak on the top), which move elsewhere when the margin grows
+    // by a texel; not explained yet.
+    EXPECT_LE(stray, masked / 500)
+        << stray << " of " << masked << " glass pixels show the background";
 }
 
 // RenderSettings::warpReflections: the glass cube's total internal reflections drawn exactly,

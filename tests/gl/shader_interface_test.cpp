@@ -118,10 +118,12 @@ protected:
 std::vector<Variant>* ShaderInterface::built = nullptr;
 
 TEST_F(ShaderInterface, UniformLocationsAndArraySizesAreTheShadersOwn) {
-    const std::map<std::string, int> arraySizes = {{"warpOffsets", kMaxWarpInterfaces},
-                                                   {"warpIndices", kMaxWarpInterfaces + 1},
-                                                   {"warpNormals", kMaxWarpInterfaces},
-                                                   {"volumePlanes", shader::kMaxVolumePlanes}};
+    const std::map<std::string, int> arraySizes = {
+        {"warpOffsets", kMaxWarpInterfaces},
+        {"warpIndices", kMaxWarpInterfaces + 1},
+        {"warpNormals", kMaxWarpInterfaces},
+        {"volumePlanes", shader::kMaxVolumePlanes},
+        {"portalEdges", shader::kPortalEdgeSets * shader::kMaxPortalEdges}};
     struct Expected {
         const char* name;
         int location;

@@ -5,8 +5,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 namespace vitrum {
 namespace {
@@ -515,6 +517,58 @@ TEST(ChainPath, WithoutAPathFallsBackToTheFirstInterface) {
         first.parallel = true;
         expectNear(path.warped, refractedPath(first, eye, x).warped, 1e-6f);
     }
+}
+
+// With the identity as the image's matrix, world x and y from -1 to 1 cover an image of 100 x 50
+// texels: texel (50 (x + 1), 25 (y + 1)).
+TEST(HullEdgesInImage, EdgesPointInwardAndMeasureTexelsInsideThem) {
+    // A square's corners in turn, a point inside it, and its corners again: the hull is the
+    // square, whatever the order (a mirror's image reverses it).
+    const std::vector<glm::vec3> points = {{-0.5f, -0.5f, 0.0f}, {0.5f, 0.5f, 0.0f},
+                                           {0.5f, -0.5f, 0.0f},  {0.0f, 0.1f, 0.0f},
+                                           {-0.5f, 0.5f, 0.0f},  {0.5f, 0.5f, 0.0f}};
+    const std::vector<glm::vec3> edges =
+        hullEdgesInImage(points, glm::mat4(1.0f), glm::vec2(100.0f, 50.0f), 16);
+    ASSERT_EQ(edges.size(), 4u);
+    // The square spans texels 25 to 75 across and 12.5 to 37.5 up; its centre (50, 25) lies 25
+    // texels inside the left and right edges and 12.5 inside the others.
+    std::vector<float> inside;
+    for (const glm::vec3& e : edges) {
+        EXPECT_NEAR(glm::length(glm::vec2(e)), 1.0f, 1e-6f);
+        inside.push_back(glm::dot(glm::vec2(e), glm::vec2(50.0f, 25.0f)) + e.z);
+    }
+    std::sort(inside.begin(), inside.end());
+    EXPECT_NEAR(inside[0], 12.5f, 1e-4f);
+    EXPECT_NEAR(inside[1], 12.5f, 1e-4f);
+    EXPECT_NEAR(inside[2], 25.0f, 1e-4f);
+    EXPECT_NEAR(inside[3], 25.0f, 1e-4f);
+    // A texel beyond the right edge is outside it by as much.
+    float least = 1e9f;
+    for (const glm::vec3& e : edges)
+        least = std::min(least, glm::dot(glm::vec2(e), glm::vec2(78.0f, 25.0f)) + e.z);
+    EXPECT_NEAR(least, -3.0f, 1e-4f);
+}
+
+TEST(HullEdgesInImage, NoneForTooManyEdgesAPointBehindTheEyeOrAFlatHull) {
+    const glm::vec2 texels(64.0f, 64.0f);
+    std::vector<glm::vec3> octagon;
+    for (int i = 0; i < 8; ++i) {
+        const float a = glm::two_pi<float>() * static_cast<float>(i) / 8.0f;
+        octagon.emplace_back(0.5f * std::cos(a), 0.5f * std::sin(a), 0.0f);
+    }
+    EXPECT_EQ(hullEdgesInImage(octagon, glm::mat4(1.0f), texels, 8).size(), 8u);
+    EXPECT_TRUE(hullEdgesInImage(octagon, glm::mat4(1.0f), texels, 7).empty());
+    // A perspective image whose eye sits at the origin looking down -z: a point at z > 0 lies
+    // behind it.
+    const glm::mat4 perspective = glm::perspective(1.0f, 1.0f, 0.1f, 10.0f);
+    const std::vector<glm::vec3> ahead = {{-1, -1, -2}, {1, -1, -2}, {0, 1, -2}};
+    EXPECT_EQ(hullEdgesInImage(ahead, perspective, texels, 8).size(), 3u);
+    std::vector<glm::vec3> behind = ahead;
+    behind[2].z = 1.0f;
+    EXPECT_TRUE(hullEdgesInImage(behind, perspective, texels, 8).empty());
+    EXPECT_TRUE(hullEdgesInImage({{0, 0, 0}, {0.5f, 0.5f, 0}, {-0.5f, -0.5f, 0}}, glm::mat4(1.0f),
+                                 texels, 8)
+                    .empty());
 }
 
 } // namespace

@@ -167,6 +167,31 @@ vec2 inImage(sampler2D image, vec4 rect, vec2 uv) {
     return rect.xy + rect.zw * clamp(uv, halfTexel, 1.0 - halfTexel);
 }
 
+// The portal's outline in each image it shows (hullEdgesInImage() of
+// src/math/portal_math.h): set 0 its reflection's, 1 its refraction's, 2 and 3 those of the
+// images they fade from (FADE). Edge i of set k is portalEdges[k * MAX_PORTAL_EDGES + i], (n,
+// c) with n·t + c how far inside that edge the image's point t (0 to its size in texels) lies,
+// in texels; portalEdgeCounts[k] of them, 0 where lookups are not kept inside (portalEdgesInImages
+// in src/render/renderer.cpp says where they are).
+layout(location = PORTAL_EDGES_LOCATION) uniform vec3 portalEdges[PORTAL_EDGE_SETS * MAX_PORTAL_EDGES];
+layout(location = PORTAL_EDGE_COUNTS_LOCATION) uniform ivec4 portalEdgeCounts;
+
+// `uv` (0 to 1 over a layer's image) moved inside the portal's outline there until the four
+// texels it is filtered from all have their centres inside (|n.x| + |n.y| texels from an edge):
+// a pixel at the portal's edge then shows only what the portal shows, not the texels beside it,
+// which show what lies beyond the portal's plane outside it (for a face of a glass volume seen
+// from inside, the background: dotted lines along the volume's edges).
+vec2 insidePortal(sampler2D image, vec4 rect, vec2 uv, int edgeSet) {
+    vec2 texels = vec2(textureSize(image, 0)) * rect.zw;
+    vec2 t = uv * texels;
+    for (int i = 0; i < portalEdgeCounts[edgeSet]; ++i) {
+        vec3 edge = portalEdges[edgeSet * MAX_PORTAL_EDGES + i];
+        float margin = abs(edge.x) + abs(edge.y);
+        t += max(margin - (dot(edge.xy, t) + edge.z), 0.0) * edge.xy;
+    }
+    return t / texels;
+}
+
 // FADE: a layer whose image changed source (a kept image giving way to a fresh one) mixes in
 // the one it showed before, by weights that fall from 1 to 0 over the fade's time.
 layout(location = PREVIOUS_REFLECTION_MATRIX_LOCATION) uniform mat4 previousReflectionMatrix;
@@ -225,12 +250,18 @@ vec3 absent(int set) {
 // black).
 vec3 portalLayer(bool present, sampler2D image, vec4 rect, mat4 toClip, int set,
                  sampler2D previous, mat4 previousToClip, float previousWeight) {
-    vec3 c = present ? filled(texture(image, inImage(image, rect, portalCoord(toClip, set))), set,
-                              vec2(0.0))
+    vec3 c = present ? filled(texture(image, inImage(image, rect,
+                                                     insidePortal(image, rect,
+                                                                  portalCoord(toClip, set), set))),
+                              set, vec2(0.0))
                      : absent(set);
 #if FADE
     if (previousWeight > 0.0)
-        c = mix(c, texture(previous, portalCoord(previousToClip, set)).rgb, previousWeight);
+        c = mix(c,
+                texture(previous, insidePortal(previous, vec4(0.0, 0.0, 1.0, 1.0),
+                                               portalCoord(previousToClip, set), 2 + set))
+                    .rgb,
+                previousWeight);
 #endif
     return c;
 }
