@@ -204,6 +204,16 @@ averaged over the views rises by 0.65 dB, but three views lose: cylinder-above 2
 begins). From 1 %, 22 of the 23 are within 1 px (not cylinder-above). The default stays at 3 %
 for the frame time near the glass cube (BENCHMARKS.md).
 
+**Later that day**: a portal's edge pixels no longer show what lies beside it. A view that sees
+from inside a glass volume draws the volume's faces alone, so around a face's outline its image
+shows the background; a pixel on the face's edge, filtered from the texels there, showed it too:
+the dotted lines along the inner edges of the cube and the prism seen from above. Lookups into
+such images now stay inside the outline, far enough in that all four filtered texels are
+(README, "Portals"). cube-above 27.67 to 27.99 dB, prism-above 29.22 to 29.55 dB, pool-under
+24.11 to 24.27 dB; every other view within 0.05 dB (cube-front and prism-front lose that much:
+their faces' last texels were right beyond the outline) and every geometric error as it was.
+pool-under's black holes went from 0.98 to 1.00 % (0.998 %).
+
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's
 mask (pixels whose centre ray first meets a mirror or glass face), so that the pixels outside
