@@ -470,6 +470,10 @@ std::vector<glm::vec3> hullEdgesInImage(const std::vector<glm::vec3>& points,
         if (!(clip.w > 0.0))
             return {};
         t.push_back((0.5 * glm::dvec2(clip) / clip.w + 0.5) * glm::dvec2(texels));
+        // A point near the eye's plane lands far off: edges through it, in float, would lose
+        // the texel the shader measures.
+        if (!(glm::length(t.back()) < 1e5))
+            return {};
     }
     // Andrew's monotone chain: the lower hull left to right, then the upper one back, each
     // turning counter-clockwise (so an edge's inside is on its left).

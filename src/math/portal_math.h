@@ -164,7 +164,7 @@ float projectedArea(const std::vector<glm::vec3>& polygon, const glm::mat4& view
 // each of its edges as (n, c), n the unit normal into the hull and n·t + c how far inside that
 // edge the image's point t lies, in texels (t from (0, 0) to `texels`), counter-clockwise.
 // Empty where the hull has more than `maxEdges` edges or fewer than 3, or a point lies behind
-// the image's eye (clip w <= 0).
+// the image's eye (clip w <= 0) or 1e5 texels or more from the image's corner.
 std::vector<glm::vec3> hullEdgesInImage(const std::vector<glm::vec3>& points,
                                         const glm::mat4& toClip, glm::vec2 texels, int maxEdges);
 

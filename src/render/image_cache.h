@@ -27,6 +27,9 @@ struct CacheView {
     glm::vec4 portalPlane;    // dot(plane, (x, 1)) = 0 on the portal, world space
     float focalPixels = 0.0f; // final-image pixels per unit of tangent in its image
     int width = 0, height = 0;
+    // It sees from inside a glass volume (View::volume): its image shows the background beside
+    // the portal's outline (the renderer's ChildImage::insideVolume).
+    bool insideVolume = false;
 };
 
 // How far off a kept image may be when it stands for a fresh one: a point at any depth behind

@@ -39,7 +39,10 @@ struct ChildImage {
     const PortalTarget* target = nullptr;
     glm::mat4 viewProjection{1.0f};
     bool warped = false;
-    bool coverage = false;  // View::coverage: its alpha is what share of a texel shows something
+    bool coverage = false; // View::coverage: its alpha is what share of a texel shows something
+    // Its view sees from inside a glass volume (View::volume), so it draws the volume's faces
+    // alone: beside the portal's outline it shows the background (portalEdgesInImages).
+    bool insideVolume = false;
     std::uint64_t kept = 0; // the image cache's entry shown, 0 for an image drawn this frame
     // Fading from the image shown before (RenderSettings::fadeSeconds): it, its camera, and
     // its weight, 0 for none.
@@ -62,16 +65,13 @@ struct PortalEdges {
     glm::ivec4 counts{0};
 };
 
-// Only for images whose view sees from inside a glass volume (View::volume, as the planner
-// sets it: a face's reflection keeps its view's volume, a volume's face crossed from outside
-// enters it, unless refraction is off: RefractionMode::None sees straight past the volume).
-// Such a view draws the volume's faces alone, so beside the portal's outline its
-// image shows the background; elsewhere it shows what lies beyond the portal's plane, as the
-// outline continued, and the lookups stay where they are. Not for lookups at warped points
-// (ChildImage::warped in a warped view): the outline bends there.
+// Only for images whose view sees from inside a glass volume (ChildImage::insideVolume): beside
+// the portal's outline they show the background. Other images show what lies beyond the
+// portal's plane there, as the outline continued, and their lookups stay where they are. Not
+// for lookups at warped points (ChildImage::warped in a warped view): the outline bends there.
 PortalEdges portalEdgesInImages(const View& view, const Portal& portal,
                                 const ChildImages::const_iterator (&layers)[2],
-                                ChildImages::const_iterator none, RefractionMode refraction) {
+                                ChildImages::const_iterator none) {
     PortalEdges out;
     for (int set = 0; set < shader::kPortalEdgeSets; ++set) {
         const ChildImages::const_iterator image = layers[set % 2];
@@ -79,12 +79,8 @@ PortalEdges portalEdgesInImages(const View& view, const Portal& portal,
             continue;
         const ChildImage& shown = image->second;
         const bool previous = set >= 2;
-        const bool reflection = set % 2 == 0;
-        const bool insideVolume = reflection || !portal.volume || refraction == RefractionMode::None
-                                      ? view.volume >= 0
-                                      : view.volume != static_cast<int>(portal.instance);
-        // An image faded from is looked up where the one it gives way to is (portalCoord).
-        if ((previous && shown.previousWeight <= 0.0f) || !insideVolume ||
+        // An image faded from goes by the warp of the one it gives way to (portalCoord).
+        if ((previous && shown.previousWeight <= 0.0f) || !shown.insideVolume ||
             (shown.warped && view.warp.count > 0))
             continue;
         const PortalTarget& target = previous ? *shown.previous : *shown.target;
@@ -431,8 +427,7 @@ struct Renderer::Impl {
             const bool fading = previous[0] > 0.0f || previous[1] > 0.0f;
             // Not through the paper's grid, whose lookups go elsewhere.
             const PortalEdges edges =
-                grid ? PortalEdges{}
-                     : portalEdgesInImages(view, portal, layers, images.end(), settings.refraction);
+                grid ? PortalEdges{} : portalEdgesInImages(view, portal, layers, images.end());
             // Glass fading over what lies behind it blends once: its whole expression in one
             // pass.
             const std::vector<MaterialPass>& passes = programs.passes(portal.material, fadingGlass);
@@ -751,7 +746,8 @@ struct Renderer::Impl {
                 glm::vec4(plane.normal, plane.d),
                 v.projection[1][1] * 0.5f * static_cast<float>(v.height) * std::sqrt(v.pixelScale),
                 v.width,
-                v.height};
+                v.height,
+                v.volume >= 0};
     }
 
     // A child image drawn this frame: its target, its view, and the layer that shows it (for
@@ -783,12 +779,13 @@ struct Renderer::Impl {
             if (const auto* kept = imageCache.find(cacheView(tree, child),
                                                    settings.cacheMaxErrorPixels, frameNumber))
                 return ChildImage{kept->image.get(), kept->view.viewProjection, warped,
-                                  view.coverage, kept->id};
+                                  view.coverage,     kept->view.insideVolume,   kept->id};
         Result<PortalTarget*> image = planSubtree(tree, child, settings, views);
         if (!image)
             return image.error();
         drawn.push_back({*image, child, {}});
-        return ChildImage{*image, view.projection * view.view, warped, view.coverage};
+        return ChildImage{*image, view.projection * view.view, warped, view.coverage,
+                          view.volume >= 0};
     }
 
     // Plans the views under `index` that are drawn this frame, children before their parent,
@@ -828,9 +825,12 @@ struct Renderer::Impl {
                             imageCache.latest(childViewKey(viewKeys[static_cast<size_t>(index)],
                                                            draw.portal, layer == 0),
                                               draw.portal, layer == 0, frameNumber))
-                        images[{d, layer}] =
-                            ChildImage{latest->image.get(), latest->view.viewProjection, false,
-                                       false, latest->id};
+                        images[{d, layer}] = ChildImage{latest->image.get(),
+                                                        latest->view.viewProjection,
+                                                        false,
+                                                        false,
+                                                        latest->view.insideVolume,
+                                                        latest->id};
                 }
                 if (layer < 2) {
                     const std::string key = viewKeys[static_cast<size_t>(index)] + "|" +
@@ -1000,7 +1000,8 @@ struct Renderer::Impl {
                 const View& c = tree.views[static_cast<size_t>(child)];
                 const Placed& p = placed[static_cast<size_t>(child)];
                 const glm::vec2 size(p.target->width, p.target->height);
-                ChildImage image{p.target, c.projection * c.view, c.warp.count > 0, c.coverage};
+                ChildImage image{p.target, c.projection * c.view, c.warp.count > 0, c.coverage,
+                                 c.volume >= 0};
                 image.rect =
                     glm::vec4(glm::vec2(p.origin) / size, glm::vec2(c.width, c.height) / size);
                 images[{d, layer}] = image;

@@ -112,11 +112,14 @@ enum Output : int { VITRUM_SHADER_OUTPUTS(VITRUM_SHADER_ENUM_ENTRY) };
 // A warped view inside a glass volume keeps to at most this many of its faces.
 inline constexpr int kMaxVolumePlanes = 32;
 // A portal's outline in each of the images it shows (portalEdges: its reflection, refraction,
-// and the two they fade from), at most this many edges each.
+// and the two they fade from), at most this many edges each: an outline with more (the glass
+// cylinder's 24-sided caps) keeps its lookups where they are. With 32, the cylinder's three
+// accuracy views lost 0.01 to 0.08 dB.
 inline constexpr int kMaxPortalEdges = 16;
 inline constexpr int kPortalEdgeSets = 4;
 
-// Array sizes as the shaders declare them (MAX_WARP_INTERFACES, MAX_VOLUME_PLANES).
+// Array sizes as the shaders declare them (MAX_WARP_INTERFACES, MAX_VOLUME_PLANES,
+// PORTAL_EDGE_SETS times MAX_PORTAL_EDGES).
 static_assert(kWarpOffsets + kMaxWarpInterfaces <= kWarpIndices);
 static_assert(kWarpIndices + kMaxWarpInterfaces + 1 <= kVolumePlaneCount);
 static_assert(kVolumePlanes + kMaxVolumePlanes <= kWarpParallel);

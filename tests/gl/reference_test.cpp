@@ -267,7 +267,8 @@ TEST(Reference, APortalsEdgePixelsShowWhatThePortalShowsNotWhatLiesBesideIt) {
     const Camera above = lookingAt({0.0f, 2.651f, 1.5f}, {0.0f, 1.151f, 0.0f}, 40.0f);
     const Pair onRed = renderBoth(red, above, test::sized(320, 180));
     const Pair onGreen = renderBoth(green, above, test::sized(320, 180));
-    ASSERT_FALSE(onRed.reference.rgba.empty() || onGreen.reference.rgba.empty());
+    ASSERT_FALSE(onRed.raster.rgba.empty() || onGreen.raster.rgba.empty() ||
+                 onRed.reference.rgba.empty() || onGreen.reference.rgba.empty());
     const auto showsBackground = [](const Image8& a, const Image8& b, int x, int y) {
         const std::uint8_t *p = a.pixel(x, y), *q = b.pixel(x, y);
         return std::abs(static_cast<int>(p[0]) - q[0]) > 16 ||

@@ -37,16 +37,17 @@ void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec
     int m = -1;
     for (int i = 0; i <= crossed; ++i) {
         index[i] = warpIndices[i];
-        // max(i - 1, 0): an index in range for i = 0 too, where a select reads both sides.
+        // Indices in range for every i (max, min), where a select reads both sides.
         float below = i == 0 ? 0.0 : -(dot(n, x) + warpOffsets[max(i - 1, 0)]);
         if (i == 0)
             h[i] = max(dot(n, eyePosition) + warpOffsets[0], 0.0);
         else if (i < crossed)
-            h[i] = clamp(below, 0.0, warpOffsets[i] - warpOffsets[max(i - 1, 0)]);
+            h[i] = clamp(below, 0.0,
+                         warpOffsets[min(i, MAX_WARP_INTERFACES - 1)] - warpOffsets[max(i - 1, 0)]);
         else
             h[i] = max(below, 1e-5 * (h[0] + distance) + 1e-9);
         t[i] = 0.0;
-        if (h[i] > 0.0 && (m < 0 || index[i] < index[m]))
+        if (h[i] > 0.0 && (m < 0 || index[i] < index[max(m, 0)]))
             m = i;
     }
     if (m >= 0 && distance > 0.0) {
