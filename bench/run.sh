@@ -619,6 +619,28 @@ clipped; tried and not kept, since they lost the pool's exact wall reflections 0
 not dividing edges or patches whose samples all lack a path, and placing such vertices by the
 unfolded first-interface solution.
 
+## A/B: a portal's edge lookups kept inside its outline (2026-12-21)
+
+What the lookups kept inside a glass face's outline cost (README, "Portals": a view from inside a
+glass volume shows the background beside the face's outline). The binary before (c62ed7e)
+against after (the commit of this section), interleaved, each run's median frame:
+`vitrum bench scene [SCENE] [--camera C] --frames F --warmup 3` and the walk-through
+`vitrum bench path --fps 5 --warmup 2` (median and p95 frame).
+
+| pose | pairs | ms before | ms after | after ÷ before, median of pairs (range) |
+|---|---|---|---|---|
+| default room, `cube` (`--frames 30`) | 3 | 198.0, 210.1, 219.5 | 204.9, 220.8, 227.9 | 1.03 (1.01-1.08) |
+| glass prism (`--frames 20`) | 3 | 174.4, 197.5, 232.1 | 179.5, 201.8, 202.4 | 1.03 (0.87-1.03) |
+| walk-through, median frame | 6 | 106.0-119.3 | 101.2-173.0 | 1.06 (0.87-1.61) |
+| walk-through, p95 frame | 6 | 179.5-208.1 | 189.5-371.9 | 1.21 (1.06-1.79) |
+
+The machine was noisy (the same binary's walk-through median ranged 101 to 173 ms); the p95
+frame was slower in every pair, which I take as real until measured otherwise. Going twice over
+the edges (for acute corners) cost the cube's view 1.14 to 1.37 and the prism 1.22 in the same
+kind of run, and is not done; with the shader's clamp compiled out (the CPU side and uploads kept) the
+cube's view was 1.03 (0.93-1.18). Uploads of the outline are skipped while a program holds
+none and the portal has none.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,

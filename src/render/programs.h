@@ -85,6 +85,10 @@ public:
     struct Compiled {
         gl::Program program;
         unsigned viewSerial = 0; // the view whose uniforms it holds (the renderer's serial)
+        // Its portalEdges uniforms hold edges (the renderer's PortalEdges): while they do not,
+        // a portal without any needs no upload (llvmpipe copies a program's uniforms again
+        // for the next draw after each upload).
+        bool holdsPortalEdges = false;
     };
 
     // Splits every drawn material's layer expression into passes of at most `textureUnits`

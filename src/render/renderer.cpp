@@ -178,6 +178,7 @@ struct Renderer::Impl {
     // its portals.
     std::vector<glm::vec4> viewCullingPlanes;
     GLuint currentProgram = 0;
+    ProgramVariants::Compiled* currentCompiled = nullptr; // useProgram's last
     FrameTarget target;
     TargetPool pool;
     gl::Buffer grid{gl::NoCreate};
@@ -236,6 +237,7 @@ struct Renderer::Impl {
         if (!found)
             return false;
         ProgramVariants::Compiled& compiled = *found;
+        currentCompiled = &compiled;
         if (compiled.program.id() != currentProgram) {
             glUseProgram(compiled.program.id());
             currentProgram = compiled.program.id();
@@ -489,9 +491,13 @@ struct Renderer::Impl {
                                           image->second.target->points.id());
                 }
                 glUniform1i(shader::kWarpedLookup, warpedLookup);
-                glUniform3fv(shader::kPortalEdges, static_cast<GLsizei>(edges.edges.size()),
-                             glm::value_ptr(edges.edges[0]));
-                glUniform4iv(shader::kPortalEdgeCounts, 1, glm::value_ptr(edges.counts));
+                const bool anyEdges = edges.counts != glm::ivec4(0);
+                if (anyEdges || currentCompiled->holdsPortalEdges) {
+                    glUniform3fv(shader::kPortalEdges, static_cast<GLsizei>(edges.edges.size()),
+                                 glm::value_ptr(edges.edges[0]));
+                    glUniform4iv(shader::kPortalEdgeCounts, 1, glm::value_ptr(edges.counts));
+                    currentCompiled->holdsPortalEdges = anyEdges;
+                }
                 bindReflectionFallback(images, d, layers, settings);
                 glUniform4fv(shader::kReflectionRect, 1, glm::value_ptr(rects[0]));
                 glUniform4fv(shader::kRefractionRect, 1, glm::value_ptr(rects[1]));
