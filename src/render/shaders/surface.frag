@@ -177,14 +177,14 @@ layout(location = PORTAL_EDGES_LOCATION) uniform vec3 portalEdges[PORTAL_EDGE_SE
 layout(location = PORTAL_EDGE_COUNTS_LOCATION) uniform ivec4 portalEdgeCounts;
 
 // `uv` (0 to 1 over a layer's image) moved inside the portal's outline there until the four
-// texels it is filtered from all have their centres inside (|n.x| + |n.y| texels from an edge;
-// once over the edges: at an acute corner the push off one edge can move it back across the
-// one before, by a fraction of a texel. A second pass mends that but cost the glass cube's
-// view 14 % of its frame on llvmpipe against 4 % for one, BENCHMARKS.md, and left the GL
-// test's count as it was):
+// texels it is filtered from have their centres inside (|n.x| + |n.y| texels from each edge):
 // a pixel at the portal's edge then shows only what the portal shows, not the texels beside it,
 // which show what lies beyond the portal's plane outside it (for a face of a glass volume seen
-// from inside, the background: dotted lines along the volume's edges).
+// from inside, the background: dotted lines along the volume's edges). Once over the edges: at
+// an acute corner the push off one edge can move it back across the one before, by a fraction
+// of a texel. A second pass mends that, but it cost the glass cube's view 14 % of its frame on
+// llvmpipe against 4 % for one (BENCHMARKS.md) and left the count of
+// Reference.APortalsEdgePixelsShowWhatThePortalShowsNotWhatLiesBesideIt as it was.
 vec2 insidePortal(sampler2D image, vec4 rect, vec2 uv, int edgeSet) {
     vec2 texels = vec2(textureSize(image, 0)) * rect.zw;
     vec2 t = uv * texels;
