@@ -641,6 +641,12 @@ kind of run, and is not done; with the shader's clamp compiled out (the CPU side
 cube's view was 1.03 (0.93-1.18). Uploads of the outline are skipped while a program holds
 none and the portal has none.
 
+The peer room after the change (`bash bench/peer.sh build /tmp/peer-threejs`, mirrors only, so
+no lookup there is clamped; bench/results/peer.md): vitrum 15.29 / 18.16 ms (before and after
+three.js in the run) against three.js's 21.00 with no mirrors, 42.58 / 44.26 against 48.00 with
+12. At bc0d3dc the same script gave 14.59 / 12.09 against 17.00 and 35.90 / 29.58 against
+47.05: three.js's own frame rose too, so the machine was slower, and vitrum stays the faster.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
