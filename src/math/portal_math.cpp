@@ -200,6 +200,41 @@ bool traceChain(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3
     return true;
 }
 
+std::optional<UnfoldedChain> unfoldedChain(const WarpInterfaces& w) {
+    if (w.parallel || w.reflections == 0 || (w.reflections & (w.reflections - 1)) != 0 ||
+        w.reflects(0))
+        return std::nullopt;
+    int mirrorPlane = 1;
+    while (!w.reflects(mirrorPlane))
+        ++mirrorPlane;
+    const glm::vec3 m = w.planeNormal(mirrorPlane);
+    const float e = w.offsets[mirrorPlane];
+    UnfoldedChain unfolded{WarpInterfaces{}, glm::vec4(m, e)};
+    WarpInterfaces& stack = unfolded.stack;
+    stack.normal = w.normal;
+    stack.indices[0] = w.indices[0];
+    for (int k = 0; k < w.count; ++k) {
+        if (k == mirrorPlane)
+            continue;
+        glm::vec3 n = w.planeNormal(k);
+        float d = w.offsets[k];
+        if (k > mirrorPlane) {
+            // The plane mirrored: y lies on it where its mirror image lies on the plane.
+            const float along = glm::dot(n, m);
+            n -= 2.0f * along * m;
+            d -= 2.0f * e * along;
+        }
+        // The same normal as the first plane's, as vertexWarp's parallel planes, and beyond
+        // the plane before it.
+        if (glm::dot(n, stack.normal) < 1.0f - 1e-5f ||
+            (stack.count > 0 && d <= stack.offsets[stack.count - 1]))
+            return std::nullopt;
+        stack.offsets[stack.count] = d;
+        stack.indices[++stack.count] = w.indices[k + 1];
+    }
+    return unfolded;
+}
+
 namespace {
 
 // refractedPath's treatment of points in front of the last plane (see the header), around a
@@ -249,10 +284,35 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
     if (h0 <= 0.0)
         return fallback;
     const glm::dvec3 foot = eye - n0 * h0;
+    const double scale = h0 + glm::length(x - eye);
+    if (const std::optional<UnfoldedChain> unfolded = unfoldedChain(w)) {
+        const glm::dvec3 m(unfolded->mirror);
+        const glm::dvec3 mirrored = x - 2.0 * (glm::dot(m, x) + unfolded->mirror.w) * m;
+        // The unfolded path ends behind the stack's last plane, or there is none.
+        const WarpInterfaces& stack = unfolded->stack;
+        if (glm::dot(n0, mirrored) + stack.offsets[stack.count - 1] > 0.0)
+            return fallback;
+        const RefractedPath straight = solvePath(stack, eye, mirrored);
+        glm::dvec3 exit, direction;
+        double length = 0.0;
+        if (!traceChain(w, eye, glm::dvec3(straight.entry), exit, direction, length))
+            return fallback;
+        // x's offset from the final ray; x on the last plane (a volume's edge on a reflecting
+        // face) is the ray's start.
+        const glm::dvec3 to = x - exit;
+        const double ahead = std::max(glm::dot(to, direction), 0.0);
+        if (glm::length(to - direction * ahead) > kChainTolerance * scale)
+            return fallback;
+        RefractedPath path = straight;
+        path.direction = glm::vec3(direction);
+        path.crossed = w.count;
+        path.invariant = 0.0;
+        path.exact = true;
+        return path;
+    }
     const glm::dvec3 axisU = glm::normalize(
         std::abs(n0.x) < 0.9 ? glm::cross(n0, glm::dvec3(1, 0, 0)) : glm::cross(n0, {0, 1, 0}));
     const glm::dvec3 axisV = glm::cross(n0, axisU);
-    const double scale = h0 + glm::length(x - eye);
     struct Trace {
         glm::dvec3 exit, direction, residual;
         double error = 0.0, length = 0.0;

@@ -115,6 +115,23 @@ RefractedPath refractedPath(const WarpInterfaces& interfaces, const glm::vec3& e
 constexpr double kChainTolerance = 1e-4;
 RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, const glm::vec3& x);
 
+// A chain with one reflecting plane whose refracting planes, once those beyond the reflection
+// are mirrored across it (the path unfolded), are all parallel: the glass cube's or the prism's
+// top and bottom with a side face's total internal reflection between them, or a side face and
+// the opposite one with the bottom's. Its path to x is the parallel stack's 1-D solution to x
+// mirrored (as refractedPath solves `stack`; x mirrored lies behind the stack's last plane, or
+// there is no path), folded back, where it meets the chain's planes in order (traceChain from
+// its entry lands on x): the unfolded stack has exactly one solution, so where the real chain
+// does not trace it x has no path. chainPath solves such chains so, instead of by
+// Gauss-Newton, and the shader's chainPath the same: one 1-D solve and one trace a vertex,
+// where Gauss-Newton traces the chain three to seven times an iteration, from up to three
+// starts, and longest for vertices with no path.
+struct UnfoldedChain {
+    WarpInterfaces stack;   // parallel; the refracting planes, those beyond the mirror mirrored
+    glm::vec4 mirror{0.0f}; // the reflecting plane: dot(mirror.xyz, x) + mirror.w = 0
+};
+std::optional<UnfoldedChain> unfoldedChain(const WarpInterfaces& interfaces);
+
 // The ray from `eye` through `p1` (on the first plane) traced through the chain: false under
 // total internal reflection or where it misses a plane's half-space; else `exit`, the point
 // on the last plane, `direction`, the unit direction beyond it, and `length`, the path's

@@ -122,6 +122,8 @@ TEST_F(ShaderInterface, UniformLocationsAndArraySizesAreTheShadersOwn) {
         {"warpOffsets", kMaxWarpInterfaces},
         {"warpIndices", kMaxWarpInterfaces + 1},
         {"warpNormals", kMaxWarpInterfaces},
+        {"warpUnfoldedOffsets", kMaxWarpInterfaces},
+        {"warpUnfoldedIndices", kMaxWarpInterfaces + 1},
         {"volumePlanes", shader::kMaxVolumePlanes},
         {"portalEdges", shader::kPortalEdgeSets * shader::kMaxPortalEdges}};
     struct Expected {

@@ -18,8 +18,10 @@ using test::translation;
 
 constexpr int kSize = 256;
 
-Image8 render(const Scene& scene, const Camera& camera, RefractionMode mode) {
+Image8 render(const Scene& scene, const Camera& camera, RefractionMode mode,
+              float exactReflectionMinWorth = kDefaultExactReflectionMinWorth) {
     RenderSettings s;
+    s.exactReflectionMinWorth = exactReflectionMinWorth;
     s.width = s.height = kSize;
     s.portalResolution = 512;
     s.refraction = mode;
@@ -32,13 +34,15 @@ Image8 render(const Scene& scene, const Camera& camera, RefractionMode mode) {
     return toSrgb8((*renderer)->readFrame());
 }
 
-// The centroid of the red pixels, in pixels (row 0 at the top); (-1, -1) when there are none.
-glm::vec2 redCentroid(const Image8& image) {
+// The centroid of the red pixels (within `radius` pixels of `near` where given), in pixels
+// (row 0 at the top); (-1, -1) when there are none.
+glm::vec2 redCentroid(const Image8& image, glm::vec2 near = glm::vec2(0.0f), float radius = 1e9f) {
     glm::vec2 sum(0.0f);
     int count = 0;
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
-            if (image.pixel(x, y)[0] > 128 && image.pixel(x, y)[1] < 64 &&
+            if (glm::distance(glm::vec2(x + 0.5f, y + 0.5f), near) <= radius &&
+                image.pixel(x, y)[0] > 128 && image.pixel(x, y)[1] < 64 &&
                 image.pixel(x, y)[2] < 64) {
                 sum += glm::vec2(x + 0.5f, y + 0.5f);
                 ++count;
@@ -171,27 +175,41 @@ glm::vec2 warpedCentroid(const Scene& scene, const Camera& camera, const WarpInt
     return sum / area;
 }
 
-TEST(VertexMode, MarkerBehindASideFaceSeenThroughTheTopLandsWhereTheChainSolverPutsIt) {
-    // A 2 x 1 x 2 m box of water (top y = 0, side x = 1), a low eye outside it: light enters
-    // the top and leaves through the perpendicular side x = 1 (a two-plane chain, Gauss-Newton);
-    // the marker stands 30 cm behind that side, facing it.
+// A 2 x 1 x 2 m box of index `n` (top y = 0, bottom y = -1, sides x and z = ±1) and a red
+// square marker of half-size `half` at `centre`, turned a quarter about `turn` from facing +Z.
+Scene boxAndMarker(float n, glm::vec3 centre, float half, glm::vec3 turn) {
     Scene scene;
     scene.source = "box";
-    place(scene, "water", makeBox({2.0f, 1.0f, 2.0f}, 0), test::glassVolume(1.333f),
+    place(scene, "box", makeBox({2.0f, 1.0f, 2.0f}, 0), test::glassVolume(n),
           translation({0.0f, -0.5f, 0.0f}));
-    const glm::vec3 centre(1.3f, -0.95f, 0.1f);
-    const float half = 0.02f;
     place(scene, "marker", makeQuad(2.0f * half, 2.0f * half, 0), test::unlitMaterial({1, 0, 0}),
-          glm::rotate(translation(centre), glm::radians(-90.0f), glm::vec3(0, 1, 0)));
+          glm::rotate(translation(centre), glm::radians(-90.0f), turn));
     (void)finalizeScene(scene);
-    const glm::vec3 eye(-1.5f, 0.5f, 0.3f);
+    return scene;
+}
+
+// That box's top and its side x = 1 (its normal towards the light arriving from inside), the
+// light leaving there: a chain of two planes of their own.
+WarpInterfaces boxTopAndSide(float n) {
     WarpInterfaces chain;
     chain.count = 2;
     chain.parallel = false;
     chain.normal = chain.normals[0] = {0.0f, 1.0f, 0.0f};
     chain.normals[1] = {-1.0f, 0.0f, 0.0f};
     chain.offsets[1] = 1.0f;
-    chain.indices[1] = 1.333f;
+    chain.indices[1] = n;
+    return chain;
+}
+
+TEST(VertexMode, MarkerBehindASideFaceSeenThroughTheTopLandsWhereTheChainSolverPutsIt) {
+    // A 2 x 1 x 2 m box of water (top y = 0, side x = 1), a low eye outside it: light enters
+    // the top and leaves through the perpendicular side x = 1 (a two-plane chain, Gauss-Newton);
+    // the marker stands 30 cm behind that side, facing it.
+    const glm::vec3 centre(1.3f, -0.95f, 0.1f);
+    const float half = 0.02f;
+    const Scene scene = boxAndMarker(1.333f, centre, half, {0, 1, 0});
+    const glm::vec3 eye(-1.5f, 0.5f, 0.3f);
+    const WarpInterfaces chain = boxTopAndSide(1.333f);
     const RefractedPath path = refractedPath(chain, eye, centre);
     ASSERT_TRUE(path.exact);
     // Looking past the marker (off the view's axis, where `axis` is off too).
@@ -211,6 +229,54 @@ TEST(VertexMode, MarkerBehindASideFaceSeenThroughTheTopLandsWhereTheChainSolverP
     const glm::vec2 axis = redCentroid(render(scene, camera, RefractionMode::Axis));
     std::printf("  axis: %.2f px off\n", glm::distance(axis, exact));
     EXPECT_GT(glm::distance(axis, exact), 2.0f);
+}
+
+TEST(VertexMode, MarkerBelowAGlassBoxSeenByASideFacesReflectionLandsWhereItsUnfoldedPathPutsIt) {
+    // A 2 x 1 x 2 m box of glass (top y = 0, bottom y = -1), the eye above it on the -x side:
+    // light entering the top is totally reflected by the side x = 1 and leaves through the
+    // bottom, towards a marker 30 cm below it. Unfolded across the side face the bottom is
+    // parallel to the top (unfoldedChain): the exact reflection's refraction child solves the
+    // stack, in the shader as on the CPU. The marker is seen straight through the top and the
+    // bottom too, 15 degrees away: only the red pixels near the reflected image count.
+    const glm::vec3 centre(0.4f, -1.3f, 0.1f);
+    const float half = 0.02f;
+    const Scene scene = boxAndMarker(1.5f, centre, half, {1, 0, 0});
+    const glm::vec3 eye(-1.5f, 1.2f, 0.3f);
+    // The side reflects; then the bottom, y = -1.
+    WarpInterfaces chain = boxTopAndSide(1.5f);
+    chain.count = 3;
+    chain.reflections = 1 << 1;
+    chain.indices[2] = 1.5f;
+    chain.normals[2] = {0.0f, 1.0f, 0.0f};
+    chain.offsets[2] = 1.0f;
+    chain.indices[3] = 1.0f;
+    ASSERT_TRUE(unfoldedChain(chain));
+    const RefractedPath path = refractedPath(chain, eye, centre);
+    ASSERT_TRUE(path.exact);
+    const Camera camera = lookingAt(eye, path.warped + glm::vec3(0.0f, 0.05f, 0.05f), 40.0f);
+    const glm::vec2 exact =
+        warpedCentroid(scene, camera, chain, eye, centre, {1, 0, 0}, {0, 0, 1}, half);
+    const Image8 image = render(scene, camera, RefractionMode::Vertex, 0.0f);
+    const glm::vec2 seen = redCentroid(image, exact, 25.0f);
+    ASSERT_GE(seen.x, 0.0f) << "no reflected marker";
+    std::printf("  reflected marker at (%.2f, %.2f), exact (%.2f, %.2f): %.2f px off\n", seen.x,
+                seen.y, exact.x, exact.y, glm::distance(seen, exact));
+    EXPECT_NEAR(seen.x, exact.x, 0.5f);
+    EXPECT_NEAR(seen.y, exact.y, 0.5f);
+    // The straight image is elsewhere, and the bottom's bending is seen: the marker mirrored
+    // across the side face through the top alone (the Gauss-Newton's start) lands elsewhere.
+    WarpInterfaces slab = poolSurface(1.0f);
+    slab.count = 2;
+    slab.offsets[1] = 1.0f;
+    slab.indices[1] = 1.5f;
+    EXPECT_GT(glm::distance(pixelOf(scene, camera, refractedPath(slab, eye, centre).warped), exact),
+              50.0f);
+    const glm::vec3 mirrored(2.0f - centre.x, centre.y, centre.z);
+    WarpInterfaces top = poolSurface(1.0f);
+    top.indices[1] = 1.5f;
+    const glm::vec2 topAlone = pixelOf(scene, camera, refractedPath(top, eye, mirrored).warped);
+    std::printf("  mirrored through the top alone: %.2f px off\n", glm::distance(topAlone, exact));
+    EXPECT_GT(glm::distance(topAlone, exact), 5.0f);
 }
 
 } // namespace

@@ -393,6 +393,10 @@ double missDistance(const WarpInterfaces& w, glm::dvec3 eye, glm::dvec3 p1, glm:
             p += t * d;
         }
         const double eta = double(w.indices[k]) / w.indices[k + 1], c = -glm::dot(n, d);
+        if (w.reflects(k)) {
+            d += 2.0 * c * n;
+            continue;
+        }
         const double s = 1.0 - eta * eta * (1.0 - c * c);
         if (s < 0.0)
             return -1.0;
@@ -502,6 +506,62 @@ TEST(ChainPath, SlabAsAGeneralChainShiftsTheRayByTheSlabFormula) {
         const glm::vec3 along = x - eye;
         EXPECT_NEAR(glm::length(along - first * glm::dot(along, first)), shift, 1e-4f);
     }
+}
+
+// A glass box (n = 1.5) entered through its top (y = 0), totally reflected by its side face
+// x = 1, left through its bottom (y = -1), or through a tilted bottom: the chain an exact
+// reflection's refraction child warps by when the box is seen from above.
+WarpInterfaces topSideAndBottom(glm::vec3 bottomNormal) {
+    WarpInterfaces w = topAndSide(1.5f);
+    w.count = 3;
+    w.reflections = 1 << 1;
+    w.indices[2] = 1.5f;
+    w.normals[2] = glm::normalize(bottomNormal);
+    w.offsets[2] = -glm::dot(w.normals[2], glm::vec3(0.0f, -1.0f, 0.0f));
+    w.indices[3] = 1.0f;
+    return w;
+}
+
+TEST(ChainPath, AReflectionBetweenPlanesThatUnfoldParallelIsSolvedAsTheirStack) {
+    // Unfolded across the side face the bottom stays y = -1: a slab of the top and the bottom.
+    const WarpInterfaces w = topSideAndBottom({0.0f, 1.0f, 0.0f});
+    const std::optional<UnfoldedChain> unfolded = unfoldedChain(w);
+    ASSERT_TRUE(unfolded);
+    EXPECT_TRUE(unfolded->stack.parallel);
+    EXPECT_EQ(unfolded->stack.count, 2);
+    EXPECT_EQ(unfolded->stack.offsets[1], 1.0f);
+    EXPECT_EQ(unfolded->stack.indices[1], 1.5f);
+    EXPECT_EQ(unfolded->stack.indices[2], 1.0f);
+    EXPECT_FALSE(unfoldedChain(topSideAndBottom({0.3f, 1.0f, 0.0f})));
+    EXPECT_FALSE(unfoldedChain(topAndSide(1.5f)));
+
+    // Against the brute-force search over the top: the same path where it finds one, none
+    // where it finds none. Of the points below the bottom along x at two depths, a band of
+    // each has a path (at 1.2, x from 0 to 0.5); beside it the light would have to reflect
+    // above the top, or meet the bottom before the side face.
+    const glm::vec3 eye(-1.0f, 1.0f, 0.2f);
+    int withPath = 0, without = 0;
+    for (float along = -1.0f; along <= 1.01f; along += 0.25f)
+        for (float depth : {-1.2f, -2.0f}) {
+            const glm::vec3 x(along, depth, -0.1f);
+            const RefractedPath path = refractedPath(w, eye, x);
+            const glm::dvec3 best = bruteForceEntry(w, eye, x);
+            const double miss = missDistance(w, eye, best, x);
+            const bool reachable = miss >= 0.0 && miss < 1e-6;
+            EXPECT_EQ(path.exact, reachable) << along << " " << depth << " miss " << miss;
+            if (!path.exact || !reachable)
+                continue;
+            ++withPath;
+            EXPECT_LT(glm::distance(glm::dvec3(path.entry), best), 1e-4) << along;
+            EXPECT_LT(missDistance(w, eye, path.entry, x), 1e-5) << along;
+            const float length = static_cast<float>(path.length);
+            expectNear(path.warped, eye + glm::normalize(path.entry - eye) * length,
+                       1e-4f * (1.0f + length));
+        }
+    for (float along = -1.0f; along <= 1.01f; along += 0.25f)
+        without += refractedPath(w, eye, {along, -1.2f, -0.1f}).exact ? 0 : 1;
+    EXPECT_GT(withPath, 4);
+    EXPECT_GT(without, 0);
 }
 
 TEST(ChainPath, WithoutAPathFallsBackToTheFirstInterface) {

@@ -352,40 +352,62 @@ TEST(DrawList, AChainViewsCullingPlanesKeepEveryRayItsImageShowsAndCutTheRest) {
     EXPECT_GE(culling, 4);
 }
 
-// The chain solver's second start (WarpInterfaces::start, the ray through the middle of the
-// view's image): from the first alone, a path that leaves the cube through its back face after
-// a side face's total internal reflection found none for most of the floor it shows.
-TEST(ChainPath, TheMiddleOfTheViewsImageStartsPathsTheUnfoldedGuessCannot) {
+// Paths through the glass cube across its corner: in through a side face, totally reflected
+// by the next, out through the back face. Unfolded across the reflection the back face is
+// parallel to the first (unfoldedChain), so every floor point the views show has its path, drawn
+// where its ray through the image is. With the back face tilted by 0.01 rad the chain does
+// not unfold and Gauss-Newton solves it: there the solver's second start
+// (WarpInterfaces::start, the ray through the middle of the view's image) finds the paths that
+// the first start (the unfolded first-interface guess) alone found for fewer than half.
+TEST(ChainPath, TheCubeAcrossItsCornerHasAPathToEveryFloorPointItsChainViewsShow) {
     Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
     ASSERT_TRUE(scene) << scene.error().message;
-    int solved = 0, solvedWithoutStart = 0, floorPoints = 0;
+    // [0] the views' own chains, [1] the same with the last plane tilted.
+    int floorPoints[2] = {}, solved[2] = {}, solvedWithoutStart = 0, chains = 0;
     for (const View& view : cornerChainViews(*scene)) {
         if (view.warp.count != 3 || !view.warp.hasStart)
             continue;
-        WarpInterfaces withoutStart = view.warp;
+        ++chains;
+        EXPECT_TRUE(unfoldedChain(view.warp));
+        View tilted = view;
+        const glm::vec3 n = view.warp.normals[2], onPlane = -view.warp.offsets[2] * n;
+        const glm::vec3 across = glm::normalize(
+            glm::cross(n, std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+        tilted.warp.normals[2] = glm::normalize(n + 0.01f * across);
+        tilted.warp.offsets[2] = -glm::dot(tilted.warp.normals[2], onPlane);
+        ASSERT_FALSE(unfoldedChain(tilted.warp));
+        WarpInterfaces withoutStart = tilted.warp;
         withoutStart.hasStart = false;
-        for (int j = 0; j <= 8; ++j)
-            for (int i = 0; i <= 8; ++i) {
-                glm::dvec3 exit, direction;
-                if (!tracedRay(view, glm::vec2(i, j) / 4.0f - 1.0f, exit, direction) ||
-                    direction.y >= 0.0)
-                    continue;
-                const glm::vec3 onFloor(exit - direction * (exit.y / direction.y));
-                ++floorPoints;
-                const RefractedPath path = refractedPath(view.warp, view.eye, onFloor);
-                if (path.exact) {
-                    ++solved;
-                    // Drawn where its ray through the image is.
-                    const glm::vec4 clip = view.projection * view.view * glm::vec4(path.warped, 1);
-                    EXPECT_NEAR(clip.x / clip.w, i / 4.0f - 1.0f, 1e-3f);
-                    EXPECT_NEAR(clip.y / clip.w, j / 4.0f - 1.0f, 1e-3f);
+        for (int t = 0; t < 2; ++t) {
+            const View& v = t == 0 ? view : tilted;
+            for (int j = 0; j <= 8; ++j)
+                for (int i = 0; i <= 8; ++i) {
+                    glm::dvec3 exit, direction;
+                    if (!tracedRay(v, glm::vec2(i, j) / 4.0f - 1.0f, exit, direction) ||
+                        direction.y >= 0.0)
+                        continue;
+                    const glm::vec3 onFloor(exit - direction * (exit.y / direction.y));
+                    ++floorPoints[t];
+                    const RefractedPath path = refractedPath(v.warp, v.eye, onFloor);
+                    if (path.exact) {
+                        ++solved[t];
+                        // Drawn where its ray through the image is.
+                        const glm::vec4 clip = v.projection * v.view * glm::vec4(path.warped, 1);
+                        EXPECT_NEAR(clip.x / clip.w, i / 4.0f - 1.0f, 1e-3f);
+                        EXPECT_NEAR(clip.y / clip.w, j / 4.0f - 1.0f, 1e-3f);
+                    }
+                    if (t == 1)
+                        solvedWithoutStart +=
+                            refractedPath(withoutStart, v.eye, onFloor).exact ? 1 : 0;
                 }
-                solvedWithoutStart += refractedPath(withoutStart, view.eye, onFloor).exact ? 1 : 0;
-            }
+        }
     }
-    ASSERT_GT(floorPoints, 50);
-    EXPECT_EQ(solved, floorPoints);
-    EXPECT_LT(solvedWithoutStart, floorPoints / 2);
+    EXPECT_GE(chains, 4);
+    ASSERT_GT(floorPoints[0], 50);
+    ASSERT_GT(floorPoints[1], 50);
+    EXPECT_EQ(solved[0], floorPoints[0]);
+    EXPECT_EQ(solved[1], floorPoints[1]);
+    EXPECT_LT(solvedWithoutStart, floorPoints[1] / 2);
 }
 
 } // namespace

@@ -23,9 +23,28 @@ layout(location = WARP_REFLECTIONS_LOCATION) uniform int warpReflections; // bit
 // WarpInterfaces::start: a chain's second guess at where a path meets the first plane.
 layout(location = WARP_START_LOCATION) uniform vec3 warpStart;
 layout(location = WARP_HAS_START_LOCATION) uniform bool warpHasStart;
+// UnfoldedChain (src/math/portal_math.h): a chain with one reflecting plane whose refracting
+// planes unfold parallel, solved as their stack; 0 planes for other chains. The stack's
+// planes have warpNormal; its first plane and medium are the chain's.
+layout(location = WARP_UNFOLDED_COUNT_LOCATION) uniform int warpUnfoldedCount;
+layout(location = WARP_UNFOLDED_OFFSETS_LOCATION) uniform float warpUnfoldedOffsets[MAX_WARP_INTERFACES];
+layout(location = WARP_UNFOLDED_INDICES_LOCATION) uniform float warpUnfoldedIndices[MAX_WARP_INTERFACES + 1];
+layout(location = WARP_MIRROR_LOCATION) uniform vec4 warpMirror; // the reflecting plane
 
-// The parallel solver through the first `crossed` planes; `entry` on the first one.
-void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec3 entry) {
+// Plane i's offset and medium i of the chain's stack of parallel planes, or of its unfolded
+// stack: uniform reads both, not a local copy (indexed per lane on llvmpipe, which slowed every
+// warped view).
+float stackOffset(bool unfolded, int i) {
+    return unfolded ? warpUnfoldedOffsets[i] : warpOffsets[i];
+}
+float stackIndex(bool unfolded, int i) {
+    return unfolded ? warpUnfoldedIndices[i] : warpIndices[i];
+}
+
+// The parallel solver through the first `crossed` planes (of the unfolded stack where
+// `unfolded`); `entry` on the first one.
+void solvePath(vec3 x, int crossed, bool unfolded, out vec3 warped, out vec3 direction,
+               out vec3 entry) {
     vec3 n = warpNormal;
     vec3 v = x - eyePosition;
     vec3 horizontal = v - n * dot(n, v);
@@ -36,14 +55,15 @@ void solvePath(vec3 x, int crossed, out vec3 warped, out vec3 direction, out vec
     float t[MAX_WARP_INTERFACES + 1];
     int m = -1;
     for (int i = 0; i <= crossed; ++i) {
-        index[i] = warpIndices[i];
+        index[i] = stackIndex(unfolded, i);
         // Indices in range for every i (max, min), where a select reads both sides.
-        float below = i == 0 ? 0.0 : -(dot(n, x) + warpOffsets[max(i - 1, 0)]);
+        float below = i == 0 ? 0.0 : -(dot(n, x) + stackOffset(unfolded, max(i - 1, 0)));
         if (i == 0)
-            h[i] = max(dot(n, eyePosition) + warpOffsets[0], 0.0);
+            h[i] = max(dot(n, eyePosition) + stackOffset(unfolded, 0), 0.0);
         else if (i < crossed)
             h[i] = clamp(below, 0.0,
-                         warpOffsets[min(i, MAX_WARP_INTERFACES - 1)] - warpOffsets[max(i - 1, 0)]);
+                         stackOffset(unfolded, min(i, MAX_WARP_INTERFACES - 1)) -
+                             stackOffset(unfolded, max(i - 1, 0)));
         else
             h[i] = max(below, 1e-5 * (h[0] + distance) + 1e-9);
         t[i] = 0.0;
@@ -163,7 +183,7 @@ void firstInterface(vec3 x, out vec3 warped, out vec3 direction, out vec3 entry)
     for (int attempt = 0; attempt < 2; ++attempt) {
         bool continued = front > 0.0 && attempt == 0;
         vec3 solved;
-        solvePath(continued ? foot - n * scale : x, 1, solved, direction, entry);
+        solvePath(continued ? foot - n * scale : x, 1, false, solved, direction, entry);
         if (continuedPath(continued, solved, foot, front, scale, warped))
             return;
     }
@@ -271,13 +291,39 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
     f.axisV = cross(n0, f.axisU);
     f.scale = h0 + length(x - eyePosition);
     solution = vec2(0.0);
+    int next = hasStart && h0 > 0.0 ? 0 : 1;
+    if (warpUnfoldedCount > 0) {
+        // The stack's solution to x mirrored (behind the stack's last plane, or there is
+        // none), where the chain traces it to x; else no path: only the answer without one is
+        // made below (chainPath of portal_math.cpp).
+        vec3 mirrored = x - 2.0 * (dot(warpMirror.xyz, x) + warpMirror.w) * warpMirror.xyz;
+        int last = clamp(warpUnfoldedCount - 1, 0, MAX_WARP_INTERFACES - 1);
+        if (h0 > 0.0 && dot(n0, mirrored) + warpUnfoldedOffsets[last] <= 0.0) {
+            vec3 placed, bent, entry;
+            solvePath(mirrored, warpUnfoldedCount, true, placed, bent, entry);
+            // x's offset from the final ray; x on the last plane (a volume's edge on a
+            // reflecting face) is the ray's start.
+            vec3 exitPoint, d;
+            float len;
+            if (traceChain(entry, exitPoint, d, len)) {
+                vec3 to = x - exitPoint;
+                if (length(to - d * max(dot(to, d), 0.0)) <= CHAIN_TOLERANCE * f.scale) {
+                    warped = eyePosition + (len + length(to)) * normalize(entry - eyePosition);
+                    direction = d;
+                    solution = chainCoordinates(f, entry);
+                    return true;
+                }
+            }
+        }
+        next = 1;
+    }
     // The starts, in turn, until one traces: the given one; the first-interface solution to x
     // with the chain's reflections unfolded (x mirrored back across them, last first), which
     // also makes the answer without a path; WarpInterfaces::start; where the straight line
     // from the eye to x meets the first plane. Gauss-Newton runs from the given start, and
     // again from the first of the others that traces where it fails. With the eye behind the
-    // first plane, no path: only the answer without one is made.
-    int next = hasStart && h0 > 0.0 ? 0 : 1;
+    // first plane, or an unfolded chain's x without a path, only the answer without one is
+    // made.
     while (next < 4) {
         vec2 q = start;
         vec3 r, d;
@@ -293,7 +339,7 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
                 // x itself (the answer without a path), then x unfolded where that differs.
                 vec3 entry;
                 for (int pass = 0; pass < 2; ++pass) {
-                    if (pass == 1 && unfolded == x)
+                    if (pass == 1 && (unfolded == x || warpUnfoldedCount > 0))
                         break;
                     vec3 placed, bent;
                     firstInterface(pass == 0 ? x : unfolded, placed, bent, entry);
@@ -303,7 +349,7 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
                     }
                 }
                 q = chainCoordinates(f, entry);
-                if (h0 <= 0.0)
+                if (h0 <= 0.0 || warpUnfoldedCount > 0)
                     break;
             } else if (next == 2) {
                 if (!warpHasStart)
@@ -343,7 +389,7 @@ bool solveAny(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 direc
         return chainPath(x, hasStart, start, warped, direction, solution);
 #endif
     vec3 entry;
-    solvePath(x, warpCount, warped, direction, entry);
+    solvePath(x, warpCount, false, warped, direction, entry);
     return true;
 }
 
