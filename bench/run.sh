@@ -647,6 +647,49 @@ three.js in the run) against three.js's 21.00 with no mirrors, 42.58 / 44.26 aga
 12. At bc0d3dc the same script gave 14.59 / 12.09 against 17.00 and 35.90 / 29.58 against
 47.05: three.js's own frame rose too, so the machine was slower, and vitrum stays the faster.
 
+## A/B: chains that unfold, solved as their stack (2026-12-22)
+
+Exact reflections and their refraction children warp by chains of planes (README, "Portals"):
+the glass cube or the prism seen through its top, a side face's total internal reflection, out
+through the bottom. Where the chain's refracting planes are parallel once unfolded across its
+reflecting plane, the path is now the 1-D solution through that stack, checked by one trace
+(`unfoldedChain`), where Gauss-Newton traced the chain several times an iteration, longest for
+the many vertices with no path. The binary before (f33ae28) against after (the commit of this
+section), interleaved, 4 rounds, each figure a run's median frame (`vitrum bench scene [SCENE]
+[CAMERA] --frames F --warmup W`, 1280x720; the walk-through `vitrum bench path --fps 5
+--warmup 2`, median and p95 frame):
+
+| pose | ms before | ms after | after ÷ before, median of pairs (range) |
+|---|---|---|---|
+| default room, `--camera cube` (`--frames 20`) | 281.7, 208.2, 210.6, 245.5 | 241.8, 192.1, 180.5, 246.5 | 0.89 (0.86-1.00) |
+| walk-through, median frame | 130.9, 122.3, 118.9, 127.5 | 121.1, 103.0, 102.6, 133.1 | 0.89 (0.84-1.04) |
+| walk-through, p95 frame | 249, 213, 210, 234 | 264, 220, 227, 237 | 1.04 (1.01-1.08) |
+| walk-through at `--exact-reflection-min-worth 0.01`, median | 147.3, 122.7, 110.0, 136.7 | 127.6, 122.3, 132.5, 127.2 | 0.96 (0.87-1.20) |
+| the same, p95 frame | 565, 537, 525, 595 | 564, 487, 447, 394 | 0.88 (0.66-1.00) |
+| `glass_cube.glb` (`--frames 8`) | 85.6, 78.5, 95.8, 61.4 | 91.6, 88.5, 70.2, 77.9 | 1.10 (0.73-1.27) |
+| `glass_cube.glb` from above (`--eye 0,2.651,1.5 --target 0,1.151,0`) | 161.5, 151.3, 151.3, 151.6 | 154.9, 125.6, 144.3, 137.8 | 0.93 (0.83-0.96) |
+| `glass_prism.glb` | 213.8, 206.4, 212.7, 179.5 | 196.7, 214.6, 202.6, 190.1 | 1.00 (0.92-1.06) |
+| `glass_prism.glb` from close above (`--eye 0.2,2.801,0.9 --target 0,1.151,0 --fov 24`) | 911.4, 897.8, 856.5, 867.7 | 788.6, 735.9, 807.3, 743.0 | 0.86 (0.82-0.94) |
+| `water_pool.glb --camera grazing` (`--frames 5`, 3 rounds) | 1019.9, 1015.9, 995.4 | 899.7, 937.8, 1111.5 | 0.92 (0.88-1.12) |
+
+- The glass cube's own camera moved both ways (0.73 to 1.27 a pair); timed as whole runs
+  (`farm-bench -n 10`, `vitrum render scenes/glass_cube.glb --frames 10`) after ÷ before was
+  1.01 (0.85-1.18). That camera makes no exact reflection and no chain (its warped views go
+  through parallel faces), so what it draws did not change: the spread is the machine's.
+- The pool's walls seen in its side faces unfold too, but Gauss-Newton's start was already their
+  path (one plane before the reflection), so they gain little.
+- With exact reflections from 0.2 % of the frame (2 pairs): the walk-through's median 200.1 and
+  334.2 ms after, 238.6 and 435.7 before (0.84, 0.77), p95 413.6 and 1635.8 against 618.5 and
+  1707.5; after, the default (3 %) took 119.2 and 133.4 ms, so exact reflections from 0.2 %
+  still cost 1.7 to 2.5 times the default's median frame, and the default stays at 3 %.
+- The first frame with Mesa's shader cache empty (`MESA_SHADER_CACHE_DISABLE=true`, the still
+  pose of "the solver compiled once", 2 runs each): 5.4 and 5.0 s before, 6.6 and 4.6 s after
+  at the default; 12.6 and 9.5 s before, 12.3 and 12.2 s after with exact reflections from 1 %,
+  whose frames after it took 250 to 328 ms before and 222 to 248 after.
+- The pictures: on the accuracy report's 23 views every figure is within 0.01 of before but
+  pool-30, 26.22 to 26.19 dB (docs/ACCURACY.md); the golden images are identical but the pool's
+  (at most 21 codes, its glass 24.69 to 24.70 dB against the trace).
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,

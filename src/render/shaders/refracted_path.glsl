@@ -1,7 +1,9 @@
 // refractedPath() of src/math/portal_math.cpp in single precision: the path from the eye to x
 // through parallel planes, solved for q = tan θ in the layer of least index by safeguarded
 // Newton steps (bisection when a step leaves the bracket); through a chain of planes of their
-// own (warpParallel false), chainPath's Gauss-Newton on the path's point on the first plane.
+// own (warpParallel false), chainPath's Gauss-Newton on the path's point on the first plane,
+// or where the chain unfolds parallel across its reflecting plane, the same 1-D solver through
+// the unfolded stack.
 // Called with warpCount >= 1 only (the program draws warped views only). Included by the
 // tessellation stages, warp.tesc and warp.tese.
 layout(location = VIEW_PROJECTION_LOCATION) uniform mat4 viewProjection;
