@@ -218,12 +218,13 @@ pool-under's black holes went from 0.98 to 1.00 % (0.998 %).
 parallel across it (the cube's and the prism's top and bottom with a side face's total internal
 reflection between them, a side face and the opposite one with the bottom's) are solved as that
 stack, by the 1-D solver for the point mirrored and one trace, not by Gauss-Newton (README,
-"Portals"): the same paths, found in less time. Every view is within 0.01 dB and 0.01 px of the
-run above but pool-30, 26.22 to 26.19 dB (its walls' reflections: the tiles' grout moved by
-parts of a pixel in some 1,600 pixels). With exact reflections from 1 % of the frame
-the views moved by up to 0.23 dB either way (default-cube 30.18 to 29.95, prism-above 28.47 to
-28.67 dB; the mean over the views 25.61 dB before and after), and from 0.2 % by as much
-(cube-corner 21.04 to 20.98 dB, 0.51 to 0.52 px), every view still within 1 px.
+"Portals"): the same paths to parts of a pixel, in less time. Every view's masked PSNR and
+mean geometric error is within 0.01 of the run above but pool-30, 26.22 to 26.19 dB (its walls'
+reflections: the tiles' grout moved by parts of a pixel in some 1,600 pixels). With exact
+reflections from 1 % of the frame the views moved by up to 0.2 dB either way (prism-above 28.47
+to 28.67 dB, cube-corner 20.41 to 20.35; the mean over the views 25.61 to 25.62 dB), and from
+0.2 % by as much (prism-above 27.18 to 27.32 dB, cube-corner 21.04 to 20.98 dB and 0.51 to
+0.52 px), every view still within 1 px.
 
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's

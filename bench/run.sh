@@ -686,9 +686,15 @@ section), interleaved, 4 rounds, each figure a run's median frame (`vitrum bench
   pose of "the solver compiled once", 2 runs each): 5.4 and 5.0 s before, 6.6 and 4.6 s after
   at the default; 12.6 and 9.5 s before, 12.3 and 12.2 s after with exact reflections from 1 %,
   whose frames after it took 250 to 328 ms before and 222 to 248 after.
-- The pictures: on the accuracy report's 23 views every figure is within 0.01 of before but
-  pool-30, 26.22 to 26.19 dB (docs/ACCURACY.md); the golden images are identical but the pool's
-  (at most 21 codes, its glass 24.69 to 24.70 dB against the trace).
+- The pictures: on the accuracy report's 23 views every masked PSNR and mean geometric error
+  is within 0.01 of before but pool-30's, 26.22 to 26.19 dB (docs/ACCURACY.md; p95 geometric
+  errors within 0.05 px); the golden images are identical but the pool's (at most 21 codes, its
+  glass 24.69 to 24.70 dB against the trace).
+- "After" is a3d4740. The commit after it takes "parallel" to a microradian, not 1e-5 of the
+  cosine (a chain a milliradian off would have lost its paths), and leaves points on the
+  stack's last plane to Gauss-Newton where the stack's solution misses: the accuracy report's
+  views at the default within 0.01 of a3d4740, and 2 more pairs of the default room from `cube`
+  and the prism from close above at 0.96 to 0.98 and 0.90 to 0.94 of a3d4740's time.
 
 ## Soak: thousands of frames, scenes loaded and unloaded
 

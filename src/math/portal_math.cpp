@@ -205,8 +205,10 @@ std::optional<UnfoldedChain> unfoldedChain(const WarpInterfaces& w) {
         w.reflects(0))
         return std::nullopt;
     int mirrorPlane = 1;
-    while (!w.reflects(mirrorPlane))
+    while (mirrorPlane < w.count && !w.reflects(mirrorPlane))
         ++mirrorPlane;
+    if (mirrorPlane >= w.count)
+        return std::nullopt;
     const glm::vec3 m = w.planeNormal(mirrorPlane);
     const float e = w.offsets[mirrorPlane];
     UnfoldedChain unfolded{WarpInterfaces{}, glm::vec4(m, e)};
@@ -224,9 +226,10 @@ std::optional<UnfoldedChain> unfoldedChain(const WarpInterfaces& w) {
             n -= 2.0f * along * m;
             d -= 2.0f * e * along;
         }
-        // The same normal as the first plane's, as vertexWarp's parallel planes, and beyond
-        // the plane before it.
-        if (glm::dot(n, stack.normal) < 1.0f - 1e-5f ||
+        // The first plane's normal to a microradian (a stack solved as parallel but traced
+        // through planes a milliradian apart would miss its points by more than the chain's
+        // tolerance), and beyond the plane before it.
+        if (glm::dot(n, stack.normal) <= 0.0f || glm::length(glm::cross(n, stack.normal)) > 1e-6f ||
             (stack.count > 0 && d <= stack.offsets[stack.count - 1]))
             return std::nullopt;
         stack.offsets[stack.count] = d;
@@ -290,25 +293,31 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
         const glm::dvec3 mirrored = x - 2.0 * (glm::dot(m, x) + unfolded->mirror.w) * m;
         // The unfolded path ends behind the stack's last plane, or there is none.
         const WarpInterfaces& stack = unfolded->stack;
-        if (glm::dot(n0, mirrored) + stack.offsets[stack.count - 1] > 0.0)
+        const double beyond = glm::dot(n0, mirrored) + stack.offsets[stack.count - 1];
+        if (beyond <= kChainTolerance * scale) {
+            const RefractedPath straight = solvePath(stack, eye, mirrored);
+            glm::dvec3 exit, direction;
+            double length = 0.0;
+            if (traceChain(w, eye, glm::dvec3(straight.entry), exit, direction, length)) {
+                // x's offset from the final ray; x on the last plane (a volume's edge on a
+                // reflecting face) is the ray's start.
+                const glm::dvec3 to = x - exit;
+                const double ahead = std::max(glm::dot(to, direction), 0.0);
+                if (glm::length(to - direction * ahead) <= kChainTolerance * scale) {
+                    RefractedPath path = straight;
+                    path.direction = glm::vec3(direction);
+                    path.crossed = w.count;
+                    path.invariant = 0.0;
+                    path.exact = true;
+                    return path;
+                }
+            }
+        }
+        // x on the stack's last plane, to the tolerance, is solved a hair behind it, which on
+        // the edge where the reflecting face meets that plane misses the chain's order:
+        // Gauss-Newton decides there, as for other chains. Elsewhere there is no path.
+        if (std::abs(beyond) > kChainTolerance * scale)
             return fallback;
-        const RefractedPath straight = solvePath(stack, eye, mirrored);
-        glm::dvec3 exit, direction;
-        double length = 0.0;
-        if (!traceChain(w, eye, glm::dvec3(straight.entry), exit, direction, length))
-            return fallback;
-        // x's offset from the final ray; x on the last plane (a volume's edge on a reflecting
-        // face) is the ray's start.
-        const glm::dvec3 to = x - exit;
-        const double ahead = std::max(glm::dot(to, direction), 0.0);
-        if (glm::length(to - direction * ahead) > kChainTolerance * scale)
-            return fallback;
-        RefractedPath path = straight;
-        path.direction = glm::vec3(direction);
-        path.crossed = w.count;
-        path.invariant = 0.0;
-        path.exact = true;
-        return path;
     }
     const glm::dvec3 axisU = glm::normalize(
         std::abs(n0.x) < 0.9 ? glm::cross(n0, glm::dvec3(1, 0, 0)) : glm::cross(n0, {0, 1, 0}));

@@ -122,10 +122,12 @@ RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, 
 // mirrored (as refractedPath solves `stack`; x mirrored lies behind the stack's last plane, or
 // there is no path), folded back, where it meets the chain's planes in order (traceChain from
 // its entry lands on x): the unfolded stack has exactly one solution, so where the real chain
-// does not trace it x has no path. chainPath solves such chains so, instead of by
+// does not trace it x has no path (but for x on the stack's last plane, which the 1-D solver
+// takes a hair behind it: there Gauss-Newton decides). chainPath solves such chains so, not by
 // Gauss-Newton, and the shader's chainPath the same: one 1-D solve and one trace a vertex,
-// where Gauss-Newton traces the chain three to seven times an iteration, from up to three
-// starts, and longest for vertices with no path.
+// where Gauss-Newton traces the chain up to 8 times an iteration in the shader (14 here), from
+// up to three starts, and longest for vertices with no path. "Parallel" here is to a
+// microradian, so that the stack's solution is the chain's to well within its tolerance.
 struct UnfoldedChain {
     WarpInterfaces stack;   // parallel; the refracting planes, those beyond the mirror mirrored
     glm::vec4 mirror{0.0f}; // the reflecting plane: dot(mirror.xyz, x) + mirror.w = 0

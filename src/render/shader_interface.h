@@ -22,8 +22,8 @@ namespace vitrum::shader {
     X(kColorAttribute, color, 3)
 
 // Arrays take consecutive locations from their first: warpOffsets 26 to 29, warpIndices 30 to
-// 34, volumePlanes 36 to 67, warpNormals 69 to 72, portalEdges 88 to 151 (static_asserts
-// below).
+// 34, volumePlanes 36 to 67, warpNormals 69 to 72, portalEdges 88 to 151, warpUnfoldedOffsets
+// 154 to 157, warpUnfoldedIndices 158 to 162 (static_asserts below).
 #define VITRUM_SHADER_UNIFORMS(X)                                                                  \
     X(kModel, model, 0)                                                                            \
     X(kViewProjection, viewProjection, 1)                                                          \

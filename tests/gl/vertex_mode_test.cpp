@@ -235,9 +235,10 @@ TEST(VertexMode, MarkerBelowAGlassBoxSeenByASideFacesReflectionLandsWhereItsUnfo
     // A 2 x 1 x 2 m box of glass (top y = 0, bottom y = -1), the eye above it on the -x side:
     // light entering the top is totally reflected by the side x = 1 and leaves through the
     // bottom, towards a marker 30 cm below it. Unfolded across the side face the bottom is
-    // parallel to the top (unfoldedChain): the exact reflection's refraction child solves the
-    // stack, in the shader as on the CPU. The marker is seen straight through the top and the
-    // bottom too, 15 degrees away: only the red pixels near the reflected image count.
+    // parallel to the top (unfoldedChain): the exact reflection's refraction child warps by
+    // this chain, solved as that stack in the shader (with its mirror 1 cm off, the marker
+    // landed 0.62 px away). The marker is seen straight through the top and the bottom too,
+    // 15 degrees away: only the red pixels near the reflected image count.
     const glm::vec3 centre(0.4f, -1.3f, 0.1f);
     const float half = 0.02f;
     const Scene scene = boxAndMarker(1.5f, centre, half, {1, 0, 0});
@@ -261,8 +262,7 @@ TEST(VertexMode, MarkerBelowAGlassBoxSeenByASideFacesReflectionLandsWhereItsUnfo
     ASSERT_GE(seen.x, 0.0f) << "no reflected marker";
     std::printf("  reflected marker at (%.2f, %.2f), exact (%.2f, %.2f): %.2f px off\n", seen.x,
                 seen.y, exact.x, exact.y, glm::distance(seen, exact));
-    EXPECT_NEAR(seen.x, exact.x, 0.5f);
-    EXPECT_NEAR(seen.y, exact.y, 0.5f);
+    EXPECT_LT(glm::distance(seen, exact), 0.4f);
     // The straight image is elsewhere, and the bottom's bending is seen: the marker mirrored
     // across the side face through the top alone (the Gauss-Newton's start) lands elsewhere.
     WarpInterfaces slab = poolSurface(1.0f);

@@ -382,7 +382,8 @@ WarpInterfaces topAndSide(float n) {
 
 // x's distance from the ray from the eye through p1 traced through the chain (the test's own
 // tracer: intersect, then Snell by refractDirection's formula in double); -1 where it fails.
-double missDistance(const WarpInterfaces& w, glm::dvec3 eye, glm::dvec3 p1, glm::dvec3 x) {
+double missDistance(const WarpInterfaces& w, glm::dvec3 eye, glm::dvec3 p1, glm::dvec3 x,
+                    glm::dvec3* finalDirection = nullptr) {
     glm::dvec3 d = glm::normalize(p1 - eye), p = p1;
     for (int k = 0; k < w.count; ++k) {
         const glm::dvec3 n(w.planeNormal(k));
@@ -402,6 +403,8 @@ double missDistance(const WarpInterfaces& w, glm::dvec3 eye, glm::dvec3 p1, glm:
             return -1.0;
         d = glm::normalize(eta * d + (eta * c - std::sqrt(s)) * n);
     }
+    if (finalDirection)
+        *finalDirection = d;
     const glm::dvec3 to = x - p;
     return glm::length(to - d * glm::dot(to, d));
 }
@@ -522,7 +525,7 @@ WarpInterfaces topSideAndBottom(glm::vec3 bottomNormal) {
     return w;
 }
 
-TEST(ChainPath, AReflectionBetweenPlanesThatUnfoldParallelIsSolvedAsTheirStack) {
+TEST(ChainPath, AChainThatUnfoldsParallelHasThePathsABruteForceSearchFinds) {
     // Unfolded across the side face the bottom stays y = -1: a slab of the top and the bottom.
     const WarpInterfaces w = topSideAndBottom({0.0f, 1.0f, 0.0f});
     const std::optional<UnfoldedChain> unfolded = unfoldedChain(w);
@@ -532,17 +535,23 @@ TEST(ChainPath, AReflectionBetweenPlanesThatUnfoldParallelIsSolvedAsTheirStack) 
     EXPECT_EQ(unfolded->stack.offsets[1], 1.0f);
     EXPECT_EQ(unfolded->stack.indices[1], 1.5f);
     EXPECT_EQ(unfolded->stack.indices[2], 1.0f);
-    EXPECT_FALSE(unfoldedChain(topSideAndBottom({0.3f, 1.0f, 0.0f})));
+    // A bottom tilted by 2 mrad does not (it is left to Gauss-Newton), nor a chain with no
+    // plane beyond the side.
+    EXPECT_FALSE(unfoldedChain(topSideAndBottom({0.002f, 1.0f, 0.0f})));
     EXPECT_FALSE(unfoldedChain(topAndSide(1.5f)));
 
     // Against the brute-force search over the top: the same path where it finds one, none
-    // where it finds none. Of the points below the bottom along x at two depths, a band of
-    // each has a path (at 1.2, x from 0 to 0.5); beside it the light would have to reflect
-    // above the top, or meet the bottom before the side face.
+    // where it finds none. Of the points on and below the bottom along x at three depths, a
+    // band of each has a path (at 1.2, x from 0 to 0.5); beside it the light would have to
+    // reflect above the top, or meet the bottom before the side face. Not the edge where the
+    // side meets the bottom (x = 1 on it), which only a path reflected at its very end
+    // reaches, and no solver finds.
     const glm::vec3 eye(-1.0f, 1.0f, 0.2f);
     int withPath = 0, without = 0;
     for (float along = -1.0f; along <= 1.01f; along += 0.25f)
-        for (float depth : {-1.2f, -2.0f}) {
+        for (float depth : {-1.0f, -1.2f, -2.0f}) {
+            if (along > 0.99f && depth == -1.0f)
+                continue;
             const glm::vec3 x(along, depth, -0.1f);
             const RefractedPath path = refractedPath(w, eye, x);
             const glm::dvec3 best = bruteForceEntry(w, eye, x);
@@ -553,7 +562,12 @@ TEST(ChainPath, AReflectionBetweenPlanesThatUnfoldParallelIsSolvedAsTheirStack) 
                 continue;
             ++withPath;
             EXPECT_LT(glm::distance(glm::dvec3(path.entry), best), 1e-4) << along;
-            EXPECT_LT(missDistance(w, eye, path.entry, x), 1e-5) << along;
+            // A point on the bottom is solved a hair (1e-5 of the path's scale) behind it.
+            glm::dvec3 out;
+            EXPECT_LT(missDistance(w, eye, path.entry, x, &out),
+                      2e-5 * (1.0 + glm::distance(eye, x)))
+                << along;
+            expectNear(path.direction, glm::vec3(out), 1e-5f);
             const float length = static_cast<float>(path.length);
             expectNear(path.warped, eye + glm::normalize(path.entry - eye) * length,
                        1e-4f * (1.0f + length));

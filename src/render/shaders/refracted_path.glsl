@@ -294,13 +294,15 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
     f.scale = h0 + length(x - eyePosition);
     solution = vec2(0.0);
     int next = hasStart && h0 > 0.0 ? 0 : 1;
+    bool noPath = false; // an unfolded chain's verdict: only the answer without a path
     if (warpUnfoldedCount > 0) {
-        // The stack's solution to x mirrored (behind the stack's last plane, or there is
-        // none), where the chain traces it to x; else no path: only the answer without one is
-        // made below (chainPath of portal_math.cpp).
+        // The stack's solution to x mirrored (behind the stack's last plane or on it, to the
+        // chain's tolerance, or there is none), where the chain traces it to x; else no path:
+        // only the answer without one is made below.
         vec3 mirrored = x - 2.0 * (dot(warpMirror.xyz, x) + warpMirror.w) * warpMirror.xyz;
         int last = clamp(warpUnfoldedCount - 1, 0, MAX_WARP_INTERFACES - 1);
-        if (h0 > 0.0 && dot(n0, mirrored) + warpUnfoldedOffsets[last] <= 0.0) {
+        float beyond = dot(n0, mirrored) + warpUnfoldedOffsets[last];
+        if (h0 > 0.0 && beyond <= CHAIN_TOLERANCE * f.scale) {
             vec3 placed, bent, entry;
             solvePath(mirrored, warpUnfoldedCount, true, placed, bent, entry);
             // x's offset from the final ray; x on the last plane (a volume's edge on a
@@ -317,15 +319,19 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
                 }
             }
         }
-        next = 1;
+        // On the stack's last plane, to the tolerance, Gauss-Newton decides (chainPath of
+        // portal_math.cpp); elsewhere there is no path.
+        noPath = abs(beyond) > CHAIN_TOLERANCE * f.scale;
+        if (noPath)
+            next = 1;
     }
     // The starts, in turn, until one traces: the given one; the first-interface solution to x
     // with the chain's reflections unfolded (x mirrored back across them, last first), which
     // also makes the answer without a path; WarpInterfaces::start; where the straight line
     // from the eye to x meets the first plane. Gauss-Newton runs from the given start, and
     // again from the first of the others that traces where it fails. With the eye behind the
-    // first plane, or an unfolded chain's x without a path, only the answer without one is
-    // made.
+    // first plane, or an unfolded chain's x without a path (noPath), only the answer without
+    // one is made.
     while (next < 4) {
         vec2 q = start;
         vec3 r, d;
@@ -341,7 +347,7 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
                 // x itself (the answer without a path), then x unfolded where that differs.
                 vec3 entry;
                 for (int pass = 0; pass < 2; ++pass) {
-                    if (pass == 1 && (unfolded == x || warpUnfoldedCount > 0))
+                    if (pass == 1 && (unfolded == x || noPath))
                         break;
                     vec3 placed, bent;
                     firstInterface(pass == 0 ? x : unfolded, placed, bent, entry);
@@ -351,7 +357,7 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
                     }
                 }
                 q = chainCoordinates(f, entry);
-                if (h0 <= 0.0 || warpUnfoldedCount > 0)
+                if (h0 <= 0.0 || noPath)
                     break;
             } else if (next == 2) {
                 if (!warpHasStart)
