@@ -654,8 +654,8 @@ the glass cube or the prism seen through its top, a side face's total internal r
 through the bottom. Where the chain's refracting planes are parallel once unfolded across its
 reflecting plane, the path is now the 1-D solution through that stack, checked by one trace
 (`unfoldedChain`), where Gauss-Newton traced the chain several times an iteration, longest for
-the many vertices with no path. The binary before (f33ae28) against after (the commit of this
-section), interleaved, 4 rounds, each figure a run's median frame (`vitrum bench scene [SCENE]
+the many vertices with no path. The binary before (f33ae28) against after (a3d4740, the commit
+before this section's), interleaved, 4 rounds, each figure a run's median frame (`vitrum bench scene [SCENE]
 [CAMERA] --frames F --warmup W`, 1280x720; the walk-through `vitrum bench path --fps 5
 --warmup 2`, median and p95 frame):
 
