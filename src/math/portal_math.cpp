@@ -200,7 +200,7 @@ bool traceChain(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3
     return true;
 }
 
-std::optional<UnfoldedChain> unfoldedChain(const WarpInterfaces& w) {
+std::optional<WarpInterfaces> unfoldedChain(const WarpInterfaces& w) {
     if (w.parallel || w.reflections == 0 || (w.reflections & (w.reflections - 1)) != 0 ||
         w.reflects(0))
         return std::nullopt;
@@ -211,8 +211,7 @@ std::optional<UnfoldedChain> unfoldedChain(const WarpInterfaces& w) {
         return std::nullopt;
     const glm::vec3 m = w.planeNormal(mirrorPlane);
     const float e = w.offsets[mirrorPlane];
-    UnfoldedChain unfolded{WarpInterfaces{}, glm::vec4(m, e)};
-    WarpInterfaces& stack = unfolded.stack;
+    WarpInterfaces stack;
     stack.normal = w.normal;
     stack.indices[0] = w.indices[0];
     for (int k = 0; k < w.count; ++k) {
@@ -235,7 +234,7 @@ std::optional<UnfoldedChain> unfoldedChain(const WarpInterfaces& w) {
         stack.offsets[stack.count] = d;
         stack.indices[++stack.count] = w.indices[k + 1];
     }
-    return unfolded;
+    return stack;
 }
 
 namespace {
@@ -288,14 +287,19 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
         return fallback;
     const glm::dvec3 foot = eye - n0 * h0;
     const double scale = h0 + glm::length(x - eye);
-    if (const std::optional<UnfoldedChain> unfolded = unfoldedChain(w)) {
-        const glm::dvec3 m(unfolded->mirror);
-        const glm::dvec3 mirrored = x - 2.0 * (glm::dot(m, x) + unfolded->mirror.w) * m;
+    // x mirrored back across the chain's reflecting planes (last first): the path with its
+    // reflections unfolded ends there.
+    glm::dvec3 unfolded = x;
+    for (int k = w.count - 1; k >= 1; --k)
+        if (w.reflects(k)) {
+            const glm::dvec3 n(w.planeNormal(k));
+            unfolded -= 2.0 * (glm::dot(n, unfolded) + w.offsets[k]) * n;
+        }
+    if (const std::optional<WarpInterfaces> stack = unfoldedChain(w)) {
         // The unfolded path ends behind the stack's last plane, or there is none.
-        const WarpInterfaces& stack = unfolded->stack;
-        const double beyond = glm::dot(n0, mirrored) + stack.offsets[stack.count - 1];
+        const double beyond = glm::dot(n0, unfolded) + stack->offsets[stack->count - 1];
         if (beyond <= kChainTolerance * scale) {
-            const RefractedPath straight = solvePath(stack, eye, mirrored);
+            const RefractedPath straight = solvePath(*stack, eye, unfolded);
             glm::dvec3 exit, direction;
             double length = 0.0;
             if (traceChain(w, eye, glm::dvec3(straight.entry), exit, direction, length)) {
@@ -340,15 +344,8 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
     auto coordinates = [&](const glm::dvec3& p) {
         return glm::dvec2(glm::dot(p - foot, axisU), glm::dot(p - foot, axisV));
     };
-    // The start: the first-interface solution to x mirrored back across the chain's reflecting
-    // planes (last first), the path with its reflections unfolded (exact when the chain only
+    // The start: the first-interface solution to x unfolded (exact when the chain only
     // refracts at its first plane).
-    glm::dvec3 unfolded = x;
-    for (int k = w.count - 1; k >= 1; --k)
-        if (w.reflects(k)) {
-            const glm::dvec3 n(w.planeNormal(k));
-            unfolded -= 2.0 * (glm::dot(n, unfolded) + w.offsets[k]) * n;
-        }
     const glm::vec3 start =
         unfolded == x ? fallback.entry : refractedPath(first, eyeF, glm::vec3(unfolded)).entry;
     glm::dvec2 q = coordinates(glm::dvec3(start));

@@ -128,11 +128,8 @@ RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, 
 // where Gauss-Newton traces the chain up to 8 times an iteration in the shader (14 here), from
 // up to three starts, and longest for vertices with no path. "Parallel" here is to a
 // microradian, so that the stack's solution is the chain's to well within its tolerance.
-struct UnfoldedChain {
-    WarpInterfaces stack;   // parallel; the refracting planes, those beyond the mirror mirrored
-    glm::vec4 mirror{0.0f}; // the reflecting plane: dot(mirror.xyz, x) + mirror.w = 0
-};
-std::optional<UnfoldedChain> unfoldedChain(const WarpInterfaces& interfaces);
+// The stack: parallel, the chain's refracting planes, those beyond the reflection mirrored.
+std::optional<WarpInterfaces> unfoldedChain(const WarpInterfaces& interfaces);
 
 // The ray from `eye` through `p1` (on the first plane) traced through the chain: false under
 // total internal reflection or where it misses a plane's half-space; else `exit`, the point

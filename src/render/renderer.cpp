@@ -595,13 +595,11 @@ struct Renderer::Impl {
         glUniform1i(shader::kCoverageView, v.coverage ? 1 : 0);
         glUniform3fv(shader::kWarpStart, 1, glm::value_ptr(v.warp.start));
         glUniform1i(shader::kWarpHasStart, v.warp.hasStart ? 1 : 0);
-        const std::optional<UnfoldedChain> unfolded = unfoldedChain(v.warp);
-        glUniform1i(shader::kWarpUnfoldedCount, unfolded ? unfolded->stack.count : 0);
-        if (unfolded) {
-            glUniform1fv(shader::kWarpUnfoldedOffsets, kMaxWarpInterfaces, unfolded->stack.offsets);
-            glUniform1fv(shader::kWarpUnfoldedIndices, kMaxWarpInterfaces + 1,
-                         unfolded->stack.indices);
-            glUniform4fv(shader::kWarpMirror, 1, glm::value_ptr(unfolded->mirror));
+        const std::optional<WarpInterfaces> stack = unfoldedChain(v.warp);
+        glUniform1i(shader::kWarpUnfoldedCount, stack ? stack->count : 0);
+        if (stack) {
+            glUniform1fv(shader::kWarpUnfoldedOffsets, kMaxWarpInterfaces, stack->offsets);
+            glUniform1fv(shader::kWarpUnfoldedIndices, kMaxWarpInterfaces + 1, stack->indices);
         }
         glUniform1i(shader::kVolumePlaneCount, static_cast<GLint>(volumePlanes.size()));
         if (!volumePlanes.empty())

@@ -73,8 +73,7 @@ namespace vitrum::shader {
     X(kPortalEdgeCounts, portalEdgeCounts, 152)                                                    \
     X(kWarpUnfoldedCount, warpUnfoldedCount, 153)                                                  \
     X(kWarpUnfoldedOffsets, warpUnfoldedOffsets, 154)                                              \
-    X(kWarpUnfoldedIndices, warpUnfoldedIndices, 158)                                              \
-    X(kWarpMirror, warpMirror, 163)
+    X(kWarpUnfoldedIndices, warpUnfoldedIndices, 158)
 
 // Units 0 to 11 are vitrum's own (8 and 9: the portal images again, through a mipmapping
 // sampler, for blur(); 10 and 11: an exact reflection's fallback, PortalDraw::
@@ -130,7 +129,6 @@ static_assert(kVolumePlanes + kMaxVolumePlanes <= kWarpParallel);
 static_assert(kWarpNormals + kMaxWarpInterfaces <= kWarpReflections);
 static_assert(kPortalEdges + kPortalEdgeSets * kMaxPortalEdges <= kPortalEdgeCounts);
 static_assert(kWarpUnfoldedOffsets + kMaxWarpInterfaces <= kWarpUnfoldedIndices);
-static_assert(kWarpUnfoldedIndices + kMaxWarpInterfaces + 1 <= kWarpMirror);
 
 // surface.frag's SHADING, the program variant: SHADING_BASE_COLOUR, SHADING_LIT,
 // SHADING_MIRROR, SHADING_GLASS (SCENES.md's L = B, lit, mirror and glass).

@@ -528,13 +528,13 @@ WarpInterfaces topSideAndBottom(glm::vec3 bottomNormal) {
 TEST(ChainPath, AChainThatUnfoldsParallelHasThePathsABruteForceSearchFinds) {
     // Unfolded across the side face the bottom stays y = -1: a slab of the top and the bottom.
     const WarpInterfaces w = topSideAndBottom({0.0f, 1.0f, 0.0f});
-    const std::optional<UnfoldedChain> unfolded = unfoldedChain(w);
+    const std::optional<WarpInterfaces> unfolded = unfoldedChain(w);
     ASSERT_TRUE(unfolded);
-    EXPECT_TRUE(unfolded->stack.parallel);
-    EXPECT_EQ(unfolded->stack.count, 2);
-    EXPECT_EQ(unfolded->stack.offsets[1], 1.0f);
-    EXPECT_EQ(unfolded->stack.indices[1], 1.5f);
-    EXPECT_EQ(unfolded->stack.indices[2], 1.0f);
+    EXPECT_TRUE(unfolded->parallel);
+    EXPECT_EQ(unfolded->count, 2);
+    EXPECT_EQ(unfolded->offsets[1], 1.0f);
+    EXPECT_EQ(unfolded->indices[1], 1.5f);
+    EXPECT_EQ(unfolded->indices[2], 1.0f);
     // A bottom tilted by 2 mrad does not (it is left to Gauss-Newton), nor a chain with no
     // plane beyond the side.
     EXPECT_FALSE(unfoldedChain(topSideAndBottom({0.002f, 1.0f, 0.0f})));

@@ -25,13 +25,12 @@ layout(location = WARP_REFLECTIONS_LOCATION) uniform int warpReflections; // bit
 // WarpInterfaces::start: a chain's second guess at where a path meets the first plane.
 layout(location = WARP_START_LOCATION) uniform vec3 warpStart;
 layout(location = WARP_HAS_START_LOCATION) uniform bool warpHasStart;
-// UnfoldedChain (src/math/portal_math.h): a chain with one reflecting plane whose refracting
+// unfoldedChain() of src/math/portal_math.h: a chain with one reflecting plane whose refracting
 // planes unfold parallel, solved as their stack; 0 planes for other chains. The stack's
 // planes have warpNormal; its first plane and medium are the chain's.
 layout(location = WARP_UNFOLDED_COUNT_LOCATION) uniform int warpUnfoldedCount;
 layout(location = WARP_UNFOLDED_OFFSETS_LOCATION) uniform float warpUnfoldedOffsets[MAX_WARP_INTERFACES];
 layout(location = WARP_UNFOLDED_INDICES_LOCATION) uniform float warpUnfoldedIndices[MAX_WARP_INTERFACES + 1];
-layout(location = WARP_MIRROR_LOCATION) uniform vec4 warpMirror; // the reflecting plane
 
 // Plane i's offset and medium i of the chain's stack of parallel planes, or of its unfolded
 // stack: uniform reads both, not a local copy (indexed per lane on llvmpipe, which slowed every
@@ -293,18 +292,23 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
     f.axisV = cross(n0, f.axisU);
     f.scale = h0 + length(x - eyePosition);
     solution = vec2(0.0);
+    // x mirrored back across the chain's reflecting planes (last first): the path with its
+    // reflections unfolded ends there.
+    vec3 unfolded = x;
+    for (int k = warpCount - 1; k >= 1; --k)
+        if (((warpReflections >> k) & 1) != 0)
+            unfolded -= 2.0 * (dot(warpNormals[k], unfolded) + warpOffsets[k]) * warpNormals[k];
     int next = hasStart && h0 > 0.0 ? 0 : 1;
     bool noPath = false; // an unfolded chain's verdict: only the answer without a path
     if (warpUnfoldedCount > 0) {
-        // The stack's solution to x mirrored (behind the stack's last plane or on it, to the
+        // The stack's solution to x unfolded (behind the stack's last plane or on it, to the
         // chain's tolerance, or there is none), where the chain traces it to x; else no path:
         // only the answer without one is made below.
-        vec3 mirrored = x - 2.0 * (dot(warpMirror.xyz, x) + warpMirror.w) * warpMirror.xyz;
         int last = clamp(warpUnfoldedCount - 1, 0, MAX_WARP_INTERFACES - 1);
-        float beyond = dot(n0, mirrored) + warpUnfoldedOffsets[last];
+        float beyond = dot(n0, unfolded) + warpUnfoldedOffsets[last];
         if (h0 > 0.0 && beyond <= CHAIN_TOLERANCE * f.scale) {
             vec3 placed, bent, entry;
-            solvePath(mirrored, warpUnfoldedCount, true, placed, bent, entry);
+            solvePath(unfolded, warpUnfoldedCount, true, placed, bent, entry);
             // x's offset from the final ray; x on the last plane (a volume's edge on a
             // reflecting face) is the ray's start.
             vec3 exitPoint, d;
@@ -339,11 +343,6 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
         bool started = false;
         for (; next < 4 && !started; ++next) {
             if (next == 1) {
-                vec3 unfolded = x;
-                for (int k = warpCount - 1; k >= 1; --k)
-                    if (((warpReflections >> k) & 1) != 0)
-                        unfolded -= 2.0 * (dot(warpNormals[k], unfolded) + warpOffsets[k]) *
-                                    warpNormals[k];
                 // x itself (the answer without a path), then x unfolded where that differs.
                 vec3 entry;
                 for (int pass = 0; pass < 2; ++pass) {
