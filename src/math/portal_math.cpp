@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vitrum {
 
@@ -169,19 +170,27 @@ RefractedPath solvePath(const WarpInterfaces& w, const glm::dvec3& eye, const gl
 } // namespace
 
 bool traceChain(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3& p1,
-                glm::dvec3& exit, glm::dvec3& direction, double& length) {
+                glm::dvec3& exit, glm::dvec3& direction, double& length,
+                std::optional<double>* order) {
     glm::dvec3 d = glm::normalize(p1 - eye);
     glm::dvec3 p = p1;
     length = glm::distance(eye, p1);
+    double least = std::numeric_limits<double>::infinity();
+    const auto stop = [&](std::optional<double> reached) {
+        if (order)
+            *order = reached;
+        return false;
+    };
     for (int k = 0; k < w.count; ++k) {
         const glm::dvec3 n(w.planeNormal(k));
         const double cos1 = -glm::dot(n, d);
         if (!(cos1 > 1e-12))
-            return false; // parallel to the plane, or leaving it: not crossing it inwards
+            return stop(std::nullopt); // parallel to the plane, or leaving it: not crossing it
         if (k > 0) {
             const double t = (glm::dot(n, p) + w.offsets[k]) / cos1;
+            least = std::min(least, t);
             if (t < 0.0)
-                return false; // already beyond this plane: it misses its half-space
+                return stop(least); // already beyond this plane: it misses its half-space
             p += t * d;
             length += t;
         }
@@ -192,11 +201,13 @@ bool traceChain(const WarpInterfaces& w, const glm::dvec3& eye, const glm::dvec3
         const double eta = static_cast<double>(w.indices[k]) / w.indices[k + 1];
         const double s = 1.0 - eta * eta * (1.0 - cos1 * cos1);
         if (s < 0.0)
-            return false; // total internal reflection
+            return stop(std::nullopt); // total internal reflection
         d = glm::normalize(eta * d + (eta * cos1 - std::sqrt(s)) * n);
     }
     exit = p;
     direction = d;
+    if (order)
+        *order = least;
     return true;
 }
 
@@ -272,21 +283,7 @@ RefractedPath continuedPath(const WarpInterfaces& w, const glm::dvec3& eye, cons
 } // namespace
 
 RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const glm::vec3& xF) {
-    // The first-interface solution: the start, and the answer where there is no path.
-    WarpInterfaces first = w;
-    first.count = std::min(w.count, 1);
-    first.parallel = true;
-    first.reflections = 0;
-    RefractedPath fallback = refractedPath(first, eyeF, xF);
-    if (w.count <= 1)
-        return fallback;
-    fallback.exact = false;
     const glm::dvec3 eye(eyeF), x(xF), n0(w.normal);
-    const double h0 = glm::dot(n0, eye) + w.offsets[0];
-    if (h0 <= 0.0)
-        return fallback;
-    const glm::dvec3 foot = eye - n0 * h0;
-    const double scale = h0 + glm::length(x - eye);
     // x mirrored back across the chain's reflecting planes (last first): the path with its
     // reflections unfolded ends there.
     glm::dvec3 unfolded = x;
@@ -295,14 +292,36 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
             const glm::dvec3 n(w.planeNormal(k));
             unfolded -= 2.0 * (glm::dot(n, unfolded) + w.offsets[k]) * n;
         }
+    // The first-interface solution to x unfolded: the start, and the answer where there is no
+    // path (near where a path would put x, so that the tessellation's levels and frustum test
+    // stay meaningful where the chain has none).
+    WarpInterfaces first = w;
+    first.count = std::min(w.count, 1);
+    first.parallel = true;
+    first.reflections = 0;
+    RefractedPath fallback = refractedPath(first, eyeF, glm::vec3(unfolded));
+    if (w.count <= 1)
+        return fallback;
+    fallback.exact = false;
+    const double h0 = glm::dot(n0, eye) + w.offsets[0];
+    if (h0 <= 0.0)
+        return fallback;
+    const glm::dvec3 foot = eye - n0 * h0;
+    const double scale = h0 + glm::length(x - eye);
     if (const std::optional<WarpInterfaces> stack = unfoldedChain(w)) {
         // The unfolded path ends behind the stack's last plane, or there is none.
         const double beyond = glm::dot(n0, unfolded) + stack->offsets[stack->count - 1];
+        // x on the stack's last plane, to the tolerance, is solved a hair behind it, which on
+        // the edge where the reflecting face meets that plane misses the chain's order:
+        // Gauss-Newton decides there, as for other chains. Elsewhere there is no path where
+        // the stack's has none.
+        const bool onLastPlane = std::abs(beyond) <= kChainTolerance * scale;
         if (beyond <= kChainTolerance * scale) {
-            const RefractedPath straight = solvePath(*stack, eye, unfolded);
+            RefractedPath straight = solvePath(*stack, eye, unfolded);
             glm::dvec3 exit, direction;
             double length = 0.0;
-            if (traceChain(w, eye, glm::dvec3(straight.entry), exit, direction, length)) {
+            std::optional<double> order;
+            if (traceChain(w, eye, glm::dvec3(straight.entry), exit, direction, length, &order)) {
                 // x's offset from the final ray; x on the last plane (a volume's edge on a
                 // reflecting face) is the ray's start.
                 const glm::dvec3 to = x - exit;
@@ -313,14 +332,18 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
                     path.crossed = w.count;
                     path.invariant = 0.0;
                     path.exact = true;
+                    path.margin = order;
                     return path;
                 }
+            } else if (!onLastPlane && order) {
+                // The chain's order breaks: no path, and the stack's goes on smoothly past
+                // where the chain's end.
+                straight.exact = false;
+                straight.margin = order;
+                return straight;
             }
         }
-        // x on the stack's last plane, to the tolerance, is solved a hair behind it, which on
-        // the edge where the reflecting face meets that plane misses the chain's order:
-        // Gauss-Newton decides there, as for other chains. Elsewhere there is no path.
-        if (std::abs(beyond) > kChainTolerance * scale)
+        if (!onLastPlane)
             return fallback;
     }
     const glm::dvec3 axisU = glm::normalize(
@@ -346,9 +369,7 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
     };
     // The start: the first-interface solution to x unfolded (exact when the chain only
     // refracts at its first plane).
-    const glm::vec3 start =
-        unfolded == x ? fallback.entry : refractedPath(first, eyeF, glm::vec3(unfolded)).entry;
-    glm::dvec2 q = coordinates(glm::dvec3(start));
+    glm::dvec2 q = coordinates(glm::dvec3(fallback.entry));
     Trace current;
     if (!trace(q, current) &&
         !(w.hasStart && trace(q = coordinates(glm::dvec3(w.start)), current))) {
@@ -429,10 +450,15 @@ RefractedPath refractedPath(const WarpInterfaces& w, const glm::vec3& eyeF, cons
 float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3& eye,
                               const glm::mat4& viewProjection, const glm::vec2& finalImageSize,
                               const glm::vec3& a, const glm::vec3& b) {
-    const glm::vec4 ca = viewProjection * glm::vec4(refractedPath(interfaces, eye, a).warped, 1.0f);
-    const glm::vec4 cb = viewProjection * glm::vec4(refractedPath(interfaces, eye, b).warped, 1.0f);
-    const glm::vec4 cm =
-        viewProjection * glm::vec4(refractedPath(interfaces, eye, 0.5f * (a + b)).warped, 1.0f);
+    const RefractedPath ra = refractedPath(interfaces, eye, a);
+    const RefractedPath rb = refractedPath(interfaces, eye, b);
+    const RefractedPath rm = refractedPath(interfaces, eye, 0.5f * (a + b));
+    const glm::vec4 ca = viewProjection * glm::vec4(ra.warped, 1.0f);
+    const glm::vec4 cb = viewProjection * glm::vec4(rb.warped, 1.0f);
+    const glm::vec4 cm = viewProjection * glm::vec4(rm.warped, 1.0f);
+    const auto unplaced = [](const RefractedPath& r) { return !r.exact && !r.margin; };
+    const bool boundary =
+        (ra.exact || rb.exact || rm.exact) && (unplaced(ra) || unplaced(rb) || unplaced(rm));
     if (ca.w <= 1e-6f || cb.w <= 1e-6f || cm.w <= 1e-6f)
         return kMaxTessellationLevel; // an edge reaching behind the eye: as fine as allowed
     const glm::vec2 half = 0.5f * finalImageSize;
@@ -440,8 +466,10 @@ float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3&
                     pm = half * glm::vec2(cm) / cm.w;
     const float length = glm::length(pa - pb);
     const float deviation = glm::length(pm - 0.5f * (pa + pb));
-    const float segments = std::max(length / kTessellationSegmentPixels,
-                                    std::sqrt(deviation / kTessellationDeviationPixels));
+    const float segment =
+        boundary ? kTessellationBoundarySegmentPixels : kTessellationSegmentPixels;
+    const float segments =
+        std::max(length / segment, std::sqrt(deviation / kTessellationDeviationPixels));
     return std::clamp(std::ceil(segments), 1.0f, kMaxTessellationLevel);
 }
 

@@ -91,8 +91,14 @@ struct RefractedPath {
     double invariant = 0.0;    // p = n sin θ, the same in every layer (parallel planes only)
     double length = 0.0;       // the path's geometric length
     // False where a non-parallel chain has no path to x (see chainPath): the path is then the
-    // one through the first plane alone, and the renderer clips the vertex away.
+    // one through the first plane alone to x mirrored back, or the unfolded stack's (see
+    // unfoldedChain), and the renderer clips the vertex away.
     bool exact = true;
+    // Through a chain solved as its unfolded stack: the order of traceChain (scene units),
+    // positive where the chain has the path, negative where it breaks, and 0 where the
+    // chain's paths end; the renderer cuts the triangles where it crosses 0. nullopt
+    // elsewhere.
+    std::optional<double> margin;
 };
 RefractedPath refractedPath(const WarpInterfaces& interfaces, const glm::vec3& eye,
                             const glm::vec3& x);
@@ -109,9 +115,10 @@ RefractedPath refractedPath(const WarpInterfaces& interfaces, const glm::vec3& e
 // chain's reflecting planes, or where that cannot be traced the straight line to x. When no iterate
 // traces or the best residual stays above kChainTolerance of the path's scale (no such path: x is
 // not seen through this chain, e.g. above a pool's water line behind its side face), the result is
-// the first-interface solution with `exact` false; the renderer clips such vertices away (drawn
-// anywhere, they could hide what the chain does show). The shader's chainPath
-// (src/render/shaders/refracted_path.glsl) is the same in float.
+// the first-interface solution to x mirrored back (near where a path would put x, which keeps
+// the tessellation's levels and frustum test meaningful there) with `exact` false; the renderer
+// clips such vertices away (drawn anywhere, they could hide what the chain does show). The shader's
+// chainPath (src/render/shaders/refracted_path.glsl) is the same in float.
 constexpr double kChainTolerance = 1e-4;
 RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, const glm::vec3& x);
 
@@ -128,15 +135,21 @@ RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, 
 // where Gauss-Newton traces the chain up to 8 times an iteration in the shader (14 here), from
 // up to three starts, and longest for vertices with no path. "Parallel" here is to a
 // microradian, so that the stack's solution is the chain's to well within its tolerance.
+// Where the chain's order breaks, the stack's path still goes on: it is the answer without a
+// path there, with RefractedPath::margin, so that the warp goes on smoothly past where the
+// chain's paths end and the renderer cuts the triangles there, not at whole triangles.
 // The stack: parallel, the chain's refracting planes, those beyond the reflection mirrored.
 std::optional<WarpInterfaces> unfoldedChain(const WarpInterfaces& interfaces);
 
 // The ray from `eye` through `p1` (on the first plane) traced through the chain: false under
 // total internal reflection or where it misses a plane's half-space; else `exit`, the point
 // on the last plane, `direction`, the unit direction beyond it, and `length`, the path's
-// length from the eye to `exit`.
+// length from the eye to `exit`. `order`, where given: the least distance the ray runs from
+// one plane to the next, negative where it stops at a plane already behind it (continuous
+// across where the chain's order breaks); nullopt where it stops otherwise.
 bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const glm::dvec3& p1,
-                glm::dvec3& exit, glm::dvec3& direction, double& length);
+                glm::dvec3& exit, glm::dvec3& direction, double& length,
+                std::optional<double>* order = nullptr);
 
 // Vertex mode's tessellation level for an edge from a to b (world space) drawn by a view with
 // these interfaces and `viewProjection` into an image of `finalImageSize` final-image pixels
@@ -145,8 +158,13 @@ bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const g
 // the warped edge's length on screen, and enough segments that the warped curve strays less
 // than kTessellationDeviationPixels from its chords (the deviation of the warped midpoint from
 // the chord, falling with the square of the segment count), within [1, kMaxTessellationLevel].
-// The tessellation control shader in src/render/shaders/warp.tesc computes the same.
+// An edge some of whose samples (ends and midpoint) have a path through a chain and some have
+// none and no RefractedPath::margin gets a segment per kTessellationBoundarySegmentPixels
+// instead: its vertices without a path are clipped away, and the finer segments cut it close
+// to where its path ends (with a margin the clipper cuts it there). The
+// tessellation control shader in src/render/shaders/warp.tesc computes the same.
 constexpr float kTessellationSegmentPixels = 8.0f;
+constexpr float kTessellationBoundarySegmentPixels = 1.0f;
 constexpr float kTessellationDeviationPixels = 0.25f;
 constexpr float kMaxTessellationLevel = 64.0f;
 float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3& eye,

@@ -72,6 +72,8 @@ std::string glslInterface() {
     define(out, "CHAIN_TOLERANCE", floatLiteral(kChainTolerance));
     define(out, "TESSELLATION_SEGMENT_PIXELS", floatLiteral(kTessellationSegmentPixels));
     define(out, "TESSELLATION_DEVIATION_PIXELS", floatLiteral(kTessellationDeviationPixels));
+    define(out, "TESSELLATION_BOUNDARY_SEGMENT_PIXELS",
+           floatLiteral(kTessellationBoundarySegmentPixels));
     define(out, "MAX_TESSELLATION_LEVEL", floatLiteral(kMaxTessellationLevel));
     return out;
 }

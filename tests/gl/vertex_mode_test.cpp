@@ -201,6 +201,19 @@ WarpInterfaces boxTopAndSide(float n) {
     return chain;
 }
 
+// That box's top, its side x = 1 reflecting (totally, from inside), then its bottom, y = -1,
+// the light leaving there: a chain that unfolds parallel (unfoldedChain).
+WarpInterfaces boxTopSideAndBottom(float n) {
+    WarpInterfaces chain = boxTopAndSide(n);
+    chain.count = 3;
+    chain.reflections = 1 << 1;
+    chain.indices[2] = n;
+    chain.normals[2] = {0.0f, 1.0f, 0.0f};
+    chain.offsets[2] = 1.0f;
+    chain.indices[3] = 1.0f;
+    return chain;
+}
+
 TEST(VertexMode, MarkerBehindASideFaceSeenThroughTheTopLandsWhereTheChainSolverPutsIt) {
     // A 2 x 1 x 2 m box of water (top y = 0, side x = 1), a low eye outside it: light enters
     // the top and leaves through the perpendicular side x = 1 (a two-plane chain, Gauss-Newton);
@@ -243,14 +256,7 @@ TEST(VertexMode, MarkerBelowAGlassBoxSeenByASideFacesReflectionLandsWhereItsUnfo
     const float half = 0.02f;
     const Scene scene = boxAndMarker(1.5f, centre, half, {1, 0, 0});
     const glm::vec3 eye(-1.5f, 1.2f, 0.3f);
-    // The side reflects; then the bottom, y = -1.
-    WarpInterfaces chain = boxTopAndSide(1.5f);
-    chain.count = 3;
-    chain.reflections = 1 << 1;
-    chain.indices[2] = 1.5f;
-    chain.normals[2] = {0.0f, 1.0f, 0.0f};
-    chain.offsets[2] = 1.0f;
-    chain.indices[3] = 1.0f;
+    const WarpInterfaces chain = boxTopSideAndBottom(1.5f);
     ASSERT_TRUE(unfoldedChain(chain));
     const RefractedPath path = refractedPath(chain, eye, centre);
     ASSERT_TRUE(path.exact);
@@ -277,6 +283,96 @@ TEST(VertexMode, MarkerBelowAGlassBoxSeenByASideFacesReflectionLandsWhereItsUnfo
     const glm::vec2 topAlone = pixelOf(scene, camera, refractedPath(top, eye, mirrored).warped);
     std::printf("  mirrored through the top alone: %.2f px off\n", glm::distance(topAlone, exact));
     EXPECT_GT(glm::distance(topAlone, exact), 5.0f);
+}
+
+TEST(VertexMode, AnUnfoldedChainsViewIsCutWhereItsPathsEnd) {
+    // The glass box's top, its side x = 1 (totally reflecting) and its bottom, over a red floor
+    // 30 cm below the bottom: a floor of two triangles, most of whose tessellated vertices have
+    // no path through the chain. Where the chain's order breaks (the reflection would meet the
+    // side below the bottom, or above the top), the unfolded stack's path goes on, and the
+    // triangles are cut where the chain's order (RefractedPath::margin) crosses 0. Every texel
+    // of the exact view's image whose ray (traced on the CPU) has a path to the floor must show
+    // it, and every other none, but for the texels next to where that changes. Cut at whole
+    // tessellated triangles instead (the coverage view's vertices without a path clipped
+    // away, as before the margin), 2,134 of the 63,504 texels judged here were wrong.
+    Scene scene = boxAndMarker(1.5f, {0.0f, -1.3f, 0.0f}, 3.0f, {1, 0, 0});
+    const glm::vec3 eye(-1.5f, 1.2f, 0.3f);
+    const WarpInterfaces chain = boxTopSideAndBottom(1.5f);
+    const RefractedPath path = refractedPath(chain, eye, {0.4f, -1.3f, 0.1f});
+    ASSERT_TRUE(path.exact);
+    const Camera camera = lookingAt(eye, path.warped, 40.0f);
+    RenderSettings s;
+    s.exactReflectionMinWorth = 0.0f;
+    s.width = s.height = kSize;
+    s.portalResolution = 256;
+    s.refraction = RefractionMode::Vertex;
+    s.fresnel = FresnelMode::None;
+    s.keepViewImages = true;
+    const ViewTree tree = planViews(scene, camera, s);
+    int exactView = -1;
+    for (size_t i = 0; i < tree.views.size(); ++i) {
+        const WarpInterfaces& w = tree.views[i].warp;
+        if (tree.views[i].coverage && w.count == 3 && w.reflections == chain.reflections &&
+            w.planeNormal(2).y > 0.99f)
+            exactView = static_cast<int>(i);
+    }
+    ASSERT_GE(exactView, 0) << "no exact view through the top, the side and the bottom";
+    const View& view = tree.views[static_cast<size_t>(exactView)];
+    Result<std::unique_ptr<Renderer>> renderer = Renderer::create(scene);
+    ASSERT_TRUE(renderer) << renderer.error().message;
+    ASSERT_TRUE((*renderer)->renderFrame(camera, s));
+    const std::string prefix = "view-" + std::to_string(exactView) + "-";
+    const LinearImage* image = nullptr;
+    for (const ViewImage& v : (*renderer)->viewImages())
+        if (v.name.rfind(prefix, 0) == 0)
+            image = &v.image;
+    ASSERT_NE(image, nullptr);
+    // Whether texel (x, y) (row 0 at the top) sees the floor through the chain.
+    const glm::mat4 toWorld = glm::inverse(view.projection * view.view);
+    const auto seesFloor = [&](int x, int y) {
+        const glm::vec4 near =
+            toWorld * glm::vec4(2.0f * (x + 0.5f) / image->width - 1.0f,
+                                1.0f - 2.0f * (y + 0.5f) / image->height, -1.0f, 1.0f);
+        const glm::dvec3 direction = glm::dvec3(glm::vec3(near) / near.w - view.eye);
+        const glm::dvec3 from(view.eye), n0(view.warp.planeNormal(0));
+        const double towards = -glm::dot(n0, direction);
+        const double height = glm::dot(n0, from) + view.warp.offsets[0];
+        glm::dvec3 exit, bent;
+        double length = 0.0;
+        if (!(towards > 0.0) ||
+            !traceChain(view.warp, from, from + direction * (height / towards), exit, bent, length))
+            return false;
+        const double t = (-1.3 - exit.y) / bent.y;
+        const glm::dvec3 floor = exit + t * bent;
+        return t > 0.0 && std::abs(floor.x) < 3.0 && std::abs(floor.z) < 3.0;
+    };
+    std::vector<char> expected(static_cast<size_t>(image->width) * image->height);
+    int seen = 0;
+    for (int y = 0; y < image->height; ++y)
+        for (int x = 0; x < image->width; ++x)
+            seen += expected[static_cast<size_t>(y) * image->width + x] = seesFloor(x, y);
+    int judged = 0, wrong = 0;
+    for (int y = 1; y + 1 < image->height; ++y)
+        for (int x = 1; x + 1 < image->width; ++x) {
+            const char e = expected[static_cast<size_t>(y) * image->width + x];
+            bool uniform = true;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    uniform = uniform &&
+                              expected[static_cast<size_t>(y + dy) * image->width + x + dx] == e;
+            if (!uniform)
+                continue;
+            ++judged;
+            const float* texel = image->pixel(x, y);
+            const bool drawn = texel[3] > 0.5f && texel[0] > 0.5f;
+            wrong += drawn != static_cast<bool>(e);
+        }
+    std::printf("  %dx%d texels, %d see the floor; %d judged, %d wrong\n", image->width,
+                image->height, seen, judged, wrong);
+    // The chain has paths to part of the image only, and its order breaks inside it.
+    EXPECT_GT(seen, image->width * image->height / 10);
+    EXPECT_LT(seen, image->width * image->height * 9 / 10);
+    EXPECT_EQ(wrong, 0);
 }
 
 } // namespace

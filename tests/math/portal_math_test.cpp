@@ -578,6 +578,50 @@ TEST(ChainPath, AChainThatUnfoldsParallelHasThePathsABruteForceSearchFinds) {
     EXPECT_GT(without, 0);
 }
 
+TEST(ChainPath, AnUnfoldedChainWithoutAPathGoesOnAsItsStackWithAMarginThatEndsWhereItsPathsDo) {
+    // Points 20 cm below the bottom of the top, side and bottom chain, in 1 cm steps along x:
+    // a band of them has a path (x from 0 to 0.5 or so), and beside it the chain's order
+    // breaks. Every one has the margin; it is positive exactly where there is a path, and where
+    // that changes, its zero (interpolated between the steps) lies within 0.1 mm of where the
+    // path ends (bisected). The warp goes on without a jump: no step moves the warped point
+    // by more than twice the largest step inside the band.
+    const WarpInterfaces w = topSideAndBottom({0.0f, 1.0f, 0.0f});
+    const glm::vec3 eye(-1.0f, 1.0f, 0.2f);
+    const auto at = [&](float along) { return refractedPath(w, eye, {along, -1.2f, -0.1f}); };
+    const auto bisected = [&](float a, float b) {
+        const bool exactAtA = at(a).exact;
+        for (int i = 0; i < 30; ++i) {
+            const float m = 0.5f * (a + b);
+            (at(m).exact == exactAtA ? a : b) = m;
+        }
+        return 0.5f * (a + b);
+    };
+    int ends = 0, withPath = 0;
+    float stepInBand = 0.0f, stepOutside = 0.0f;
+    RefractedPath previous = at(-1.0f);
+    for (int i = 1; i <= 200; ++i) {
+        const float along = -1.0f + 0.01f * static_cast<float>(i);
+        const RefractedPath path = at(along);
+        ASSERT_TRUE(path.margin.has_value()) << along;
+        ASSERT_TRUE(previous.margin.has_value());
+        EXPECT_EQ(*path.margin > 0.0, path.exact) << along << " margin " << *path.margin;
+        withPath += path.exact ? 1 : 0;
+        const float step = glm::distance(path.warped, previous.warped);
+        (path.exact && previous.exact ? stepInBand : stepOutside) =
+            std::max(step, path.exact && previous.exact ? stepInBand : stepOutside);
+        if (path.exact != previous.exact) {
+            ++ends;
+            const double a = *previous.margin, b = *path.margin;
+            const float zero = along - 0.01f + 0.01f * static_cast<float>(a / (a - b));
+            EXPECT_NEAR(zero, bisected(along - 0.01f, along), 1e-4f) << along;
+        }
+        previous = path;
+    }
+    EXPECT_EQ(ends, 2);
+    EXPECT_GT(withPath, 20);
+    EXPECT_LT(stepOutside, 2.0f * stepInBand);
+}
+
 TEST(ChainPath, WithoutAPathFallsBackToTheFirstInterface) {
     // Above the water line behind the side face: light from the top goes down, never up
     // there; and beyond the critical angle at the side face (n = 1.5 after a top entry).
@@ -586,11 +630,31 @@ TEST(ChainPath, WithoutAPathFallsBackToTheFirstInterface) {
         const glm::vec3 eye(-1.0f, 1.0f, 0.0f);
         const RefractedPath path = refractedPath(w, eye, x);
         EXPECT_FALSE(path.exact);
+        EXPECT_FALSE(path.margin);
         WarpInterfaces first = w;
         first.count = 1;
         first.parallel = true;
         expectNear(path.warped, refractedPath(first, eye, x).warped, 1e-6f);
     }
+    // Through the top, the side x = 1 reflecting and the side z = -1 (a chain Gauss-Newton
+    // solves: unfolded, that side stays perpendicular to the top), to x mirrored back across
+    // the reflecting side: near where a path would put x. Above the top: the light goes down.
+    WarpInterfaces reflecting = topAndSide(1.5f);
+    reflecting.count = 3;
+    reflecting.reflections = 1 << 1;
+    reflecting.indices[2] = 1.5f;
+    reflecting.normals[2] = {0.0f, 0.0f, 1.0f};
+    reflecting.offsets[2] = 1.0f;
+    reflecting.indices[3] = 1.0f;
+    ASSERT_FALSE(unfoldedChain(reflecting));
+    const glm::vec3 eye(-1.0f, 1.0f, 0.0f), x(0.5f, 0.5f, -1.5f);
+    const RefractedPath path = refractedPath(reflecting, eye, x);
+    EXPECT_FALSE(path.exact);
+    WarpInterfaces first = reflecting;
+    first.count = 1;
+    first.parallel = true;
+    first.reflections = 0;
+    expectNear(path.warped, refractedPath(first, eye, {2.0f - x.x, x.y, x.z}).warped, 1e-6f);
 }
 
 // With the identity as the image's matrix, world x and y from -1 to 1 cover an image of 100 x 50

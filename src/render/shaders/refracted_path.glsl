@@ -32,6 +32,9 @@ layout(location = WARP_UNFOLDED_COUNT_LOCATION) uniform int warpUnfoldedCount;
 layout(location = WARP_UNFOLDED_OFFSETS_LOCATION) uniform float warpUnfoldedOffsets[MAX_WARP_INTERFACES];
 layout(location = WARP_UNFOLDED_INDICES_LOCATION) uniform float warpUnfoldedIndices[MAX_WARP_INTERFACES + 1];
 
+// A path's margin where none is known (RefractedPath::margin).
+const float NO_MARGIN = -1.0e30;
+
 // Plane i's offset and medium i of the chain's stack of parallel planes, or of its unfolded
 // stack: uniform reads both, not a local copy (indexed per lane on llvmpipe, which slowed every
 // warped view).
@@ -138,18 +141,24 @@ vec3 planeNormal(int k) { return warpParallel ? warpNormal : warpNormals[k]; }
 
 // traceChain(): the ray from the eye through p1 on the first plane, through every plane; false
 // under total internal reflection or where it misses a plane's half-space. `pathLength` up to
-// the last plane.
-bool traceChain(vec3 p1, out vec3 exitPoint, out vec3 direction, out float pathLength) {
+// the last plane. `order`: the least distance the ray runs from one plane to the next, negative
+// where it stopped at a plane already behind it; NO_MARGIN where it stopped otherwise.
+bool traceChain(vec3 p1, out vec3 exitPoint, out vec3 direction, out float pathLength,
+                out float order) {
     vec3 d = normalize(p1 - eyePosition);
     vec3 p = p1;
     pathLength = length(p1 - eyePosition);
+    order = -NO_MARGIN;
     for (int k = 0; k < warpCount; ++k) {
         vec3 n = planeNormal(k);
         float cos1 = -dot(n, d);
-        if (!(cos1 > 1e-7))
+        if (!(cos1 > 1e-7)) {
+            order = NO_MARGIN;
             return false;
+        }
         if (k > 0) {
             float t = (dot(n, p) + warpOffsets[k]) / cos1;
+            order = min(order, t);
             if (t < 0.0)
                 return false;
             p += t * d;
@@ -161,8 +170,10 @@ bool traceChain(vec3 p1, out vec3 exitPoint, out vec3 direction, out float pathL
         }
         float eta = warpIndices[k] / warpIndices[k + 1];
         float s = 1.0 - eta * eta * (1.0 - cos1 * cos1);
-        if (s < 0.0)
+        if (s < 0.0) {
+            order = NO_MARGIN;
             return false;
+        }
         d = normalize(eta * d + (eta * cos1 - sqrt(s)) * n);
     }
     exitPoint = p;
@@ -208,7 +219,8 @@ vec2 chainCoordinates(ChainFrame f, vec3 p) {
 bool chainResidual(vec3 x, ChainFrame f, vec2 q, out vec3 residual, out vec3 direction,
                    out float pathLength) {
     vec3 exitPoint;
-    if (!traceChain(chainPoint(f, q), exitPoint, direction, pathLength))
+    float order;
+    if (!traceChain(chainPoint(f, q), exitPoint, direction, pathLength, order))
         return false;
     vec3 to = x - exitPoint;
     float ahead = dot(to, direction);
@@ -280,9 +292,11 @@ bool chainIterate(vec3 x, ChainFrame f, inout vec2 q, vec3 r, inout vec3 d, inou
 // x's path through the chain, from `start` (its point's coordinates q on the first plane, say
 // interpolated from a patch's corners) where one is given and leads to a path, else from
 // chainPath's own starts. Where there is none (false), `warped` is the first-interface
-// solution to x. `solution`: the path's q.
+// solution to x unfolded (x mirrored back across the chain's reflecting planes), or through an
+// unfolded chain whose order breaks, the stack's path. `solution`: the path's q. `margin`:
+// RefractedPath::margin.
 bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 direction,
-               out vec2 solution) {
+               out vec2 solution, out float margin) {
     vec3 n0 = warpNormal;
     float h0 = dot(n0, eyePosition) + warpOffsets[0];
     ChainFrame f;
@@ -292,6 +306,7 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
     f.axisV = cross(n0, f.axisU);
     f.scale = h0 + length(x - eyePosition);
     solution = vec2(0.0);
+    margin = NO_MARGIN;
     // x mirrored back across the chain's reflecting planes (last first): the path with its
     // reflections unfolded ends there.
     vec3 unfolded = x;
@@ -306,26 +321,36 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
         // only the answer without one is made below.
         int last = clamp(warpUnfoldedCount - 1, 0, MAX_WARP_INTERFACES - 1);
         float beyond = dot(n0, unfolded) + warpUnfoldedOffsets[last];
+        // On the stack's last plane, to the tolerance, Gauss-Newton decides (chainPath of
+        // portal_math.cpp); elsewhere there is no path where the stack's has none.
+        noPath = abs(beyond) > CHAIN_TOLERANCE * f.scale;
         if (h0 > 0.0 && beyond <= CHAIN_TOLERANCE * f.scale) {
             vec3 placed, bent, entry;
             solvePath(unfolded, warpUnfoldedCount, true, placed, bent, entry);
             // x's offset from the final ray; x on the last plane (a volume's edge on a
             // reflecting face) is the ray's start.
             vec3 exitPoint, d;
-            float len;
-            if (traceChain(entry, exitPoint, d, len)) {
+            float len, order;
+            bool traced = traceChain(entry, exitPoint, d, len, order);
+            if (traced) {
                 vec3 to = x - exitPoint;
                 if (length(to - d * max(dot(to, d), 0.0)) <= CHAIN_TOLERANCE * f.scale) {
                     warped = eyePosition + (len + length(to)) * normalize(entry - eyePosition);
                     direction = d;
                     solution = chainCoordinates(f, entry);
+                    margin = order;
                     return true;
                 }
+            } else if (noPath && order > NO_MARGIN) {
+                // The chain's order breaks: no path, and the stack's continues the warp
+                // smoothly past where the chain's ends (RefractedPath::margin).
+                warped = placed;
+                direction = bent;
+                solution = chainCoordinates(f, entry);
+                margin = order;
+                return false;
             }
         }
-        // On the stack's last plane, to the tolerance, Gauss-Newton decides (chainPath of
-        // portal_math.cpp); elsewhere there is no path.
-        noPath = abs(beyond) > CHAIN_TOLERANCE * f.scale;
         if (noPath)
             next = 1;
     }
@@ -343,18 +368,11 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
         bool started = false;
         for (; next < 4 && !started; ++next) {
             if (next == 1) {
-                // x itself (the answer without a path), then x unfolded where that differs.
+                // x unfolded through the first plane: the start, and the answer without a
+                // path (near where a path would put x, so that the levels and the frustum
+                // test of warp.tesc stay meaningful where the chain has none).
                 vec3 entry;
-                for (int pass = 0; pass < 2; ++pass) {
-                    if (pass == 1 && (unfolded == x || noPath))
-                        break;
-                    vec3 placed, bent;
-                    firstInterface(pass == 0 ? x : unfolded, placed, bent, entry);
-                    if (pass == 0) {
-                        warped = placed;
-                        direction = bent;
-                    }
-                }
+                firstInterface(unfolded, warped, direction, entry);
                 q = chainCoordinates(f, entry);
                 if (h0 <= 0.0 || noPath)
                     break;
@@ -387,13 +405,15 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
 
 #endif
 
-// False where a chain has no path (through parallel planes there is always one).
+// False where a chain has no path (through parallel planes there is always one). `margin`:
+// RefractedPath::margin.
 bool solveAny(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 direction,
-               out vec2 solution) {
+              out vec2 solution, out float margin) {
     solution = vec2(0.0);
+    margin = NO_MARGIN;
 #ifdef CHAIN_WARP
     if (!warpParallel)
-        return chainPath(x, hasStart, start, warped, direction, solution);
+        return chainPath(x, hasStart, start, warped, direction, solution, margin);
 #endif
     vec3 entry;
     solvePath(x, warpCount, false, warped, direction, entry);
@@ -401,9 +421,9 @@ bool solveAny(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 direc
 }
 
 // In front of the last plane: continued from the foot (continuedPath). False where a chain
-// has no path (RefractedPath::exact). `start` and `solution`: as chainPath's.
+// has no path (RefractedPath::exact). `start`, `solution` and `margin`: as chainPath's.
 bool refractedPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 direction,
-                   out vec2 solution) {
+                   out vec2 solution, out float margin) {
     vec3 n0 = warpNormal;
 #ifdef CHAIN_WARP
     // Turned away from what the last plane shows (a reflecting one shows its positive side).
@@ -424,7 +444,7 @@ bool refractedPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 
         bool continued = front > 0.0 && attempt == 0;
         vec3 solved;
         exact = solveAny(continued ? foot - n * scale : x, hasStart, start, solved, direction,
-                         solution);
+                         solution, margin);
         if (continuedPath(continued, solved, foot, front, scale, warped))
             break;
     }

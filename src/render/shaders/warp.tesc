@@ -18,13 +18,19 @@ out vec4 tcColor[];
 patch out vec3 tcCornerWarped[3];
 patch out vec3 tcCornerDirection[3];
 patch out vec3 tcCornerSolution[3];
+patch out float tcCornerMargin[3]; // RefractedPath::margin
 
-float level(vec4 ca, vec4 cb, vec4 cm) {
+// `boundary`: some of the edge's samples have a path through the chain and some have none and
+// no margin to cut the edge by (RefractedPath::margin); its segments are then
+// TESSELLATION_BOUNDARY_SEGMENT_PIXELS long, so that the vertices clipped for want of a path
+// cut the edge close to where its path ends.
+float level(vec4 ca, vec4 cb, vec4 cm, bool boundary) {
     if (ca.w <= 1e-6 || cb.w <= 1e-6 || cm.w <= 1e-6)
         return MAX_TESSELLATION_LEVEL;
     vec2 halfSize = 0.5 * finalImageSize;
     vec2 pa = halfSize * ca.xy / ca.w, pb = halfSize * cb.xy / cb.w, pm = halfSize * cm.xy / cm.w;
-    float segments = max(length(pa - pb) / TESSELLATION_SEGMENT_PIXELS,
+    float segment = boundary ? TESSELLATION_BOUNDARY_SEGMENT_PIXELS : TESSELLATION_SEGMENT_PIXELS;
+    float segments = max(length(pa - pb) / segment,
                          sqrt(length(pm - 0.5 * (pa + pb)) / TESSELLATION_DEVIATION_PIXELS));
     return clamp(ceil(segments), 1.0, MAX_TESSELLATION_LEVEL);
 }
@@ -61,6 +67,8 @@ void main() {
         for (int i = 0; i < 3; ++i)
             kept = kept || dot(clipPlane, vec4(vsPosition[i], 1.0)) >= 0.0;
         vec4 c[6];
+        // Per sample: a path; no path and no margin (the edge is cut only at its vertices).
+        bool exactAt[6], unplaced[6];
         if (kept) {
             // Samples 0-2: the corners; 3-5: the edges' midpoints, each from its corners'
             // solutions. One call site (see firstInterface).
@@ -75,14 +83,18 @@ void main() {
                 vec3 x = midpoint ? 0.5 * (vsPosition[e] + vsPosition[f]) : vsPosition[e];
                 vec3 warped, direction;
                 vec2 q;
+                float margin;
                 bool exact = refractedPath(x, midpoint && a.z > 0.5 && b.z > 0.5,
-                                           0.5 * (a.xy + b.xy), warped, direction, q);
+                                           0.5 * (a.xy + b.xy), warped, direction, q, margin);
                 if (i < 3) {
                     tcCornerWarped[i] = warped;
                     tcCornerDirection[i] = direction;
                     tcCornerSolution[i] = vec3(q, exact ? 1.0 : 0.0);
+                    tcCornerMargin[i] = margin;
                 }
                 c[i] = viewProjection * vec4(warped, 1.0);
+                exactAt[i] = exact;
+                unplaced[i] = !exact && margin <= NO_MARGIN;
             }
             kept = !outsideFrustum(c);
         }
@@ -94,9 +106,15 @@ void main() {
         } else {
             // Outer level k belongs to the edge opposite corner k; the same formula on the
             // same two corners on both sides of a shared edge, so no cracks.
-            gl_TessLevelOuter[0] = level(c[1], c[2], c[4]);
-            gl_TessLevelOuter[1] = level(c[2], c[0], c[5]);
-            gl_TessLevelOuter[2] = level(c[0], c[1], c[3]);
+            gl_TessLevelOuter[0] =
+                level(c[1], c[2], c[4], (exactAt[1] || exactAt[2] || exactAt[4]) &&
+                                            (unplaced[1] || unplaced[2] || unplaced[4]));
+            gl_TessLevelOuter[1] =
+                level(c[2], c[0], c[5], (exactAt[2] || exactAt[0] || exactAt[5]) &&
+                                            (unplaced[2] || unplaced[0] || unplaced[5]));
+            gl_TessLevelOuter[2] =
+                level(c[0], c[1], c[3], (exactAt[0] || exactAt[1] || exactAt[3]) &&
+                                            (unplaced[0] || unplaced[1] || unplaced[3]));
             gl_TessLevelInner[0] =
                 max(gl_TessLevelOuter[0], max(gl_TessLevelOuter[1], gl_TessLevelOuter[2]));
         }

@@ -10,6 +10,7 @@ in vec4 tcColor[];
 patch in vec3 tcCornerWarped[3];
 patch in vec3 tcCornerDirection[3];
 patch in vec3 tcCornerSolution[3];
+patch in float tcCornerMargin[3];
 out vec3 worldPosition;
 out vec3 worldNormal;
 out vec2 texCoord;
@@ -31,25 +32,29 @@ void main() {
     // even there (llvmpipe may read an array under a branch that no vertex takes).
     int corner = b.x == 1.0 ? 0 : b.y == 1.0 ? 1 : 2;
     bool exact;
+    float margin;
     if (b[corner] == 1.0) {
         warpedPosition = tcCornerWarped[corner];
         incidentDirection = tcCornerDirection[corner];
         exact = tcCornerSolution[corner].z > 0.5;
+        margin = tcCornerMargin[corner];
     } else {
         vec3 s0 = tcCornerSolution[0], s1 = tcCornerSolution[1], s2 = tcCornerSolution[2];
         bool started = (b.x == 0.0 || s0.z > 0.5) && (b.y == 0.0 || s1.z > 0.5) &&
                        (b.z == 0.0 || s2.z > 0.5);
         vec2 solution;
         exact = refractedPath(x, started, b.x * s0.xy + b.y * s1.xy + b.z * s2.xy,
-                              warpedPosition, incidentDirection, solution);
+                              warpedPosition, incidentDirection, solution, margin);
     }
     gl_ClipDistance[0] = dot(clipPlane, vec4(x, 1.0));
 #ifdef CHAIN_WARP
-    // A vertex with no path through the chain is clipped away (its triangles up to the middle
-    // of their edges towards vertices with one): drawn anywhere, it could hide what is seen.
-    // In a coverage view (View::coverage) the fallback shows what is not drawn, so only the
-    // triangles all of whose vertices have a path are (up to 1e-4 of the edges beyond).
-    gl_ClipDistance[1] = exact ? 1.0 : coverageView ? -1.0e4 : -1.0;
+    // Where the path has a margin (RefractedPath::margin), the triangles are cut where it
+    // crosses 0, where the path ends. Elsewhere a vertex with no path through the chain is
+    // clipped away (its triangles up to the middle of their edges towards vertices with one):
+    // drawn anywhere, it could hide what is seen. In a coverage view (View::coverage) the
+    // fallback shows what is not drawn, so only the triangles all of whose vertices have a
+    // path are (up to 1e-4 of the edges beyond).
+    gl_ClipDistance[1] = margin > NO_MARGIN ? margin : exact ? 1.0 : coverageView ? -1.0e4 : -1.0;
 #endif
     gl_Position = viewProjection * vec4(warpedPosition, 1.0);
 }
