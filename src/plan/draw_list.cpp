@@ -1,10 +1,15 @@
 #include "plan/draw_list.h"
 
+#include "math/portal_math.h"
+
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 
 namespace vitrum {
@@ -360,6 +365,168 @@ glm::mat3 normalMatrixOf(const Instance& instance) {
 }
 
 } // namespace
+
+namespace {
+
+// refineChainGeometry's state: the view, and each vertex's warped position in clip space,
+// solved once (by the bits of its position: a midpoint is computed alike from both sides).
+class ChainRefiner {
+public:
+    explicit ChainRefiner(const View& view)
+        : view_(view), viewProjection_(view.projection * view.view),
+          half_(0.5f * finalImageSize(view)),
+          inside_(1.0f + 2.0f * kRegionMarginTexels / std::max(view.width, 1),
+                  1.0f + 2.0f * kRegionMarginTexels / std::max(view.height, 1)) {}
+
+    // The `count` vertices of `triangles` from `first`, three a triangle, refined into `out`.
+    void refineAll(const std::vector<Vertex>& triangles, std::size_t first, std::size_t count,
+                   std::vector<Vertex>& out) {
+        for (std::size_t k = first; k + 2 < first + count; k += 3)
+            refine(triangles[k], triangles[k + 1], triangles[k + 2], 0, out);
+    }
+
+    // Triangle (a, b, c) at `depth`, its pieces appended to `out`.
+    void refine(const Vertex& a, const Vertex& b, const Vertex& c, int depth,
+                std::vector<Vertex>& out) {
+        const Vertex* corner[3] = {&a, &b, &c};
+        Vertex middle[3];
+        glm::vec4 sample[6];
+        for (int e = 0; e < 3; ++e) {
+            middle[e] = midpoint(*corner[e], *corner[(e + 1) % 3]);
+            sample[e] = clip(corner[e]->position);
+            sample[3 + e] = clip(middle[e].position);
+        }
+        if (outsideImage(sample))
+            return;
+        bool split[3];
+        int splits = 0;
+        for (int e = 0; e < 3; ++e) {
+            split[e] = depth < kMaxRefineDepth && worthSplitting(sample[e], sample[(e + 1) % 3]);
+            splits += split[e] ? 1 : 0;
+        }
+        const auto piece = [&](const Vertex& p, const Vertex& q, const Vertex& r) {
+            refine(p, q, r, depth + 1, out);
+        };
+        if (splits == 0) {
+            out.insert(out.end(), {a, b, c});
+        } else if (splits == 3) {
+            piece(a, middle[0], middle[2]);
+            piece(middle[0], b, middle[1]);
+            piece(middle[2], middle[1], c);
+            piece(middle[0], middle[1], middle[2]);
+        } else {
+            // Turned so that edge 0 (corner 0 to 1) is split and, with two, edge 1 too.
+            int e = 0;
+            while (!split[e] || (splits == 2 && !split[(e + 1) % 3]))
+                ++e;
+            const Vertex& p = *corner[e];
+            const Vertex& q = *corner[(e + 1) % 3];
+            const Vertex& r = *corner[(e + 2) % 3];
+            if (splits == 1) {
+                piece(p, middle[e], r);
+                piece(middle[e], q, r);
+            } else {
+                const Vertex& m = middle[e];
+                const Vertex& n = middle[(e + 1) % 3];
+                piece(p, m, r);
+                piece(m, q, n);
+                piece(m, n, r);
+            }
+        }
+    }
+
+private:
+    static Vertex midpoint(const Vertex& a, const Vertex& b) {
+        // a + b == b + a in floating point: the same midpoint from either side.
+        return {0.5f * (a.position + b.position), 0.5f * (a.normal + b.normal),
+                0.5f * (a.uv + b.uv), 0.5f * (a.color + b.color)};
+    }
+
+    glm::vec4 clip(const glm::vec3& x) {
+        const std::array<std::uint32_t, 3> key = {std::bit_cast<std::uint32_t>(x.x),
+                                                  std::bit_cast<std::uint32_t>(x.y),
+                                                  std::bit_cast<std::uint32_t>(x.z)};
+        const auto found = solved_.find(key);
+        if (found != solved_.end())
+            return found->second;
+        const glm::vec4 c =
+            viewProjection_ * glm::vec4(refractedPath(view_.warp, view_.eye, x).warped, 1.0f);
+        solved_.emplace(key, c);
+        return c;
+    }
+
+    // An edge from a to b (clip space) worth halving: long on screen with an end off the
+    // image, or reaching behind the eye.
+    bool worthSplitting(const glm::vec4& a, const glm::vec4& b) const {
+        if (a.w <= 1e-6f || b.w <= 1e-6f)
+            return true;
+        const glm::vec2 na = glm::vec2(a) / a.w, nb = glm::vec2(b) / b.w;
+        const auto off = [&](const glm::vec2& n) {
+            return std::abs(n.x) > inside_.x || std::abs(n.y) > inside_.y;
+        };
+        return glm::length(half_ * (na - nb)) > kRefineEdgePixels && (off(na) || off(nb));
+    }
+
+    // warp.tesc's outsideFrustum: corners 0-2 and edge midpoints 3-5 all beyond one side of
+    // the image by more than twice the edges bend.
+    static bool outsideImage(const glm::vec4 (&c)[6]) {
+        float bend = 0.0f;
+        for (int e = 0; e < 3; ++e) {
+            const glm::vec4 a = c[e], b = c[(e + 1) % 3], m = c[3 + e];
+            if (a.w <= 1e-6f || b.w <= 1e-6f || m.w <= 1e-6f)
+                return false;
+            bend = std::max(bend, glm::length(glm::vec2(m) / m.w -
+                                              0.5f * (glm::vec2(a) / a.w + glm::vec2(b) / b.w)));
+        }
+        const float margin = 2.0f * bend;
+        for (int axis = 0; axis < 2; ++axis)
+            for (const float sign : {-1.0f, 1.0f}) {
+                bool all = true;
+                for (int i = 0; i < 6 && all; ++i)
+                    all = sign * c[i][axis] / c[i].w > 1.0f + margin;
+                if (all)
+                    return true;
+            }
+        return false;
+    }
+
+    struct KeyHash {
+        std::size_t operator()(const std::array<std::uint32_t, 3>& k) const {
+            return (static_cast<std::size_t>(k[0]) * 73856093u) ^
+                   (static_cast<std::size_t>(k[1]) * 19349663u) ^
+                   (static_cast<std::size_t>(k[2]) * 83492791u);
+        }
+    };
+
+    const View& view_;
+    const glm::mat4 viewProjection_;
+    const glm::vec2 half_;   // half the image, final-image pixels
+    const glm::vec2 inside_; // the image grown by kRegionMarginTexels, in NDC
+    std::unordered_map<std::array<std::uint32_t, 3>, glm::vec4, KeyHash> solved_;
+};
+
+} // namespace
+
+ClippedGeometry refineChainGeometry(const View& view, const ClippedGeometry& geometry) {
+    ChainRefiner refiner(view);
+    ClippedGeometry refined;
+    for (const ClippedDraw& draw : geometry.draws) {
+        ClippedDraw piece = draw;
+        piece.first = refined.vertices.size();
+        refiner.refineAll(geometry.vertices, draw.first, draw.count, refined.vertices);
+        piece.count = refined.vertices.size() - piece.first;
+        if (piece.count > 0)
+            refined.draws.push_back(piece);
+    }
+    return refined;
+}
+
+std::vector<Vertex> refineChainTriangles(const View& view, const std::vector<Vertex>& triangles) {
+    ChainRefiner refiner(view);
+    std::vector<Vertex> refined;
+    refiner.refineAll(triangles, 0, triangles.size(), refined);
+    return refined;
+}
 
 std::vector<Vertex> clipPortal(const Scene& scene, const Portal& portal,
                                const std::vector<glm::vec4>& planes) {

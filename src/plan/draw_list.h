@@ -81,6 +81,24 @@ struct ClippedGeometry {
 ClippedGeometry clipGeometry(const Scene& scene, const std::vector<std::size_t>& list,
                              const std::vector<glm::vec4>& planes);
 
+// A chain view's cut geometry (clipGeometry) made into pieces that its tessellation control
+// stage can judge on their own: the chain culling planes bound the hull of the rays the view
+// traces, whose far parts a warped image does not reach, so a floor there keeps triangles
+// whose warped images run hundreds of pixels past the image, and the tessellator gives such
+// an edge one segment per kTessellationSegmentPixels along all of its length (most of the
+// tessellated vertices of an exact reflection's view lay off the image). An edge whose warped
+// image (refractedPath) is longer than kRefineEdgePixels and has an end outside the image
+// (grown by kRegionMarginTexels) is halved, its triangle split red-green by the halved edges,
+// up to kMaxRefineDepth times; a piece wholly outside one side of the image (its corners and
+// edge midpoints, by more than its edges bend, as warp.tesc judges) is dropped. The decision
+// for an edge depends on its two ends and its depth alone, and a midpoint is computed alike
+// from both sides, so the pieces on both sides of an edge meet (no cracks).
+constexpr float kRefineEdgePixels = 64.0f;
+constexpr int kMaxRefineDepth = 4;
+ClippedGeometry refineChainGeometry(const View& view, const ClippedGeometry& geometry);
+// The same for triangles (three vertices a triangle): a portal cut by clipPortal.
+std::vector<Vertex> refineChainTriangles(const View& view, const std::vector<Vertex>& triangles);
+
 // The triangles of `portal` the same way (world space, three vertices a triangle).
 std::vector<Vertex> clipPortal(const Scene& scene, const Portal& portal,
                                const std::vector<glm::vec4>& planes);

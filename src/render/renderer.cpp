@@ -323,18 +323,21 @@ struct Renderer::Impl {
 
     // A warped view: its geometry cut on the CPU to where it can be seen (clipGeometry), so
     // that the tessellator gets about the part of each triangle that reaches the image, not a
-    // wall many times the image's size at the largest level. Through a chain, a wall whose
-    // corners all lack a path would otherwise be clipped whole: the vertices with one are
-    // those the tessellation puts in the part seen. In world space: the instances'
-    // transforms are applied already. One draw a patch: llvmpipe's draw
-    // module goes over all of a draw's vertices again each time its buffer of tessellated
-    // vertices fills, which cut triangles, many to a draw, made slower than the whole ones.
+    // wall many times the image's size at the largest level; through a chain, also into
+    // pieces that its tessellation control stage can drop (refineChainGeometry). Through a
+    // chain, a wall whose corners all lack a path would otherwise be clipped whole: the
+    // vertices with one are those the tessellation puts in the part seen. In world space: the
+    // instances' transforms are applied already. One draw a patch: llvmpipe's draw module
+    // goes over all of a draw's vertices again each time its buffer of tessellated vertices
+    // fills, which cut triangles, many to a draw, made slower than the whole ones.
     // `planes`: the view's cullingPlanes.
     void drawClippedGeometry(const View& view, const std::vector<std::size_t>& list,
                              std::vector<glm::vec4> planes, FrameStats& stats) {
         // A hair in front of the clip plane too: the clip distance cuts there exactly.
         planes.push_back(view.clipPlane + glm::vec4(0.0f, 0.0f, 0.0f, volumeTolerance));
-        const ClippedGeometry clipped = clipGeometry(scene, list, planes);
+        ClippedGeometry clipped = clipGeometry(scene, list, planes);
+        if (!view.warp.parallel)
+            clipped = refineChainGeometry(view, clipped);
         if (clipped.vertices.empty())
             return;
         // New storage for each view: draws queued from the last one keep theirs.
@@ -384,8 +387,9 @@ struct Renderer::Impl {
                                 : fresnel == FresnelMode::Exact ? shader::kFresnelExact
                                                                 : shader::kFresnelNone;
         const bool grid = settings.mapping.kind == Mapping::Kind::Grid;
-        // Through a chain, each portal cut to where the view can see (drawClippedGeometry):
-        // a face whose corners all lack a path would otherwise be clipped whole.
+        // Through a chain, each portal cut to where the view can see, and into pieces
+        // (drawClippedGeometry): a face whose corners all lack a path would otherwise be
+        // clipped whole.
         std::vector<glm::vec4> portalPlanes;
         if (geometry == ProgramKey::kChain && !viewCullingPlanes.empty()) {
             portalPlanes = viewCullingPlanes;
@@ -412,7 +416,7 @@ struct Renderer::Impl {
                 continue;
             std::vector<Vertex> cutPortal;
             if (!portalPlanes.empty()) {
-                cutPortal = clipPortal(scene, portal, portalPlanes);
+                cutPortal = refineChainTriangles(view, clipPortal(scene, portal, portalPlanes));
                 if (cutPortal.empty())
                     continue;
                 glNamedBufferData(clippedVertices.id(),

@@ -352,6 +352,88 @@ TEST(DrawList, AChainViewsCullingPlanesKeepEveryRayItsImageShowsAndCutTheRest) {
     EXPECT_GE(culling, 4);
 }
 
+// The area of triangle (a, b, c), and whether p (in its plane) lies inside it, to a hair.
+float area(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+    return 0.5f * glm::length(glm::cross(b - a, c - a));
+}
+bool inside(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+    const float whole = area(a, b, c);
+    return whole > 0.0f &&
+           area(p, b, c) + area(a, p, c) + area(a, b, p) <= whole * (1.0f + 1e-4f) + 1e-9f;
+}
+
+TEST(RefineChainGeometry, CutsTheCubesChainViewsIntoPiecesNearTheImageThatCoverWhatItShows) {
+    // The cube across its corner, its chain views at 1280 x 720 (their images hundreds of
+    // pixels wide), each triangle of what they draw refined on its own.
+    Result<Scene> scene = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    ASSERT_TRUE(scene) << scene.error().message;
+    RenderSettings s;
+    s.width = 1280;
+    s.height = 720;
+    s.exactReflectionMinWorth = kDefaultVertexMinWorth;
+    const ViewTree tree = planViews(*scene, *scene->findCamera("corner"), s);
+    const std::vector<Bounds> bounds = instanceBounds(*scene);
+    int views = 0, split = 0, covered = 0;
+    for (const View& view : tree.views) {
+        if (view.warp.count < 2 || view.warp.parallel)
+            continue;
+        ++views;
+        std::vector<glm::vec4> planes = cullingPlanes(view);
+        const std::vector<std::size_t> list = drawList(*scene, bounds, view, planes, 1e-4f);
+        planes.push_back(view.clipPlane);
+        const ClippedGeometry geometry = clipGeometry(*scene, list, planes);
+        const glm::mat4 viewProjection = view.projection * view.view;
+        const glm::vec2 half = 0.5f * finalImageSize(view);
+        // The image grown by kRegionMarginTexels a side, in NDC.
+        const glm::vec2 grown =
+            1.0f + 2.0f * kRegionMarginTexels /
+                       glm::vec2(std::max(view.width, 1), std::max(view.height, 1));
+        const auto ndc = [&](const glm::vec3& x) {
+            const glm::vec4 c =
+                viewProjection * glm::vec4(refractedPath(view.warp, view.eye, x).warped, 1.0f);
+            return c.w > 1e-6f ? glm::vec2(c) / c.w : glm::vec2(1e9f);
+        };
+        for (std::size_t t = 0; t + 2 < geometry.vertices.size(); t += 3) {
+            const glm::vec3 a = geometry.vertices[t].position,
+                            b = geometry.vertices[t + 1].position,
+                            c = geometry.vertices[t + 2].position;
+            const std::vector<Vertex> pieces = refineChainTriangles(
+                view, {geometry.vertices[t], geometry.vertices[t + 1], geometry.vertices[t + 2]});
+            split += pieces.size() > 3 ? 1 : 0;
+            // Each piece that still has a long warped edge with an end off the image was halved
+            // kMaxRefineDepth times (it is at most 1/16 of its triangle).
+            for (std::size_t k = 0; k + 2 < pieces.size(); k += 3)
+                for (int e = 0; e < 3; ++e) {
+                    const glm::vec2 p = ndc(pieces[k + e].position);
+                    const glm::vec2 q = ndc(pieces[k + (e + 1) % 3].position);
+                    const bool off = glm::any(glm::greaterThan(glm::abs(p), grown)) ||
+                                     glm::any(glm::greaterThan(glm::abs(q), grown));
+                    if (off && glm::length(half * (p - q)) > kRefineEdgePixels) {
+                        EXPECT_LE(area(pieces[k].position, pieces[k + 1].position,
+                                       pieces[k + 2].position),
+                                  area(a, b, c) / 16.0f * 1.001f);
+                    }
+                }
+            // Every point of the triangle that the warp puts inside the image is in a piece.
+            for (int i = 0; i <= 12; ++i)
+                for (int j = 0; i + j <= 12; ++j) {
+                    const glm::vec3 x = a + (b - a) * (i / 12.0f) + (c - a) * (j / 12.0f);
+                    if (glm::any(glm::greaterThan(glm::abs(ndc(x)), glm::vec2(1.0f))))
+                        continue;
+                    ++covered;
+                    bool found = false;
+                    for (std::size_t k = 0; k + 2 < pieces.size() && !found; k += 3)
+                        found = inside(x, pieces[k].position, pieces[k + 1].position,
+                                       pieces[k + 2].position);
+                    EXPECT_TRUE(found) << "a point the image shows is in no piece";
+                }
+        }
+    }
+    EXPECT_GE(views, 4);
+    EXPECT_GT(split, 10);
+    EXPECT_GT(covered, 100);
+}
+
 // Paths through the glass cube across its corner: in through a side face, totally reflected
 // by the next, out through the back face. Unfolded across the reflection the back face is
 // parallel to the first (unfoldedChain), so every floor point the views show has its path, drawn
