@@ -58,8 +58,9 @@ struct ChildImage {
 using ChildImages = std::map<std::pair<size_t, int>, ChildImage>;
 
 // The portal's outline in each image it shows, for insidePortal in surface.frag: set 0 in its
-// reflection's, 1 in its refraction's, 2 and 3 in the images those fade from (so that a fade
-// mixes what the portal shows in both).
+// reflection's (or, for an exact reflection, whose warped lookups keep none, in its fallback's),
+// 1 in its refraction's, 2 and 3 in the images those fade from (so that a fade mixes what the
+// portal shows in both).
 struct PortalEdges {
     std::array<glm::vec3, shader::kPortalEdgeSets * shader::kMaxPortalEdges> edges{};
     glm::ivec4 counts{0};
@@ -69,14 +70,17 @@ struct PortalEdges {
 // the portal's outline they show the background. Other images show what lies beyond the
 // portal's plane there, as the outline continued, and their lookups stay where they are. Not
 // for lookups at warped points (ChildImage::warped in a warped view): the outline bends there.
+// `fallback`: the reflection's fallback image (PortalDraw::reflectionFallback), or `none`.
 PortalEdges portalEdgesInImages(const View& view, const Portal& portal,
                                 const ChildImages::const_iterator (&layers)[2],
+                                ChildImages::const_iterator fallback,
                                 ChildImages::const_iterator none) {
     PortalEdges out;
     for (int set = 0; set < shader::kPortalEdgeSets; ++set) {
-        const ChildImages::const_iterator image = layers[set % 2];
-        if (image == none)
+        if (layers[set % 2] == none)
             continue;
+        const ChildImages::const_iterator image =
+            set == 0 && fallback != none ? fallback : layers[set % 2];
         const ChildImage& shown = image->second;
         const bool previous = set >= 2;
         // An image faded from goes by the warp of the one it gives way to (portalCoord).
@@ -433,7 +437,8 @@ struct Renderer::Impl {
             const bool fading = previous[0] > 0.0f || previous[1] > 0.0f;
             // Not through the paper's grid, whose lookups go elsewhere.
             const PortalEdges edges =
-                grid ? PortalEdges{} : portalEdgesInImages(view, portal, layers, images.end());
+                grid ? PortalEdges{}
+                     : portalEdgesInImages(view, portal, layers, images.find({d, 2}), images.end());
             // Glass fading over what lies behind it blends once: its whole expression in one
             // pass.
             const std::vector<MaterialPass>& passes = programs.passes(portal.material, fadingGlass);

@@ -9,6 +9,8 @@
 #include "vitrum/shapes.h"
 #include "vitrum/tracer.h"
 
+#include <cstdio>
+
 namespace vitrum {
 namespace {
 
@@ -292,10 +294,12 @@ TEST(Reference, APortalsEdgePixelsShowWhatThePortalShowsNotWhatLiesBesideIt) {
                 }
             stray += traced ? 0 : 1;
         }
+    std::printf("  %d of %d glass pixels show the background\n", stray, masked);
     EXPECT_GT(masked, 5000); // the cube fills a good part of the frame
-    // The dotted lines were 101 pixels (1.9 %). A few remain (4: two at the corners of the band
-    // the front shows, one short streak on the top), which move elsewhere when the margin grows
-    // by a texel; not explained yet.
+    // The dotted lines were 101 pixels (1.9 %). A few remain (4 with the back face's reflection
+    // drawn `axis`, 3 with it exact), which moved elsewhere when the margin grew by a texel; not
+    // explained yet. Exact (from 1 % of the frame) with its fallback's lookups not kept inside
+    // the outline: 25.
     EXPECT_LE(stray, masked / 500)
         << stray << " of " << masked << " glass pixels show the background";
 }
@@ -313,8 +317,8 @@ TEST(Reference, AnExactReflectionsFallbackFillsWhatItsChainHasNoPathTo) {
     const Camera* front = scene->findCamera("front");
     const Camera* corner = scene->findCamera("corner");
     ASSERT_TRUE(front && corner);
-    // Every reflection worth vertex mode made exactly (the default makes only those worth 3 %
-    // of the frame exact, and the cube's are worth 1 to 3 %).
+    // Every reflection worth vertex mode made exactly (the default makes only those worth 1 %
+    // of the frame exact, and some of the cube's are worth less).
     RenderSettings exactSettings = test::sized(240, 135);
     exactSettings.exactReflectionMinWorth = kDefaultVertexMinWorth;
     const Pair pair = renderBoth(*scene, *front, exactSettings);

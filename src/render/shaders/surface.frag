@@ -233,11 +233,16 @@ float sampledCoverage[2] = float[2](1.0, 1.0);
 vec3 filled(vec4 texel, int set, vec2 fallbackOffset) {
     if (((childCoverage >> set) & 1) == 0)
         return texel.rgb;
+    // The fallback's lookup kept inside the portal's outline in its image (edge set 0).
     if (set == 0 && hasReflectionFallback)
         return texel.rgb +
                (1.0 - texel.a) *
-                   texture(reflectionFallback, inImage(reflectionFallback, reflectionFallbackRect,
-                                                       fallbackUv()) + fallbackOffset).rgb;
+                   texture(reflectionFallback,
+                           inImage(reflectionFallback, reflectionFallbackRect,
+                                   insidePortal(reflectionFallback, reflectionFallbackRect,
+                                                fallbackUv(), 0)) +
+                               fallbackOffset)
+                       .rgb;
     sampledCoverage[set] = texel.a;
     return texel.rgb;
 }
@@ -254,10 +259,11 @@ vec3 absent(int set) {
 // black).
 vec3 portalLayer(bool present, sampler2D image, vec4 rect, mat4 toClip, int set,
                  sampler2D previous, mat4 previousToClip, float previousWeight) {
-    vec3 c = present ? filled(texture(image, inImage(image, rect,
-                                                     insidePortal(image, rect,
-                                                                  portalCoord(toClip, set), set))),
-                              set, vec2(0.0))
+    // An exact reflection's lookups are warped (no outline kept); edge set 0 is its fallback's.
+    vec2 uv = portalCoord(toClip, set);
+    if (set != 0 || !hasReflectionFallback)
+        uv = insidePortal(image, rect, uv, set);
+    vec3 c = present ? filled(texture(image, inImage(image, rect, uv)), set, vec2(0.0))
                      : absent(set);
 #if FADE
     if (previousWeight > 0.0)
