@@ -21,16 +21,17 @@ struct Mapping {
 // RenderSettings::maxPortalPixels by default: four 1920 × 1080 frames.
 constexpr std::int64_t kDefaultMaxPortalPixels = 4 * 1920 * 1080;
 
-// RenderSettings::exactReflectionMinWorth by default: a hundredth of the frame. An exact
+// RenderSettings::exactReflectionMinWorth by default: three hundredths of the frame. An exact
 // reflection costs its chain's solution at every tessellated vertex, on llvmpipe's calling
 // thread, and its composition beside its fallback: from a hundredth on, the default scene's
-// walk-through takes about as long a median frame as from three hundredths (1.02 of it) and a
-// 95th percentile 1.25 times as long; the glass cube's views 1.2 to 1.5 times as long; from
-// vertex mode's two thousandths the walk-through's median frame takes 1.6 times as long
-// (BENCHMARKS.md, "A/B: chains cut where their paths end, into pieces near the image"). From
-// a hundredth, the glass cube's inner reflections in the accuracy report (worth 1 to 3 %) are
-// exact, and 22 of its 23 views are within a pixel; the cylinder's 24 faces' are worth less.
-constexpr float kDefaultExactReflectionMinWorth = 0.01f;
+// walk-through took a median frame 1.02 and 1.25 times as long as from three hundredths (two
+// runs), its slowest frames up to 4 times, the glass cube's views 1.2 to 1.5 times; from
+// vertex mode's two thousandths its median frame 1.6 times (BENCHMARKS.md, "A/B: chains cut
+// where their paths end, into pieces near the image"). From a hundredth, the glass cube's
+// inner reflections in the accuracy report (worth 1 to 3 %) would be exact and 22 of its 23
+// views within a pixel (docs/ACCURACY.md); the pool's walls in the water's side faces are worth
+// more than three hundredths and are exact.
+constexpr float kDefaultExactReflectionMinWorth = 0.03f;
 
 // RenderSettings::vertexMinWorth by default: two thousandths of the frame. Against the
 // tracer, the views worth less were no better warped than in `axis` mode (bench/accuracy.py:

@@ -267,41 +267,49 @@ TEST(Reference, APortalsEdgePixelsShowWhatThePortalShowsNotWhatLiesBesideIt) {
     // From above at 45 degrees: every side face seen through the top (bench/accuracy.py's
     // cube-above).
     const Camera above = lookingAt({0.0f, 2.651f, 1.5f}, {0.0f, 1.151f, 0.0f}, 40.0f);
-    const Pair onRed = renderBoth(red, above, test::sized(320, 180));
-    const Pair onGreen = renderBoth(green, above, test::sized(320, 180));
-    ASSERT_FALSE(onRed.raster.rgba.empty() || onGreen.raster.rgba.empty() ||
-                 onRed.reference.rgba.empty() || onGreen.reference.rgba.empty());
     const auto showsBackground = [](const Image8& a, const Image8& b, int x, int y) {
         const std::uint8_t *p = a.pixel(x, y), *q = b.pixel(x, y);
         return std::abs(static_cast<int>(p[0]) - q[0]) > 16 ||
                std::abs(static_cast<int>(p[1]) - q[1]) > 16;
     };
-    const Image8& mask = onRed.mask;
-    int masked = 0, stray = 0;
-    for (int y = 0; y < mask.height; ++y)
-        for (int x = 0; x < mask.width; ++x) {
-            if (mask.pixel(x, y)[0] < 128)
-                continue;
-            ++masked;
-            if (!showsBackground(onRed.raster, onGreen.raster, x, y))
-                continue;
-            bool traced = false;
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int u = std::clamp(x + dx, 0, mask.width - 1);
-                    const int v = std::clamp(y + dy, 0, mask.height - 1);
-                    traced = traced || showsBackground(onRed.reference, onGreen.reference, u, v);
-                }
-            stray += traced ? 0 : 1;
-        }
-    std::printf("  %d of %d glass pixels show the background\n", stray, masked);
-    EXPECT_GT(masked, 5000); // the cube fills a good part of the frame
-    // The dotted lines were 101 pixels (1.9 %). A few remain (4 with the back face's reflection
-    // drawn `axis`, 3 with it exact), which moved elsewhere when the margin grew by a texel; not
-    // explained yet. Exact (from 1 % of the frame) with its fallback's lookups not kept inside
-    // the outline: 25.
-    EXPECT_LE(stray, masked / 500)
-        << stray << " of " << masked << " glass pixels show the background";
+    // As the default draws it (the back face's reflection `axis`), and with exact reflections
+    // from 1 % of the frame (it is exact, its fallback sampled where the exact image has none).
+    RenderSettings exactFromOnePercent = test::sized(320, 180);
+    exactFromOnePercent.exactReflectionMinWorth = 0.01f;
+    for (const RenderSettings& settings : {test::sized(320, 180), exactFromOnePercent}) {
+        const Pair onRed = renderBoth(red, above, settings);
+        const Pair onGreen = renderBoth(green, above, settings);
+        ASSERT_FALSE(onRed.raster.rgba.empty() || onGreen.raster.rgba.empty() ||
+                     onRed.reference.rgba.empty() || onGreen.reference.rgba.empty());
+        const Image8& mask = onRed.mask;
+        int masked = 0, stray = 0;
+        for (int y = 0; y < mask.height; ++y)
+            for (int x = 0; x < mask.width; ++x) {
+                if (mask.pixel(x, y)[0] < 128)
+                    continue;
+                ++masked;
+                if (!showsBackground(onRed.raster, onGreen.raster, x, y))
+                    continue;
+                bool traced = false;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int u = std::clamp(x + dx, 0, mask.width - 1);
+                        const int v = std::clamp(y + dy, 0, mask.height - 1);
+                        traced =
+                            traced || showsBackground(onRed.reference, onGreen.reference, u, v);
+                    }
+                stray += traced ? 0 : 1;
+            }
+        std::printf("  exact reflections from %.0f %%: %d of %d glass pixels show the background\n",
+                    100.0f * settings.exactReflectionMinWorth, stray, masked);
+        EXPECT_GT(masked, 5000); // the cube fills a good part of the frame
+        // The dotted lines were 101 pixels (1.9 %). A few remain (4 with the back face's
+        // reflection `axis`, 3 with it exact), which moved elsewhere when the margin grew by a
+        // texel; not explained yet. Exact with its fallback's lookups not kept inside the
+        // outline: 25.
+        EXPECT_LE(stray, masked / 500)
+            << stray << " of " << masked << " glass pixels show the background";
+    }
 }
 
 // RenderSettings::warpReflections: the glass cube's total internal reflections drawn exactly,
@@ -317,8 +325,8 @@ TEST(Reference, AnExactReflectionsFallbackFillsWhatItsChainHasNoPathTo) {
     const Camera* front = scene->findCamera("front");
     const Camera* corner = scene->findCamera("corner");
     ASSERT_TRUE(front && corner);
-    // Every reflection worth vertex mode made exactly (the default makes only those worth 1 %
-    // of the frame exact, and some of the cube's are worth less).
+    // Every reflection worth vertex mode made exactly (the default makes only those worth 3 %
+    // of the frame exact, and the cube's are worth 1 to 3 %).
     RenderSettings exactSettings = test::sized(240, 135);
     exactSettings.exactReflectionMinWorth = kDefaultVertexMinWorth;
     const Pair pair = renderBoth(*scene, *front, exactSettings);
