@@ -226,6 +226,27 @@ to 28.67 dB, cube-corner 20.41 to 20.35; the mean over the views 25.61 to 25.62 
 0.2 % by as much (prism-above 27.18 to 27.32 dB, cube-corner 21.04 to 20.98 dB and 0.51 to
 0.52 px), every view still within 1 px.
 
+**Then** (2026-12-22, a88649e): where a chain that unfolds has no path, its stack's path goes
+on, and the triangles are cut where the chain's order breaks (its margin crosses 0), not
+dropped whole; elsewhere a vertex without a path is placed through the first plane to the point
+mirrored back across the chain's reflecting planes; a chain view's geometry is cut into pieces
+near its image; an exact reflection's fallback keeps its lookups inside the portal's outline
+(README, "Portals"). At the default the pool's walls gain most (pool-0 25.47 to 28.18 dB and
+0.32 to 0.23 px, pool-30 26.19 to 27.53 dB, pool-60 0.46 to 0.40 px: the walls' reflections
+were cut at whole tessellated triangles), the cylinder 0.1 dB; no view lost. The median over views of the mean geometric error is 0.26 px (was 0.30); still over
+1 px: cube-corner 3.61, cylinder-above 2.46, cube-above 1.74, whose internal reflections are
+worth under 3 % of the frame and drawn `axis`. Measured on these views at 4280ba1 (the commit
+before the fallback's clamp) with a script of the same settings: with exact reflections from 1 %
+of the frame 22 of the 23 are within 1 px (median 0.21 px; cube-corner 3.61 to 0.58 px,
+cube-above 1.74 to 0.78 px, default-cube 0.88 to 0.29 px; not cylinder-above, whose 24 faces'
+reflections are worth less), the masked PSNR averaged over the views 26.01 dB against 25.43,
+no view lower than the default by more than 0.2 dB; from 0.2 % all 23 (the worst cube-above,
+0.78 px; median 0.20 px), the average 26.78 dB (25.87 at 6b89c8f): the seams where exact
+images ended are gone (slab-30 23.92 to 30.20 dB, slab-60 25.86 to 27.17, prism-above 27.32
+to 29.33, cube-corner 20.98 to 22.16), but cylinder-above still loses 2 dB to the views cut
+under its fallbacks. The default stays at 3 % for the frame time (BENCHMARKS.md, "A/B: chains
+cut where their paths end, into pieces near the image").
+
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's
 mask (pixels whose centre ray first meets a mirror or glass face), so that the pixels outside

@@ -696,6 +696,68 @@ before this section's), interleaved, 4 rounds, each figure a run's median frame 
   views at the default within 0.01 of a3d4740, and 2 more pairs of the default room from `cube`
   and the prism from close above at 0.96 to 0.98 and 0.90 to 0.94 of a3d4740's time.
 
+## A/B: chains cut where their paths end, into pieces near the image (2026-12-22)
+
+Three changes to the views warped through chains (README, "Portals"), and a fourth to exact
+reflections' fallbacks:
+
+- where a chain that unfolds (`unfoldedChain`) has no path, the stack's path goes on and its
+  margin (`RefractedPath::margin`) is the clip distance, so triangles are cut where the paths
+  end, not dropped whole (5dcb09a);
+- elsewhere the answer without a path is the first interface to the point mirrored back
+  across the chain's reflecting planes, and only edges some of whose samples have a path and
+  some have neither path nor margin are tessellated finely (5dcb09a);
+- a chain view's geometry and portals are cut into pieces near the image, which its
+  tessellation control stage can drop (`refineChainGeometry`, 4280ba1);
+- an exact reflection's fallback keeps its lookups inside the portal's outline (613af2e).
+
+**What the tessellator gets.** The glass cube across its corner, 1280x720, exact reflections
+from 0.2 % (`--exact-reflection-min-worth 0.002`), counted with GL's pipeline statistics
+queries around each view's draws (a patch of the renderer not kept): tessellation evaluation
+invocations of the frame's geometry 205,430 at 6b89c8f, 179,812 with the margin, 76,301 with
+the pieces; of its portals 49,082 before the pieces and 35,970 after. Its frame takes about as
+long with the pieces as without (below): at 2 texels a pixel most of an exact view's time is its
+fill and its composition (fragment invocations 5.15 million in the frame, 4.17 million with
+exact reflections from 3 %), not its vertices.
+
+**The default (exact reflections from 3 %), before and after.** 6b89c8f against 613af2e with
+`--exact-reflection-min-worth 0.03` (what a88649e draws by default), interleaved, 2 rounds,
+each figure a run's median frame (`vitrum bench scene [SCENE] [CAMERA] --frames F --warmup W`,
+1280x720; the walk-through `vitrum bench path --fps 5 --warmup 2`, median and p95 frame), and
+in the last column 613af2e's own default, exact reflections from 1 %:
+
+| pose | 6b89c8f, ms | after, 3 % (after ÷ before, median of pairs, range) | after, 1 % |
+|---|---|---|---|
+| default room, `--camera cube` (`--frames 20 --warmup 3`) | 169.6, 175.2 | 222.9, 187.8 (1.19, 1.07-1.31) | 243.7, 276.6 (1.51, 1.44-1.58) |
+| walk-through, median frame | 117.2, 109.2 | 115.7, 99.7 (0.95, 0.91-0.99) | 155.7, 128.3 (1.25, 1.18-1.33) |
+| walk-through, p95 frame | 239, 248 | 264, 201 (0.96, 0.81-1.10) | 1663, 279 (4.04, 1.12-6.96) |
+| `glass_cube.glb --camera corner` (`--frames 8 --warmup 2`) | 232.0, 189.3 | 249.6, 203.1 (1.07, 1.07-1.08) | 302.2, 235.5 (1.27, 1.24-1.30) |
+| `glass_cube.glb` from above (`--eye 0,2.651,1.5 --target 0,1.151,0`) | 147.8, 133.4 | 153.1, 166.2 (1.14, 1.04-1.25) | 178.2, 234.5 (1.48, 1.21-1.76) |
+| `glass_prism.glb` from close above (`--eye 0.2,2.801,0.9 --target 0,1.151,0 --fov 24`) | 679.9, 692.9 | 621.7, 616.9 (0.90, 0.89-0.91) | 647.2, 771.8 (1.03, 0.95-1.11) |
+| `water_pool.glb --camera grazing` (`--frames 5 --warmup 1`) | 947.7, 971.8 | 1074.2, 979.6 (1.07, 1.01-1.13) | 1254.0, 1358.4 (1.36, 1.32-1.40) |
+
+- At the default the default room from `cube` draws the same picture as before (its golden
+  image is identical) and its spread is the machine's: 3 more pairs right after, 6b89c8f
+  against a88649e (`vitrum bench scene --camera cube --frames 12 --warmup 3`), were 1.08, 0.95
+  and 0.88 (199.1/215.5, 207.7/196.8, 203.3/178.6 ms), its planning 0.62 to 0.97 ms in both.
+- The steps one by one (an earlier run, 2 rounds; "before" an intermediate build of 5dcb09a
+  whose fine tessellation went to every edge with samples on both sides of the margin's
+  reach, and 4280ba1 against it): with the pieces the default took 0.94 to 1.07 of the time
+  on every pose; exact reflections from 1 % took the walk-through's median frame 1.02 (1.01-1.04)
+  of the default's and its p95 1.25, the glass cube's views 1.21 and 1.23, the default room
+  from `cube` 1.46; from 0.2 % the walk-through's median 1.61 (1.51-1.71) and p95 1.39.
+  Against 6b89c8f in the run before that, exact reflections from 0.2 % had cost the
+  walk-through's median 2.10 (1.51-2.68) and its p95 2.94 times the default's.
+- So the default stays at exact reflections from 3 %: from 1 % the accuracy report has 22 of
+  its 23 views within a pixel (docs/ACCURACY.md), but the frames near the glass cube take up
+  to half as long again, and one walk-through run's p95 frame took 1.7 s.
+- The pictures at the default: on the accuracy report's 23 views the pool's walls gain
+  (pool-0 25.47 to 28.18 dB and 0.32 to 0.23 px, pool-30 26.19 to 27.53 dB), no view loses
+  (docs/ACCURACY.md); the golden images identical but the pool's (its glass 24.70 to 25.26 dB
+  against the trace) and the prism's (19.96 to 19.97 dB).
+- Not re-run: the peer room (`bench/peer.sh`). It has mirrors only, so it draws no chain, and
+  no exact reflection: none of its views changed.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
