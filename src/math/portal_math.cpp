@@ -337,7 +337,14 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
                 }
             } else if (!onLastPlane && order) {
                 // The chain's order breaks: no path, and the stack's goes on smoothly past
-                // where the chain's end.
+                // where the chain's end, its final direction mirrored back as the chain's is.
+                glm::dvec3 turned(straight.direction);
+                for (int k = w.count - 1; k >= 1; --k)
+                    if (w.reflects(k)) {
+                        const glm::dvec3 n(w.planeNormal(k));
+                        turned -= 2.0 * glm::dot(n, turned) * n;
+                    }
+                straight.direction = glm::vec3(turned);
                 straight.exact = false;
                 straight.margin = order;
                 return straight;

@@ -116,8 +116,10 @@ RefractedPath refractedPath(const WarpInterfaces& interfaces, const glm::vec3& e
 // traces or the best residual stays above kChainTolerance of the path's scale (no such path: x is
 // not seen through this chain, e.g. above a pool's water line behind its side face), the result is
 // the first-interface solution to x mirrored back (near where a path would put x, which keeps
-// the tessellation's levels and frustum test meaningful there) with `exact` false; the renderer
-// clips such vertices away (drawn anywhere, they could hide what the chain does show). The shader's
+// the tessellation's levels and frustum test meaningful there) with `exact` false, or for a
+// chain solved as its unfolded stack whose order breaks, the stack's path with its margin
+// (unfoldedChain); the renderer clips such vertices away (drawn anywhere, they could hide what
+// the chain does show), or cuts their triangles where the margin crosses 0. The shader's
 // chainPath (src/render/shaders/refracted_path.glsl) is the same in float.
 constexpr double kChainTolerance = 1e-4;
 RefractedPath chainPath(const WarpInterfaces& interfaces, const glm::vec3& eye, const glm::vec3& x);
@@ -145,8 +147,9 @@ std::optional<WarpInterfaces> unfoldedChain(const WarpInterfaces& interfaces);
 // total internal reflection or where it misses a plane's half-space; else `exit`, the point
 // on the last plane, `direction`, the unit direction beyond it, and `length`, the path's
 // length from the eye to `exit`. `order`, where given: the least distance the ray runs from
-// one plane to the next, negative where it stops at a plane already behind it (continuous
-// across where the chain's order breaks); nullopt where it stops otherwise.
+// one plane to the next, negative where it stops at a plane already behind it (it changes sign
+// continuously where the chain's order first breaks; beyond, where a later plane is behind
+// too, it may jump, keeping its sign); nullopt where it stops otherwise.
 bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const glm::dvec3& p1,
                 glm::dvec3& exit, glm::dvec3& direction, double& length,
                 std::optional<double>* order = nullptr);

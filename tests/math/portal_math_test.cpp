@@ -606,6 +606,8 @@ TEST(ChainPath, AnUnfoldedChainWithoutAPathGoesOnAsItsStackWithAMarginThatEndsWh
         ASSERT_TRUE(previous.margin.has_value());
         EXPECT_EQ(*path.margin > 0.0, path.exact) << along << " margin " << *path.margin;
         withPath += path.exact ? 1 : 0;
+        // Nor does its final direction (mirrored back across the side face without a path too).
+        EXPECT_GT(glm::dot(path.direction, previous.direction), 0.99f) << along;
         const float step = glm::distance(path.warped, previous.warped);
         (path.exact && previous.exact ? stepInBand : stepOutside) =
             std::max(step, path.exact && previous.exact ? stepInBand : stepOutside);
@@ -655,6 +657,32 @@ TEST(ChainPath, WithoutAPathFallsBackToTheFirstInterface) {
     first.parallel = true;
     first.reflections = 0;
     expectNear(path.warped, refractedPath(first, eye, {2.0f - x.x, x.y, x.z}).warped, 1e-6f);
+}
+
+TEST(VertexTessellation, AnEdgeAcrossWhereAChainsPathsEndGetsPixelLongSegments) {
+    // The water box's top and side (Gauss-Newton, no margin): behind the side face below the
+    // water line the chain has a path, above it none. An edge from one to the other is cut
+    // where its vertices' paths end, so it gets a segment per
+    // kTessellationBoundarySegmentPixels, not per kTessellationSegmentPixels.
+    const WarpInterfaces w = topAndSide(1.333f);
+    const glm::vec3 eye(-2.0f, 0.4f, 0.1f), a(1.2f, -0.9f, -0.2f), b(1.2f, 0.5f, -0.2f);
+    const RefractedPath pa = refractedPath(w, eye, a), pb = refractedPath(w, eye, b);
+    ASSERT_TRUE(pa.exact);
+    ASSERT_FALSE(pb.exact || pb.margin);
+    const glm::mat4 viewProjection = glm::perspective(1.0f, 1.0f, 0.1f, 100.0f) *
+                                     glm::lookAt(eye, pa.warped, glm::vec3(0.0f, 1.0f, 0.0f));
+    const glm::vec2 size(512.0f);
+    const auto pixel = [&](const glm::vec3& p) {
+        const glm::vec4 c = viewProjection * glm::vec4(p, 1.0f);
+        return 0.5f * size * glm::vec2(c) / c.w;
+    };
+    const float length = glm::distance(pixel(pa.warped), pixel(pb.warped));
+    ASSERT_LT(length / kTessellationSegmentPixels, kMaxTessellationLevel);
+    const float level = vertexTessellationLevel(w, eye, viewProjection, size, a, b);
+    EXPECT_GE(level, std::min(kMaxTessellationLevel,
+                              std::ceil(length / kTessellationBoundarySegmentPixels)))
+        << length << " px";
+    EXPECT_GT(level, std::ceil(length / kTessellationSegmentPixels));
 }
 
 // With the identity as the image's matrix, world x and y from -1 to 1 cover an image of 100 x 50

@@ -343,9 +343,13 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
                 }
             } else if (noPath && order > NO_MARGIN) {
                 // The chain's order breaks: no path, and the stack's continues the warp
-                // smoothly past where the chain's ends (RefractedPath::margin).
+                // smoothly past where the chain's ends (RefractedPath::margin), its final
+                // direction mirrored back as the chain's is.
                 warped = placed;
                 direction = bent;
+                for (int k = warpCount - 1; k >= 1; --k)
+                    if (((warpReflections >> k) & 1) != 0)
+                        direction -= 2.0 * dot(warpNormals[k], direction) * warpNormals[k];
                 solution = chainCoordinates(f, entry);
                 margin = order;
                 return false;

@@ -48,8 +48,10 @@ void main() {
     }
     gl_ClipDistance[0] = dot(clipPlane, vec4(x, 1.0));
 #ifdef CHAIN_WARP
-    // Where the path has a margin (RefractedPath::margin), the triangles are cut where it
-    // crosses 0, where the path ends. Elsewhere a vertex with no path through the chain is
+    // Where the path has a margin (RefractedPath::margin, scene units), the triangles are cut
+    // where it crosses 0, where the path ends (towards a vertex without one, whose clip
+    // distance is ±1 below, the cut lies near the vertex with the margin). Elsewhere a vertex
+    // with no path through the chain is
     // clipped away (its triangles up to the middle of their edges towards vertices with one):
     // drawn anywhere, it could hide what is seen. In a coverage view (View::coverage) the
     // fallback shows what is not drawn, so only the triangles all of whose vertices have a
