@@ -703,10 +703,10 @@ reflections' fallbacks:
 
 - where a chain that unfolds (`unfoldedChain`) has no path, the stack's path goes on and its
   margin (`RefractedPath::margin`) is the clip distance, so triangles are cut where the paths
-  end, not dropped whole (5dcb09a);
+  end, not dropped whole (db6a845);
 - elsewhere the answer without a path is the first interface to the point mirrored back
   across the chain's reflecting planes, and only edges some of whose samples have a path and
-  some have neither path nor margin are tessellated finely (5dcb09a);
+  some have neither path nor margin are tessellated finely (db6a845);
 - a chain view's geometry and portals are cut into pieces near the image, which its
   tessellation control stage can drop (`refineChainGeometry`, 4280ba1);
 - an exact reflection's fallback keeps its lookups inside the portal's outline (613af2e).
@@ -740,7 +740,7 @@ in the last column 613af2e's own default, exact reflections from 1 %:
   image is identical) and its spread is the machine's: 3 more pairs right after, 6b89c8f
   against a88649e (`vitrum bench scene --camera cube --frames 12 --warmup 3`), were 1.08, 0.95
   and 0.88 (199.1/215.5, 207.7/196.8, 203.3/178.6 ms), its planning 0.62 to 0.97 ms in both.
-- The steps one by one (an earlier run, 2 rounds; "before" an intermediate build of 5dcb09a
+- The steps one by one (an earlier run, 2 rounds; "before" an intermediate build of db6a845
   whose fine tessellation went to every edge with samples on both sides of the margin's
   reach, and 4280ba1 against it): with the pieces the default took 0.94 to 1.07 of the time
   on every pose; exact reflections from 1 % took the walk-through's median frame 1.02 (1.01-1.04)
