@@ -284,14 +284,18 @@ RefractedPath continuedPath(const WarpInterfaces& w, const glm::dvec3& eye, cons
 
 RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const glm::vec3& xF) {
     const glm::dvec3 eye(eyeF), x(xF), n0(w.normal);
-    // x mirrored back across the chain's reflecting planes (last first): the path with its
-    // reflections unfolded ends there.
-    glm::dvec3 unfolded = x;
-    for (int k = w.count - 1; k >= 1; --k)
-        if (w.reflects(k)) {
-            const glm::dvec3 n(w.planeNormal(k));
-            unfolded -= 2.0 * (glm::dot(n, unfolded) + w.offsets[k]) * n;
-        }
+    // A point (`point`, else a direction) mirrored back across the chain's reflecting planes,
+    // last first.
+    const auto mirroredBack = [&](glm::dvec3 v, bool point) {
+        for (int k = w.count - 1; k >= 1; --k)
+            if (w.reflects(k)) {
+                const glm::dvec3 n(w.planeNormal(k));
+                v -= 2.0 * (glm::dot(n, v) + (point ? w.offsets[k] : 0.0)) * n;
+            }
+        return v;
+    };
+    // The path with its reflections unfolded ends at x mirrored back.
+    const glm::dvec3 unfolded = mirroredBack(x, true);
     // The first-interface solution to x unfolded: the start, and the answer where there is no
     // path (near where a path would put x, so that the tessellation's levels and frustum test
     // stay meaningful where the chain has none).
@@ -338,13 +342,7 @@ RefractedPath chainPath(const WarpInterfaces& w, const glm::vec3& eyeF, const gl
             } else if (!onLastPlane && order) {
                 // The chain's order breaks: no path, and the stack's goes on smoothly past
                 // where the chain's end, its final direction mirrored back as the chain's is.
-                glm::dvec3 turned(straight.direction);
-                for (int k = w.count - 1; k >= 1; --k)
-                    if (w.reflects(k)) {
-                        const glm::dvec3 n(w.planeNormal(k));
-                        turned -= 2.0 * glm::dot(n, turned) * n;
-                    }
-                straight.direction = glm::vec3(turned);
+                straight.direction = glm::vec3(mirroredBack(glm::dvec3(straight.direction), false));
                 straight.exact = false;
                 straight.margin = order;
                 return straight;

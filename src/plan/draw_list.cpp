@@ -415,7 +415,7 @@ public:
             piece(middle[2], middle[1], c);
             piece(middle[0], middle[1], middle[2]);
         } else {
-            // Turned so that edge 0 (corner 0 to 1) is split and, with two, edge 1 too.
+            // Edge e (corner e to e + 1) is split, and with two splits edge e + 1 too.
             int e = 0;
             while (!split[e] || (splits == 2 && !split[(e + 1) % 3]))
                 ++e;

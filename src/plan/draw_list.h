@@ -92,9 +92,9 @@ ClippedGeometry clipGeometry(const Scene& scene, const std::vector<std::size_t>&
 // up to kMaxRefineDepth times; a piece wholly outside one side of the image (its corners and
 // edge midpoints, by more than twice its edges bend, as warp.tesc judges, but with each
 // midpoint solved on its own where the shader starts it from its corners' solutions) is
-// dropped. The decision
-// for an edge depends on its two ends and its depth alone, and a midpoint is computed alike
-// from both sides, so the pieces on both sides of an edge meet (no cracks).
+// dropped. The decision for an edge depends on its two ends and its depth alone, and a
+// midpoint is computed alike from both sides, so the pieces on both sides of an edge meet (no
+// cracks).
 constexpr float kRefineEdgePixels = 64.0f;
 constexpr int kMaxRefineDepth = 4;
 ClippedGeometry refineChainGeometry(const View& view, const ClippedGeometry& geometry);

@@ -289,6 +289,15 @@ bool chainIterate(vec3 x, ChainFrame f, inout vec2 q, vec3 r, inout vec3 d, inou
     return error <= CHAIN_TOLERANCE * f.scale;
 }
 
+// `v` mirrored back across the chain's reflecting planes, last first: a point where `point` is
+// 1, a direction where it is 0.
+vec3 mirroredBack(vec3 v, float point) {
+    for (int k = warpCount - 1; k >= 1; --k)
+        if (((warpReflections >> k) & 1) != 0)
+            v -= 2.0 * (dot(warpNormals[k], v) + point * warpOffsets[k]) * warpNormals[k];
+    return v;
+}
+
 // x's path through the chain, from `start` (its point's coordinates q on the first plane, say
 // interpolated from a patch's corners) where one is given and leads to a path, else from
 // chainPath's own starts. Where there is none (false), `warped` is the first-interface
@@ -307,12 +316,8 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
     f.scale = h0 + length(x - eyePosition);
     solution = vec2(0.0);
     margin = NO_MARGIN;
-    // x mirrored back across the chain's reflecting planes (last first): the path with its
-    // reflections unfolded ends there.
-    vec3 unfolded = x;
-    for (int k = warpCount - 1; k >= 1; --k)
-        if (((warpReflections >> k) & 1) != 0)
-            unfolded -= 2.0 * (dot(warpNormals[k], unfolded) + warpOffsets[k]) * warpNormals[k];
+    // The path with its reflections unfolded ends at x mirrored back.
+    vec3 unfolded = mirroredBack(x, 1.0);
     int next = hasStart && h0 > 0.0 ? 0 : 1;
     bool noPath = false; // an unfolded chain's verdict: only the answer without a path
     if (warpUnfoldedCount > 0) {
@@ -346,10 +351,7 @@ bool chainPath(vec3 x, bool hasStart, vec2 start, out vec3 warped, out vec3 dire
                 // smoothly past where the chain's ends (RefractedPath::margin), its final
                 // direction mirrored back as the chain's is.
                 warped = placed;
-                direction = bent;
-                for (int k = warpCount - 1; k >= 1; --k)
-                    if (((warpReflections >> k) & 1) != 0)
-                        direction -= 2.0 * dot(warpNormals[k], direction) * warpNormals[k];
+                direction = mirroredBack(bent, 0.0);
                 solution = chainCoordinates(f, entry);
                 margin = order;
                 return false;
