@@ -166,9 +166,17 @@ bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const g
 // instead: its vertices without a path are clipped away, and the finer segments cut it close
 // to where its path ends (with a margin the clipper cuts it there). The
 // tessellation control shader in src/render/shaders/warp.tesc computes the same.
-constexpr float kTessellationSegmentPixels = 8.0f;
+// Segments of 16 px and 0.1 px of deviation, against 8 px and 0.25 px before: the glass views
+// and the pool take 0.73 to 0.85 of the time (the tessellated vertices are solved on
+// llvmpipe's calling thread), the accuracy report's views stay within 0.1 dB and 0.05 px, and
+// the deviation rule, tighter, puts the vertices where the warp bends: the band at the Snell
+// window's edge from under water is no worse (BENCHMARKS.md, "A/B: vertex mode tessellated
+// by its bend"). Longer segments (32 px) lost 0.4 dB on the pool from straight above, whose
+// warp barely bends: there the segment rule alone bounds how far the rasterizer's
+// interpolation across a warped triangle strays from the warp.
+constexpr float kTessellationSegmentPixels = 16.0f;
 constexpr float kTessellationBoundarySegmentPixels = 1.0f;
-constexpr float kTessellationDeviationPixels = 0.25f;
+constexpr float kTessellationDeviationPixels = 0.1f;
 constexpr float kMaxTessellationLevel = 64.0f;
 float vertexTessellationLevel(const WarpInterfaces& interfaces, const glm::vec3& eye,
                               const glm::mat4& viewProjection, const glm::vec2& finalImageSize,
