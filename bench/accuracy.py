@@ -247,6 +247,21 @@ to 29.33, cube-corner 20.98 to 22.16), but cylinder-above still loses 2 dB to th
 under its fallbacks. The default stays at 3 % for the frame time (BENCHMARKS.md, "A/B: chains
 cut where their paths end, into pieces near the image").
 
+**Then** (2026-12-24): vertex mode is tessellated by its bend (one segment per 16 px of a warped
+edge, not 8, and the warped curve within 0.1 px of its chords, not 0.25), which paid for exact
+reflections from 1 % of the frame by default, not 3 % (README, "Portals"; BENCHMARKS.md, "A/B:
+vertex mode tessellated by its bend, and exact reflections from a hundredth"). 22 of the 23
+views are now within 1 px (20 before) and the median over views of the mean geometric error is
+0.21 px (was 0.26); the masked PSNR averaged over the views 25.43 to 26.00 dB. The glass cube's
+inner reflections, worth 1 to 3 % of the frame, are exact: cube-corner 16.04 to 21.27 dB and
+3.61 to 0.59 px, cube-above 1.74 to 0.78 px, cube-low 26.69 to 31.31 dB, default-cube 28.27 to
+30.82 dB and 0.88 to 0.29 px, prism-above 0.81 to 0.31 px, default-mirror 26.56 to 27.43 dB (the
+cube seen in the mirror). No view lost more than 0.14 dB (pool-80, 26.65 to 26.51; cube-above
+27.99 to 27.89) or 0.05 px (cylinder-above). Still over 1 px: cylinder-above, 2.51 px, whose
+24 faces' reflections are worth under 1 % each and stay `axis`; from 0.5 % it is 0.71 px (the
+cost: BENCHMARKS.md). The tessellation alone, with exact reflections still from 3 %, moved no
+view by more than 0.1 dB or 0.05 px.
+
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's
 mask (pixels whose centre ray first meets a mirror or glass face), so that the pixels outside

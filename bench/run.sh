@@ -758,6 +758,65 @@ in the last column 613af2e's own default, exact reflections from 1 %:
 - Not re-run: the peer room (`bench/peer.sh`). It has mirrors only, so it draws no chain, and
   no exact reflection: none of its views changed.
 
+## A/B: vertex mode tessellated by its bend, and exact reflections from a hundredth (2026-12-24)
+
+Two changes:
+
+- vertex mode's tessellation gives an edge one segment per 16 px of its warped image, not 8,
+  and enough segments that the warped curve strays under 0.1 px from its chords, not 0.25
+  (`kTessellationSegmentPixels`, `kTessellationDeviationPixels`, 047a68c);
+- exact reflections inside warped views from 1 % of the frame, not 3 %
+  (`kDefaultExactReflectionMinWorth`).
+
+Before the first, a glass frame spent about a third of its time on tessellated vertices: the
+glass cube across its corner took 103 and 105 ms with 8 px segments, 74 and 77 ms with 32 px
+ones (two runs). llvmpipe
+runs the tessellation stages on its calling thread, so every tessellated vertex's solve
+(`refractedPath`, a chain's Gauss-Newton or its stack) is serial. The segment rule set most
+levels: the deviation rule alone already keeps the warped curve near its chords. The CPU twin
+of the level rule (`VertexTessellation.ErrorBetweenTessellatedVerticesStaysBelowAPixelOnThePool`,
+256² portal pixels) counts the samples it measures: on the pool from `above` 46,443 became
+21,160 (mean error 0.004 to 0.011 px, max 0.67 px both), from `under_water` 57,420 became
+41,639 (62 samples at 1 px or more in both, at the Snell window's edge; max 3.9 to 3.6 px).
+Tried and not kept: 16 px with 0.25 px of deviation (under water 95 samples at 1 px or more,
+over the test's 0.2 %), 24 and 32 px with 0.1 px (32 px: the pool from straight above 28.18 to
+27.77 dB, its warp barely bends and the segment rule alone bounds the interpolation across a
+warped triangle). On the accuracy report's 23 views (480x270) the 16 px segments moved no view
+by more than 0.1 dB or 0.05 px.
+
+c974c2f (before), 047a68c (the tessellation, exact reflections still from 3 %) and the final
+code (exact reflections from 1 %, the new default), interleaved, 3 rounds, each figure a
+run's median frame (`vitrum bench scene [SCENE] [CAMERA] --frames F --warmup W`, 1280x720;
+the walk-through `vitrum bench path --fps 5 --warmup 2`, median and p95 frame):
+
+| pose | before, ms | 047a68c, ms (÷ before: median of pairs, range) | after, ms (÷ before) |
+|---|---|---|---|
+| default room, `--camera cube` (`--frames 12 --warmup 3`) | 97.4, 106.6, 96.3 | 69.6, 68.9, 70.5 (0.71, 0.65-0.73) | 89.5, 89.5, 92.9 (0.92, 0.84-0.96) |
+| walk-through, median frame | 49.7, 53.9, 49.2 | 42.5, 42.8, 41.8 (0.85, 0.79-0.85) | 42.9, 42.2, 42.3 (0.86, 0.78-0.86) |
+| walk-through, p95 frame | 97.3, 101.9, 96.8 | 84.8, 85.6, 79.7 (0.84, 0.82-0.87) | 104.8, 109.9, 114.8 (1.08, 1.08-1.19) |
+| `glass_cube.glb --camera corner` (`--frames 8 --warmup 2`) | 98.1, 97.1, 96.6 | 80.8, 79.4, 81.3 (0.82, 0.82-0.84) | 101.7, 104.6, 102.7 (1.06, 1.04-1.08) |
+| `glass_cube.glb` from above (`--eye 0,2.651,1.5 --target 0,1.151,0`, `--frames 8 --warmup 2`) | 62.2, 60.6, 60.8 | 46.6, 47.1, 46.2 (0.76, 0.75-0.78) | 64.4, 64.8, 66.3 (1.07, 1.04-1.09) |
+| `glass_prism.glb` from close above (`--eye 0.2,2.801,0.9 --target 0,1.151,0 --fov 24`, `--frames 6 --warmup 2`) | 329.3, 322.2, 347.0 | 245.5, 240.2, 251.3 (0.75, 0.72-0.75) | 267.0, 256.6, 260.2 (0.80, 0.75-0.81) |
+| `water_pool.glb --camera grazing` (`--frames 5 --warmup 1`) | 549.8, 552.3, 572.8 | 453.5, 457.2, 455.5 (0.82, 0.80-0.83) | 497.4, 509.2, 512.6 (0.90, 0.89-0.92) |
+
+- The tessellation alone takes 0.71 to 0.85 of the time on every pose. Exact reflections from
+  1 % spend most of that again near the glass cube (after ÷ 047a68c: the cube's views 1.26
+  and 1.38, the default room from `cube` 1.30, the walk-through's p95 frame 1.28, its median
+  1.01), and leave the frames at about what they took before: the walk-through's median 0.86,
+  its p95 1.08, the glass cube's views 1.06 and 1.07, the rest 0.80 to 0.92.
+- For that, 22 of the accuracy report's 23 views are within a pixel, against 20
+  (docs/ACCURACY.md): the glass cube's inner reflections, worth 1 to 3 % of the frame there,
+  are exact now. `--exact-reflection-min-worth 0.03` keeps 047a68c's frame times.
+- Exact reflections from half a hundredth (`0.005`, which puts all 23 views within a pixel),
+  in an earlier run of 2 rounds against before: the walk-through's median frame 1.32
+  (1.13-1.50), the glass cube across its corner 1.29 (1.22-1.36), from above 1.06. Not the
+  default.
+- The walk-through's p95 is its third slowest frame of 51; single frames anywhere on the path
+  take 3 to 4 times their neighbours in some runs and not in others (the machine), so it moves
+  more than the median between runs.
+- Not re-run: the peer room (`bench/peer.sh`). It has mirrors only and no glass, so it draws no
+  vertex-mode view: none of its views changed.
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,

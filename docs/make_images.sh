@@ -92,15 +92,15 @@ cat >>"$page" <<TEXT
 ## Reflections inside glass: exact with a fallback, or \`axis\` alone
 
 The reflections seen inside a warped view (the glass cube's and the prism's total internal
-reflections) are exact where they are worth \`--exact-reflection-min-worth\` of the frame,
-each beside its \`axis\` fallback, which shows where the exact chain has no path (README
-"Portals"); the rest are drawn from the \`axis\` camera alone. These views' reflections are
-worth 1 to 3 % of the frame, under the default 0.03, so the default draws them as the middle
-column does; the last column makes every reflection worth vertex mode (0.002) exact. The first
-column is the reference tracer's picture (\`vitrum trace\`).
+reflections) are exact where they are worth \`--exact-reflection-min-worth\` of the frame
+(0.01 by default), each beside its \`axis\` fallback, which shows where the exact chain has no
+path (README "Portals"); the rest are drawn from the \`axis\` camera alone. These views'
+reflections are worth 1 to 3 % of the frame: the default draws them exact (last column), and
+from 0.03, the default until 2026-12-24, they are \`axis\` (middle column). The first column
+is the reference tracer's picture (\`vitrum trace\`).
 
 TEXT
-printf '| view | traced | default (axis here) | --exact-reflection-min-worth 0.002 |\n|---|---|---|---|\n' \
+printf '| view | traced | --exact-reflection-min-worth 0.03 (axis here) | default (exact here) |\n|---|---|---|---|\n' \
     >>"$page"
 for view in scenes/glass_cube.glb:corner scenes/glass_cube.glb:front scenes/glass_prism.glb:above; do
     scene=${view%%:*} camera=${view##*:}
@@ -108,10 +108,10 @@ for view in scenes/glass_cube.glb:corner scenes/glass_cube.glb:front scenes/glas
     echo "make_images: $name"
     $vitrum trace "$scene" --camera "$camera" --size $size --out "$out/$name-traced.png" >/dev/null
     $vitrum render "$scene" --camera "$camera" --size $size --frames 1 \
-        --out "$out/$name-default.png" >/dev/null
+        --exact-reflection-min-worth 0.03 --out "$out/$name-axis.png" >/dev/null
     $vitrum render "$scene" --camera "$camera" --size $size --frames 1 \
-        --exact-reflection-min-worth 0.002 --out "$out/$name-exact.png" >/dev/null
+        --out "$out/$name-default.png" >/dev/null
     echo "| $(basename "$scene" .glb) $camera | ![traced](images/$name-traced.png) |" \
-        "![default](images/$name-default.png) | ![exact](images/$name-exact.png) |" >>"$page"
+        "![axis](images/$name-axis.png) | ![default](images/$name-default.png) |" >>"$page"
 done
 echo "make_images: wrote $page"

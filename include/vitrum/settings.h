@@ -21,17 +21,17 @@ struct Mapping {
 // RenderSettings::maxPortalPixels by default: four 1920 × 1080 frames.
 constexpr std::int64_t kDefaultMaxPortalPixels = 4 * 1920 * 1080;
 
-// RenderSettings::exactReflectionMinWorth by default: three hundredths of the frame. An exact
+// RenderSettings::exactReflectionMinWorth by default: a hundredth of the frame. An exact
 // reflection costs its chain's solution at every tessellated vertex, on llvmpipe's calling
-// thread, and its composition beside its fallback: from a hundredth on, the default scene's
-// walk-through took a median frame 1.02 and 1.25 times as long as from three hundredths (two
-// runs), its slowest frames up to 4 times, the glass cube's views 1.2 to 1.5 times; from
-// vertex mode's two thousandths its median frame 1.6 times (BENCHMARKS.md, "A/B: chains cut
-// where their paths end, into pieces near the image"). From a hundredth, the glass cube's
-// inner reflections in the accuracy report (worth 1 to 3 %) would be exact and 22 of its 23
-// views within a pixel (docs/ACCURACY.md); the pool's walls in the water's side faces are worth
-// more than three hundredths and are exact.
-constexpr float kDefaultExactReflectionMinWorth = 0.03f;
+// thread, and its composition beside its fallback. From a hundredth, the glass cube's inner
+// reflections in the accuracy report (worth 1 to 3 %) are exact, and 22 of its 23 views are
+// within a pixel (docs/ACCURACY.md; not cylinder-above, whose 24 faces' reflections are worth
+// less). Three hundredths until vertex mode was tessellated by its bend (16 px segments);
+// since then a hundredth costs about what three did before: the walk-through's median frame
+// 0.86 of it, its p95 1.08, the glass cube's views 1.06 and 1.07 (BENCHMARKS.md, "A/B: vertex
+// mode tessellated by its bend, and exact reflections from a hundredth"). Half a hundredth
+// would put all 23 views within a pixel, at 1.3 times the walk-through's median frame.
+constexpr float kDefaultExactReflectionMinWorth = 0.01f;
 
 // RenderSettings::vertexMinWorth by default: two thousandths of the frame. Against the
 // tracer, the views worth less were no better warped than in `axis` mode (bench/accuracy.py:

@@ -167,7 +167,7 @@ bool traceChain(const WarpInterfaces& interfaces, const glm::dvec3& eye, const g
 // to where its path ends (with a margin the clipper cuts it there). The
 // tessellation control shader in src/render/shaders/warp.tesc computes the same.
 // Segments of 16 px and 0.1 px of deviation, against 8 px and 0.25 px before: the glass views
-// and the pool take 0.73 to 0.85 of the time (the tessellated vertices are solved on
+// and the pool take 0.71 to 0.85 of the time (the tessellated vertices are solved on
 // llvmpipe's calling thread), the accuracy report's views stay within 0.1 dB and 0.05 px, and
 // the deviation rule, tighter, puts the vertices where the warp bends: the band at the Snell
 // window's edge from under water is no worse (BENCHMARKS.md, "A/B: vertex mode tessellated

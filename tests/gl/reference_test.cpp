@@ -272,11 +272,12 @@ TEST(Reference, APortalsEdgePixelsShowWhatThePortalShowsNotWhatLiesBesideIt) {
         return std::abs(static_cast<int>(p[0]) - q[0]) > 16 ||
                std::abs(static_cast<int>(p[1]) - q[1]) > 16;
     };
-    // As the default draws it (the back face's reflection `axis`), and with exact reflections
-    // from 1 % of the frame (it is exact, its fallback sampled where the exact image has none).
-    RenderSettings exactFromOnePercent = test::sized(320, 180);
-    exactFromOnePercent.exactReflectionMinWorth = 0.01f;
-    for (const RenderSettings& settings : {test::sized(320, 180), exactFromOnePercent}) {
+    // As the default draws it (the back face's reflection exact, its fallback sampled where
+    // the exact image has none), and with exact reflections from 3 % of the frame (it is
+    // `axis`).
+    RenderSettings exactFromThreePercent = test::sized(320, 180);
+    exactFromThreePercent.exactReflectionMinWorth = 0.03f;
+    for (const RenderSettings& settings : {test::sized(320, 180), exactFromThreePercent}) {
         const Pair onRed = renderBoth(red, above, settings);
         const Pair onGreen = renderBoth(green, above, settings);
         ASSERT_FALSE(onRed.raster.rgba.empty() || onGreen.raster.rgba.empty() ||
@@ -303,8 +304,8 @@ TEST(Reference, APortalsEdgePixelsShowWhatThePortalShowsNotWhatLiesBesideIt) {
         std::printf("  exact reflections from %.0f %%: %d of %d glass pixels show the background\n",
                     100.0f * settings.exactReflectionMinWorth, stray, masked);
         EXPECT_GT(masked, 5000); // the cube fills a good part of the frame
-        // The dotted lines were 101 pixels (1.9 %). A few remain (4 with the back face's
-        // reflection `axis`, 3 with it exact), which moved elsewhere when the margin grew by a
+        // The dotted lines were 101 pixels (1.9 %). A few remain (5 with the back face's
+        // reflection `axis`, 2 with it exact), which moved elsewhere when the margin grew by a
         // texel; not explained yet. Exact with its fallback's lookups not kept inside the
         // outline: 25.
         EXPECT_LE(stray, masked / 500)
@@ -325,8 +326,8 @@ TEST(Reference, AnExactReflectionsFallbackFillsWhatItsChainHasNoPathTo) {
     const Camera* front = scene->findCamera("front");
     const Camera* corner = scene->findCamera("corner");
     ASSERT_TRUE(front && corner);
-    // Every reflection worth vertex mode made exactly (the default makes only those worth 3 %
-    // of the frame exact, and the cube's are worth 1 to 3 %).
+    // Every reflection worth vertex mode made exactly (the default makes only those worth 1 %
+    // of the frame exact).
     RenderSettings exactSettings = test::sized(240, 135);
     exactSettings.exactReflectionMinWorth = kDefaultVertexMinWorth;
     const Pair pair = renderBoth(*scene, *front, exactSettings);
