@@ -589,10 +589,12 @@ private:
                        const Plane& facing, const Base& approx, const Base& real,
                        const glm::vec4& nearSide, float weight, float portalPixels) {
         // Under an exact reflection the approximate camera is its fallback's to use.
+        const glm::mat4 approxView = localApproxView(view, approx.inParent);
+        const Base local{approxView, approx.framed, approx.inParent, approx.onPlane};
         std::optional<Candidate> approximate;
         if (!view.coverage)
             approximate =
-                makeView(slot, view, portal, approx, mirrorMatrix(portal.plane), nearSide, weight);
+                makeView(slot, view, portal, local, mirrorMatrix(portal.plane), nearSide, weight);
         std::optional<Candidate> exact;
         const float worth = std::min(portalPixels * weight, view.worth);
         // One reflecting plane a chain: deeper, each exact view cost as much again (the pool
@@ -614,7 +616,7 @@ private:
                 child.eye = view.eye;
                 setChainStart(child);
                 child.mirrored = !view.mirrored; // the warp mirrors what it draws
-                child.approxView = view.approxView * mirrorMatrix(portal.plane);
+                child.approxView = approxView * mirrorMatrix(portal.plane);
                 child.approxEye = glm::vec3(glm::inverse(child.approxView)[3]);
                 if (approximate) {
                     approximate->slot.role = SlotRole::Fallback;
@@ -636,6 +638,32 @@ private:
             if (*c)
                 candidates_.push(std::move(**c));
         return true;
+    }
+
+    // The camera `axis` would have had for warped view `view` (one refracting plane, drawn from
+    // its parent's camera), turned about the point of that plane through which the view shows
+    // the middle of `shown` (a portal where the view draws it) rather than about where its
+    // camera looks: the approximation is paraxial, so a reflection inside the view made from
+    // it stands nearest to the rays that see that reflection. View::approxView for other
+    // views, and where the middle's ray misses the plane or is totally reflected.
+    static glm::mat4 localApproxView(const View& view, const std::vector<glm::vec3>& shown) {
+        const WarpInterfaces& w = view.warp;
+        if (w.count != 1 || w.reflections != 0 || shown.empty())
+            return view.approxView;
+        glm::vec3 middle(0.0f);
+        for (const glm::vec3& x : shown)
+            middle += x / static_cast<float>(shown.size());
+        // Warped points lie on the rays from the eye that see them.
+        const glm::vec3 direction = middle - view.eye;
+        const glm::vec3 n = w.planeNormal(0); // towards the eye
+        const float towards = -glm::dot(n, direction);
+        const float height = glm::dot(n, view.eye) + w.offsets[0];
+        if (!(towards > 1e-9f * glm::length(direction) && height > 0.0f))
+            return view.approxView;
+        const float eta = w.indices[0] / w.indices[1];
+        const std::optional<glm::mat4> t = refractionTransform(
+            view.eye, view.eye + direction * (height / towards), n, eta, 1.0f / eta);
+        return t ? view.view * glm::inverse(*t) : view.approxView;
     }
 
     // A chain view's WarpInterfaces::start: where the ray from its eye through the middle of

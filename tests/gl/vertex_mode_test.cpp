@@ -251,10 +251,17 @@ TEST(VertexMode, MarkerBelowAGlassBoxSeenByASideFacesReflectionLandsWhereItsUnfo
     // parallel to the top (unfoldedChain): the exact reflection's refraction child warps by
     // this chain, solved as that stack in the shader (with its mirror 1 cm off, the marker
     // landed 0.62 px away). The marker is seen straight through the top and the bottom too,
-    // 15 degrees away: only the red pixels near the reflected image count.
+    // 15 degrees away: only the red pixels near the reflected image count. A black backdrop
+    // 1 cm behind the marker: where the exact view shows nothing, its fallback (the `axis`
+    // reflection) fills in, and with nothing around the marker its own copy of it, a pixel or
+    // two away, would be counted too.
     const glm::vec3 centre(0.4f, -1.3f, 0.1f);
     const float half = 0.02f;
-    const Scene scene = boxAndMarker(1.5f, centre, half, {1, 0, 0});
+    Scene scene = boxAndMarker(1.5f, centre, half, {1, 0, 0});
+    place(scene, "backdrop", makeQuad(1.0f, 1.0f, 0), test::unlitMaterial({0, 0, 0}),
+          glm::rotate(translation(centre - glm::vec3(0.0f, 0.01f, 0.0f)), glm::radians(-90.0f),
+                      glm::vec3(1.0f, 0.0f, 0.0f)));
+    ASSERT_TRUE(finalizeScene(scene));
     const glm::vec3 eye(-1.5f, 1.2f, 0.3f);
     const WarpInterfaces chain = boxTopSideAndBottom(1.5f);
     ASSERT_TRUE(unfoldedChain(chain));

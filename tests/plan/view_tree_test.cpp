@@ -865,6 +865,83 @@ TEST(ViewTree, AnExactReflectionGoesOnlyWithItsFallbackAndHasOnlyExactViewsUnder
     EXPECT_GT(leftToFallback, 0);
 }
 
+// A reflection inside a warped view is drawn from the `axis` camera mirrored (alone, or as an
+// exact reflection's fallback). `axis` is paraxial: its rays leave the plane it refracts
+// through as the true ones do only near the point it turns about, so that point is where the
+// view sees the reflection's middle, not where the eye looks. Checked on the glass cube from
+// above (its side faces' total internal reflections seen through the top), 480x270: over a grid of
+// rays through each reflection's image that meet its face, the angle between the camera's ray
+// and the true path arriving at the point it sees there.
+TEST(ViewTree, AReflectionInsideAWarpedViewIsSeenFromTheAxisCameraOfItsOwnMiddle) {
+    // Inside the portal's (convex) outline.
+    const auto onFace = [](const Portal& portal, const glm::vec3& x) {
+        const std::vector<glm::vec3>& o = portal.outline;
+        for (size_t k = 0; k < o.size(); ++k) {
+            const glm::vec3 edge = o[(k + 1) % o.size()] - o[k];
+            if (glm::dot(glm::cross(edge, x - o[k]), portal.plane.normal) < 0.0f)
+                return false;
+        }
+        return true;
+    };
+    Result<Scene> loaded = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    const Scene& scene = *loaded;
+    RenderSettings s = settings(6);
+    s.width = 480;
+    s.height = 270;
+    s.exactReflectionMinWorth = 1.0f; // every reflection the `axis` one alone
+    const ViewTree tree =
+        planViews(scene, lookingAt({0.0f, 2.651f, 1.5f}, {0.0f, 1.151f, 0.0f}, 40.0f), s);
+    int reflections = 0, samples = 0;
+    double sum = 0.0, sumOfTheViewsCamera = 0.0;
+    for (const View& view : tree.views) {
+        if (view.warp.count != 1 || view.warp.reflections != 0)
+            continue;
+        for (const PortalDraw& draw : view.portals) {
+            if (draw.reflection < 0)
+                continue;
+            ++reflections;
+            const View& reflection = tree.views[draw.reflection];
+            const Plane& face = scene.portals[reflection.portal].plane;
+            // The unmirrored camera's eye, against the view's own `axis` camera's.
+            const glm::vec3 eye =
+                reflection.eye - 2.0f * face.signedDistance(reflection.eye) * face.normal;
+            const glm::mat4 toWorld = glm::inverse(reflection.projection * reflection.view);
+            for (int i = -2; i <= 2; ++i)
+                for (int j = -2; j <= 2; ++j) {
+                    // The image's ray, where it meets the face, and the true path to there.
+                    const glm::vec2 ndc(0.4f * i, 0.4f * j);
+                    const glm::vec4 nearPoint = toWorld * glm::vec4(ndc, -1.0f, 1.0f);
+                    const glm::vec4 farPoint = toWorld * glm::vec4(ndc, 1.0f, 1.0f);
+                    const glm::vec3 a = glm::vec3(nearPoint) / nearPoint.w;
+                    const glm::vec3 b = glm::vec3(farPoint) / farPoint.w;
+                    const float da = face.signedDistance(a), db = face.signedDistance(b);
+                    ASSERT_NE(da, db);
+                    const glm::vec3 x = a + (b - a) * (da / (da - db));
+                    const RefractedPath path = refractedPath(view.warp, view.eye, x);
+                    if (!path.exact || !onFace(scene.portals[reflection.portal], x))
+                        continue;
+                    const auto offPath = [&](const glm::vec3& from) {
+                        const float c = glm::dot(glm::normalize(x - from), path.direction);
+                        return glm::degrees(std::acos(std::clamp(c, -1.0f, 1.0f)));
+                    };
+                    ++samples;
+                    sum += offPath(eye);
+                    sumOfTheViewsCamera += offPath(view.approxEye);
+                }
+        }
+    }
+    ASSERT_GE(reflections, 3);
+    ASSERT_GT(samples, 2 * reflections);
+    const double mean = sum / samples, meanOfTheViewsCamera = sumOfTheViewsCamera / samples;
+    std::printf("  %d reflections, %d rays: the camera %.3f degrees off the true path on "
+                "average, the view's own axis camera %.3f\n",
+                reflections, samples, mean, meanOfTheViewsCamera);
+    // 0.83 against 1.41 degrees (152 rays of 8 reflections); with the view's own camera, as
+    // before 2026-12-24, the two were the same.
+    EXPECT_LT(mean, 0.7 * meanOfTheViewsCamera);
+}
+
 // The tessellation's remaining error, measured on the CPU with the level rule the control
 // shader uses: for every edge segment and every small triangle of a uniform grid at the inner
 // level (GL's inner pattern is rings of about that size), the distance in final-image pixels
