@@ -262,6 +262,21 @@ cube seen in the mirror). No view lost more than 0.14 dB (pool-80, 26.65 to 26.5
 cost: BENCHMARKS.md). The tessellation alone, with exact reflections still from 3 %, moved no
 view by more than 0.1 dB or 0.05 px.
 
+**Later that day**: a reflection inside a warped view is drawn from the `axis` camera turned
+about the point of the view's plane through which it sees the reflection's middle, not about
+where the eye looks (README, "Portals"). `axis` is paraxial, right only near the point it turns
+about, and every view's internal reflections (alone, or as an exact reflection's fallback)
+came from one camera turned about the middle of the screen. Now all 23 views are within 1 px
+(the worst cylinder-above, 2.51 to 0.90 px), the median over views 0.19 px (was 0.21), and the
+masked PSNR averaged over the views 26.00 to 27.30 dB: prism-above 29.50 to 34.19 dB,
+prism-front 24.40 to 28.72, slab-30 23.91 to 28.41, slab-60 20.73 to 24.38, pool-60 20.49 to
+24.13, pool-0 28.17 to 30.58, cube-above 27.89 to 29.84 dB. Three views lose: cube-low 31.31 to
+29.22 dB and 0.06 to 0.19 px (a stripe of the top face's reflection near the cube's top left
+corner, some 110 pixels, one stripe off), cube-corner 21.27 to 21.00 dB and 0.59 to 0.82 px,
+slab-60 0.02 to 0.35 px (the slab's thin top and bottom faces, seen in its inner reflections,
+a strip a pixel or two high; its PSNR rose by 3.7 dB), and slab-75's unmatched points rose
+from 1.2 to 3.6 %.
+
 **What is measured.** Each number compares the rasterizer's image with the ray-traced
 reference of the same camera, pixel centres, shading and depth bound, over the reference's
 mask (pixels whose centre ray first meets a mirror or glass face), so that the pixels outside

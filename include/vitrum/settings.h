@@ -24,13 +24,12 @@ constexpr std::int64_t kDefaultMaxPortalPixels = 4 * 1920 * 1080;
 // RenderSettings::exactReflectionMinWorth by default: a hundredth of the frame. An exact
 // reflection costs its chain's solution at every tessellated vertex, on llvmpipe's calling
 // thread, and its composition beside its fallback. From a hundredth, the glass cube's inner
-// reflections in the accuracy report (worth 1 to 3 %) are exact, and 22 of its 23 views are
-// within a pixel (docs/ACCURACY.md; not cylinder-above, whose 24 faces' reflections are worth
-// less). Three hundredths until vertex mode was tessellated by its bend (16 px segments);
+// reflections in the accuracy report (worth 1 to 3 %) are exact, and all of its 23 views are
+// within a pixel (docs/ACCURACY.md); from three hundredths the cube across its corner is
+// 1.67 px off. Three hundredths until vertex mode was tessellated by its bend (16 px segments);
 // since then a hundredth costs about what three did before: the walk-through's median frame
 // 0.86 of it, its p95 1.08, the glass cube's views 1.06 and 1.07 (BENCHMARKS.md, "A/B: vertex
-// mode tessellated by its bend, and exact reflections from a hundredth"). Half a hundredth
-// would put all 23 views within a pixel, at 1.3 times the walk-through's median frame.
+// mode tessellated by its bend, and exact reflections from a hundredth").
 constexpr float kDefaultExactReflectionMinWorth = 0.01f;
 
 // RenderSettings::vertexMinWorth by default: two thousandths of the frame. Against the
