@@ -817,6 +817,31 @@ the walk-through `vitrum bench path --fps 5 --warmup 2`, median and p95 frame):
 - Not re-run: the peer room (`bench/peer.sh`). It has mirrors only and no glass, so it draws no
   vertex-mode view: none of its views changed.
 
+## A/B: reflections inside warped views from the `axis` camera of their own middle (2026-12-24)
+
+A reflection inside a warped view (alone, or as an exact reflection's fallback) is drawn from
+the `axis` camera turned about the point of the view's plane through which the view sees the
+reflection's middle (`localApproxView`, 72ce069), not about where the eye looks. It makes no
+view more, but each such view sees from another place, so its frustum and what it draws
+change. e4854d9 (before) against 4ac1c87 (after), interleaved, 2 rounds, the same poses and
+commands as the section above:
+
+| pose | before, ms | after, ms (÷ before: median of pairs, range) |
+|---|---|---|
+| default room, `--camera cube` | 102.7, 91.6 | 108.3, 96.3 (1.05, 1.05-1.05) |
+| walk-through, median frame | 44.0, 50.3 | 45.7, 46.7 (0.98, 0.93-1.04) |
+| walk-through, p95 frame | 118.1, 120.0 | 145.6, 110.2 (1.08, 0.92-1.23) |
+| `glass_cube.glb --camera corner` | 108.5, 110.0 | 109.3, 102.3 (0.97, 0.93-1.01) |
+| `glass_cube.glb` from above | 68.7, 69.2 | 68.1, 69.7 (1.00, 0.99-1.01) |
+| `glass_prism.glb` from close above | 270.3, 271.5 | 298.4, 292.1 (1.09, 1.08-1.10) |
+| `water_pool.glb --camera grazing` | 552.6, 532.2 | 525.2, 536.8 (0.98, 0.95-1.01) |
+
+- The prism from close above draws 4,413 triangles a frame against 4,003 (its reflections'
+  frusta moved; the portal pixels are at the budget in both, 8.29 million), which is about its
+  1.09. The rest is within what these pairs spread.
+- The pictures: all 23 of the accuracy report's views within 1 px (cylinder-above 2.51 to 0.90
+  px), the mean masked PSNR over the views 26.00 to 27.30 dB (docs/ACCURACY.md).
+
 ## Soak: thousands of frames, scenes loaded and unloaded
 
 `bench/soak.sh` (about 7 minutes; `make bench` does not run it) loads five scenes in turn,
