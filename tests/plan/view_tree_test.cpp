@@ -27,6 +27,18 @@ RenderSettings settings(int maxDepth = 6) {
     return s;
 }
 
+// The accuracy report's frame (bench/accuracy.py): 480x270, depth 6.
+RenderSettings reportSettings() {
+    RenderSettings s = settings(6);
+    s.width = 480;
+    s.height = 270;
+    return s;
+}
+
+Result<Scene> loadGlassCube() {
+    return loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+}
+
 TEST(ViewTree, FacingMirrorsGiveDepthLimitPlusOneViews) {
     const Scene scene = facingMirrors();
     // Between the mirrors, looking at mirror A (z = -1.5) along -Z.
@@ -820,12 +832,10 @@ TEST(ViewTree, VertexModeGoesToTheViewsWorthIt) {
 // alone shows it as its reflection); under an exact reflection every child is exact too, what
 // could only be approximate being left to the fallback.
 TEST(ViewTree, AnExactReflectionGoesOnlyWithItsFallbackAndHasOnlyExactViewsUnderIt) {
-    Result<Scene> loaded = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    Result<Scene> loaded = loadGlassCube();
     ASSERT_TRUE(loaded) << loaded.error().message;
     const Scene& scene = *loaded;
-    RenderSettings s = settings(6);
-    s.width = 480;
-    s.height = 270;
+    RenderSettings s = reportSettings();
     s.exactReflectionMinWorth = 0.0f; // as vertex mode: the cube's are worth 1 to 3 % of the frame
     int pairs = 0, alone = 0, leftToFallback = 0;
     // At a higher vertexMinWorth, views under exact reflections worth less are left to the
@@ -883,12 +893,10 @@ TEST(ViewTree, AReflectionInsideAWarpedViewIsSeenFromTheAxisCameraOfItsOwnMiddle
         }
         return true;
     };
-    Result<Scene> loaded = loadScene(std::string(VITRUM_SOURCE_DIR) + "/scenes/glass_cube.glb");
+    Result<Scene> loaded = loadGlassCube();
     ASSERT_TRUE(loaded) << loaded.error().message;
     const Scene& scene = *loaded;
-    RenderSettings s = settings(6);
-    s.width = 480;
-    s.height = 270;
+    RenderSettings s = reportSettings();
     s.exactReflectionMinWorth = 1.0f; // every reflection the `axis` one alone
     const ViewTree tree =
         planViews(scene, lookingAt({0.0f, 2.651f, 1.5f}, {0.0f, 1.151f, 0.0f}, 40.0f), s);
