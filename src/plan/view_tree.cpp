@@ -356,7 +356,8 @@ private:
         const glm::vec4 nearSide(facing.normal, facing.d - clipOffset_);
         const glm::vec4 farSide(-facing.normal, -facing.d - clipOffset_);
         // Children not made from the real eye: from the view's camera, or in a warped view
-        // from the camera `axis` would have had (View::approxView).
+        // from the camera `axis` would have had (View::approxView; addReflection turns it about
+        // the reflection's middle, localApproxView).
         const Base approx{view.approxView, visible, shown, visible};
         const Base real{view.view, shown, shown, visible};
 
@@ -588,10 +589,10 @@ private:
     bool addReflection(const Slot& slot, const View& view, const Portal& portal,
                        const Plane& facing, const Base& approx, const Base& real,
                        const glm::vec4& nearSide, float weight, float portalPixels) {
-        // Under an exact reflection the approximate camera is its fallback's to use.
         const glm::mat4 approxView = localApproxView(view, approx.inParent);
         const Base local{approxView, approx.framed, approx.inParent, approx.onPlane};
         std::optional<Candidate> approximate;
+        // Under an exact reflection the approximate camera is its fallback's to use.
         if (!view.coverage)
             approximate =
                 makeView(slot, view, portal, local, mirrorMatrix(portal.plane), nearSide, weight);
@@ -654,16 +655,26 @@ private:
         for (const glm::vec3& x : shown)
             middle += x / static_cast<float>(shown.size());
         // Warped points lie on the rays from the eye that see them.
-        const glm::vec3 direction = middle - view.eye;
-        const glm::vec3 n = w.planeNormal(0); // towards the eye
-        const float towards = -glm::dot(n, direction);
-        const float height = glm::dot(n, view.eye) + w.offsets[0];
-        if (!(towards > 1e-9f * glm::length(direction) && height > 0.0f))
+        const std::optional<glm::vec3> p = onFirstPlane(w, view.eye, middle - view.eye);
+        if (!p)
             return view.approxView;
         const float eta = w.indices[0] / w.indices[1];
-        const std::optional<glm::mat4> t = refractionTransform(
-            view.eye, view.eye + direction * (height / towards), n, eta, 1.0f / eta);
+        const std::optional<glm::mat4> t =
+            refractionTransform(view.eye, *p, w.planeNormal(0), eta, 1.0f / eta);
         return t ? view.view * glm::inverse(*t) : view.approxView;
+    }
+
+    // Where the ray from `eye` along `direction` meets the first plane of `w` (whose normal
+    // points towards the eye's side), going in; none where it runs away from the plane or the
+    // eye is behind it.
+    static std::optional<glm::vec3> onFirstPlane(const WarpInterfaces& w, const glm::vec3& eye,
+                                                 const glm::vec3& direction) {
+        const glm::vec3 n = w.planeNormal(0);
+        const float towards = -glm::dot(n, direction);
+        const float height = glm::dot(n, eye) + w.offsets[0];
+        if (!(towards > 1e-9f * glm::length(direction) && height > 0.0f))
+            return std::nullopt;
+        return eye + direction * (height / towards);
     }
 
     // A chain view's WarpInterfaces::start: where the ray from its eye through the middle of
@@ -674,13 +685,11 @@ private:
             return;
         const glm::vec4 middle =
             glm::inverse(view.projection * view.view) * glm::vec4(0.0f, 0.0f, -1.0f, 1.0f);
-        const glm::vec3 direction = glm::vec3(middle) / middle.w - view.eye;
-        const glm::vec3 n = w.planeNormal(0);
-        const float towards = -glm::dot(n, direction);
-        const float height = glm::dot(n, view.eye) + w.offsets[0];
-        w.hasStart = towards > 1e-9f * glm::length(direction) && height > 0.0f;
-        if (w.hasStart)
-            w.start = view.eye + direction * (height / towards);
+        const std::optional<glm::vec3> start =
+            onFirstPlane(w, view.eye, glm::vec3(middle) / middle.w - view.eye);
+        w.hasStart = start.has_value();
+        if (start)
+            w.start = *start;
     }
 
     // A share of the frame, in final-image pixels.

@@ -45,8 +45,10 @@ struct PortalDraw {
     int reflection = -1; // index of the reflection view in ViewTree::views, or -1
     int refraction = -1; // index of the refraction view, or -1
     // With a warped (exact) reflection view: the reflection as the approximate camera sees it
-    // (View::approxView), shown where the exact view's image has nothing (a chain with no path
-    // to what lies there, View::coverage); -1 otherwise.
+    // (View::approxView, or in a view warped by one plane that camera turned about the
+    // reflection's own middle: localApproxView in view_tree.cpp), shown where the exact view's
+    // image has nothing (a chain with no path to what lies there, or only the background,
+    // View::coverage); -1 otherwise.
     int reflectionFallback = -1;
     float nNear = 1.0f; // index on the viewer's side of the portal
     float nFar = 1.0f;  // index on the far side (the material's for thin glass: Fresnel only)
@@ -102,8 +104,9 @@ struct View {
     WarpInterfaces warp;
     // The camera an `axis` view would have in this place of the tree; in a warped view, the
     // children that cannot be made from the real eye (reflections unless warpReflections;
-    // refractions past 4 planes or in other modes) are made from it, as `axis` would.
-    // Elsewhere the view's own camera.
+    // refractions past 4 planes or in other modes) are made from it, as `axis` would (a
+    // reflection in a view warped by one plane from it turned about the reflection's own
+    // middle, localApproxView in view_tree.cpp). Elsewhere the view's own camera.
     glm::mat4 approxView{1.0f};
     glm::vec3 approxEye{0.0f};
     // A warped reflection with a fallback (PortalDraw::reflectionFallback), or a view under

@@ -855,6 +855,9 @@ TEST(ViewTree, AnExactReflectionGoesOnlyWithItsFallbackAndHasOnlyExactViewsUnder
                         EXPECT_GT(exact.warp.count, 0);
                         EXPECT_TRUE(exact.coverage);
                         EXPECT_LT(draw.reflectionFallback, draw.reflection); // made first
+                        // The fallback is the reflection from the exact one's approximate camera.
+                        expectSameMatrix(tree.views[draw.reflectionFallback].view,
+                                         exact.approxView);
                     } else if (draw.reflection >= 0 && tree.views[draw.reflection].fallback &&
                                !view.fallback) {
                         ++alone; // a pair's fallback (not a view under one): its exact view was cut
