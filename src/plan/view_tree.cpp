@@ -379,10 +379,7 @@ private:
         // polygon (Snell's window seen from one side).
         float fMin = 1.0f, fMax = 0.0f;
         std::vector<glm::vec3> samples = shown;
-        glm::vec3 middle(0.0f);
-        for (const glm::vec3& x : shown)
-            middle += x / static_cast<float>(shown.size());
-        samples.push_back(middle);
+        samples.push_back(meanOf(shown));
         if (view.warp.count == 0)
             samples.push_back(nearestPointOfPolygon(view.eye, shown, facing));
         for (const glm::vec3& x : samples) {
@@ -651,17 +648,22 @@ private:
         const WarpInterfaces& w = view.warp;
         if (w.count != 1 || w.reflections != 0 || shown.empty())
             return view.approxView;
-        glm::vec3 middle(0.0f);
-        for (const glm::vec3& x : shown)
-            middle += x / static_cast<float>(shown.size());
         // Warped points lie on the rays from the eye that see them.
-        const std::optional<glm::vec3> p = onFirstPlane(w, view.eye, middle - view.eye);
+        const std::optional<glm::vec3> p = onFirstPlane(w, view.eye, meanOf(shown) - view.eye);
         if (!p)
             return view.approxView;
         const float eta = w.indices[0] / w.indices[1];
         const std::optional<glm::mat4> t =
             refractionTransform(view.eye, *p, w.planeNormal(0), eta, 1.0f / eta);
         return t ? view.view * glm::inverse(*t) : view.approxView;
+    }
+
+    // The mean of a polygon's points (not empty): its middle, as the planner takes it.
+    static glm::vec3 meanOf(const std::vector<glm::vec3>& points) {
+        glm::vec3 mean(0.0f);
+        for (const glm::vec3& x : points)
+            mean += x / static_cast<float>(points.size());
+        return mean;
     }
 
     // Where the ray from `eye` along `direction` meets the first plane of `w` (whose normal

@@ -915,8 +915,7 @@ TEST(ViewTree, AReflectionInsideAWarpedViewIsSeenFromTheAxisCameraOfItsOwnMiddle
             const View& reflection = tree.views[draw.reflection];
             const Plane& face = scene.portals[reflection.portal].plane;
             // The unmirrored camera's eye, against the view's own `axis` camera's.
-            const glm::vec3 eye =
-                reflection.eye - 2.0f * face.signedDistance(reflection.eye) * face.normal;
+            const glm::vec3 eye = glm::vec3(mirrorMatrix(face) * glm::vec4(reflection.eye, 1.0f));
             const glm::mat4 toWorld = glm::inverse(reflection.projection * reflection.view);
             for (int i = -2; i <= 2; ++i)
                 for (int j = -2; j <= 2; ++j) {
