@@ -90,6 +90,10 @@ else
 fi
 cat >>"$out" <<'EOF'
 
+The peer run of 2026-12-24 was on a faster machine than those of 2026-12-17 (three.js 9.50
+ms without mirrors against 17.00 then); the floor below was measured on the older one, and
+vitrum's frame against three.js's is 0.93 and 1.04 here against 0.78 and 0.70 there.
+
 What the peer room's frame costs at the least on this GL, whoever draws it: every pixel of the
 1280x720 frame (RGBA16F colour and 32-bit depth, as vitrum's, cleared) textured once from a
 256² sRGB texture filtered trilinearly, as the room's materials are, and nothing else; then the
@@ -814,8 +818,14 @@ the walk-through `vitrum bench path --fps 5 --warmup 2`, median and p95 frame):
 - The walk-through's p95 is its third slowest frame of 51; single frames anywhere on the path
   take 3 to 4 times their neighbours in some runs and not in others (the machine), so it moves
   more than the median between runs.
-- Not re-run: the peer room (`bench/peer.sh`). It has mirrors only and no glass, so it draws no
-  vertex-mode view: none of its views changed.
+- The peer room (mirrors only, no glass: it draws no vertex-mode view, and every view and
+  triangle count is the same) re-run by `bench/peer.sh` at 7f98723, beside three.js, on this
+  machine (the table in "Real time" above): vitrum 8.16 and 9.42 ms without mirrors against
+  three.js's 9.50, 22.57 and 22.10 ms with 12 against 21.50. Right after, c974c2f against
+  7f98723 on the same scenes (`vitrum bench scene PEER/scenes/room_mirrors_N.gltf --camera
+  bench --size 1280x720 --portal-res 256 --max-depth 1 --frames 200`), 3 rounds in each order:
+  after ÷ before, median of the 6 pairs, 1.02 (0.95-1.22) without mirrors and 1.02
+  (0.97-1.13) with 12; run second in a pair, either binary came out slower.
 
 ## A/B: reflections inside warped views from the `axis` camera of their own middle (2026-12-24)
 
